@@ -1,0 +1,268 @@
+"""JSON schema (draft 2020-12) of a jetsph run config.
+
+All quantities are in SI units. Every property carries a ``description`` with its meaning,
+units and allowed range; :mod:`jetsph.config.validation` quotes it in error messages.
+
+``scene.type`` is a plain string here: the set of scene types is only known at run time, so
+:func:`jetsph.config.validate_config` inserts the enum of registered scenes before validating.
+The rest of the ``scene`` block is validated against the schema of the selected scene.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+#: Fields that can be written to snapshots, in the order the writer uses.
+OUTPUT_FIELDS = [
+    "position",
+    "velocity",
+    "acceleration",
+    "pressure",
+    "density",
+    "volume",
+    "mass",
+    "kind",
+    "phase",
+]
+
+_PHASE: dict[str, Any] = {
+    "type": "object",
+    "description": "one fluid phase",
+    "additionalProperties": False,
+    "required": ["name", "density", "viscosity", "sound_speed"],
+    "properties": {
+        "name": {
+            "type": "string",
+            "pattern": "^[A-Za-z][A-Za-z0-9_]*$",
+            "description": "phase name: a letter followed by letters, digits or '_'",
+        },
+        "density": {
+            "type": "number",
+            "exclusiveMinimum": 0,
+            "description": "reference density in kg/m^3, density > 0",
+        },
+        "viscosity": {
+            "type": "number",
+            "minimum": 0,
+            "description": "dynamic viscosity in Pa s, viscosity >= 0",
+        },
+        "sound_speed": {
+            "type": "number",
+            "exclusiveMinimum": 0,
+            "description": "artificial speed of sound in m/s, sound_speed > 0",
+        },
+        "gamma": {
+            "type": "number",
+            "minimum": 1,
+            "maximum": 10,
+            "default": 7.0,
+            "description": "polytropic exponent of the Tait equation of state, 1 <= gamma <= 10",
+        },
+    },
+}
+
+RUN_SCHEMA: dict[str, Any] = {
+    "$schema": "https://json-schema.org/draft/2020-12/schema",
+    "title": "jetsph run config",
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["scene", "phases", "time", "output"],
+    "properties": {
+        "name": {
+            "type": "string",
+            "pattern": "^[A-Za-z0-9_.-]+$",
+            "description": "run name: letters, digits, '_', '.' or '-' (default: the scene type)",
+        },
+        "scene": {
+            "type": "object",
+            "description": "scene block: 'type' selects the scene, whose schema checks the rest",
+            "additionalProperties": True,
+            "required": ["type"],
+            "properties": {
+                "type": {"type": "string", "description": "scene type"},
+            },
+        },
+        "phases": {
+            "type": "array",
+            "minItems": 1,
+            "maxItems": 8,
+            "description": "fluid phases, 1 to 8, with unique names",
+            "items": _PHASE,
+        },
+        "physics": {
+            "type": "object",
+            "additionalProperties": False,
+            "default": {},
+            "description": "physical parameters shared by all phases",
+            "properties": {
+                "background_pressure": {
+                    "type": "number",
+                    "minimum": 0,
+                    "default": 0.0,
+                    "description": "background pressure added to the EOS in Pa, >= 0",
+                },
+                "body_force": {
+                    "type": "array",
+                    "minItems": 2,
+                    "maxItems": 2,
+                    "items": {"type": "number"},
+                    "default": [0.0, 0.0],
+                    "description": "body force per unit mass [x, y] in m/s^2",
+                },
+                "body_force_ramp": {
+                    "type": "number",
+                    "minimum": 0,
+                    "default": 0.0,
+                    "description": "time in s over which the body force is ramped up from 0, >= 0",
+                },
+                "viscous_operator": {
+                    "type": "string",
+                    "enum": ["monaghan", "morris"],
+                    "default": "morris",
+                    "description": "SPH viscous term: 'monaghan' is the paper's Eq. 8b (K = 8),"
+                    " 'morris' the form of Morris, Fox & Zhu (1997); see docs/numerics.md",
+                },
+                "shifting": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "default": {},
+                    "description": "particle shifting (Lind et al. 2012; not in the paper)",
+                    "properties": {
+                        "enabled": {"type": "boolean", "default": False},
+                        "coefficient": {
+                            "type": "number",
+                            "exclusiveMinimum": 0,
+                            "maximum": 10,
+                            "default": 0.5,
+                            "description": "D = coefficient * h * max|u| * dt, 0 < c <= 10",
+                        },
+                        "max_shift": {
+                            "type": "number",
+                            "exclusiveMinimum": 0,
+                            "maximum": 0.5,
+                            "default": 0.1,
+                            "description": "largest shift per step in units of h, <= 0.5",
+                        },
+                    },
+                },
+            },
+        },
+        "time": {
+            "type": "object",
+            "additionalProperties": False,
+            "required": ["end"],
+            "description": "time integration",
+            "properties": {
+                "end": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "description": "simulated end time in s, end > 0",
+                },
+                "cfl": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "maximum": 1,
+                    "default": 0.25,
+                    "description": "acoustic CFL factor, 0 < cfl <= 1",
+                },
+                "viscous_factor": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "maximum": 0.5,
+                    "default": 0.125,
+                    "description": "viscous time step factor, 0 < viscous_factor <= 0.5",
+                },
+                "force_factor": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "maximum": 1,
+                    "default": 0.25,
+                    "description": "acceleration time step factor, 0 < force_factor <= 1",
+                },
+                "dt": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "description": "fixed time step in s, 0 < dt <= time.end (absent: adaptive)",
+                },
+                "max_steps": {
+                    "type": "integer",
+                    "minimum": 1,
+                    "description": "stop after this many steps, >= 1 (absent: no limit)",
+                },
+            },
+        },
+        "output": {
+            "type": "object",
+            "additionalProperties": False,
+            "required": ["directory"],
+            "description": "what is written where",
+            "properties": {
+                "directory": {
+                    "type": "string",
+                    "minLength": 1,
+                    "description": "output directory for snapshots and checkpoints",
+                },
+                "snapshot_interval": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "description": (
+                        "simulated time in s between snapshots, 0 < interval <= time.end "
+                        "(absent: final state only)"
+                    ),
+                },
+                "checkpoint_interval": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "description": (
+                        "simulated time in s between checkpoints, 0 < interval <= time.end "
+                        "(absent: at the end only)"
+                    ),
+                },
+                "fields": {
+                    "type": "array",
+                    "uniqueItems": True,
+                    "items": {"type": "string", "enum": OUTPUT_FIELDS},
+                    "default": ["position", "velocity", "pressure", "density", "kind"],
+                    "description": "particle fields written to snapshots, each at most once",
+                },
+            },
+        },
+        "run": {
+            "type": "object",
+            "additionalProperties": False,
+            "default": {},
+            "description": "run control",
+            "properties": {
+                "threads": {
+                    "type": "integer",
+                    "minimum": 1,
+                    "maximum": 256,
+                    "default": 1,
+                    "description": "number of worker threads, 1 <= threads <= 256",
+                },
+                "progress_interval": {
+                    "type": "number",
+                    "minimum": 0,
+                    "default": 2.0,
+                    "description": "wall-clock seconds between progress lines, >= 0",
+                },
+                "max_density_deviation": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "maximum": 1,
+                    "default": 0.2,
+                    "description": (
+                        "the run stops when |rho/rho0 - 1| exceeds this, "
+                        "0 < max_density_deviation <= 1"
+                    ),
+                },
+                "check_interval": {
+                    "type": "integer",
+                    "minimum": 1,
+                    "default": 1,
+                    "description": "time steps between health checks, >= 1",
+                },
+            },
+        },
+    },
+}

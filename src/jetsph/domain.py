@@ -1,0 +1,56 @@
+"""The simulation box: the fluid region, which directions are periodic, and the cell grid."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Domain:
+    """Fluid region [lo, hi]; in non-periodic directions walls lie outside it, `margin` deep."""
+
+    lo: tuple[float, float]
+    hi: tuple[float, float]
+    periodic: tuple[bool, bool]
+    margin: float = 0.0
+
+    def period(self, axis: int) -> float:
+        """Period length along axis, 0.0 where the axis is not periodic (kernel convention)."""
+        return self.hi[axis] - self.lo[axis] if self.periodic[axis] else 0.0
+
+
+@dataclass(frozen=True)
+class CellGrid:
+    """Square-ish cells of at least the kernel support covering the domain and its walls."""
+
+    origin: tuple[float, float]
+    cell: tuple[float, float]
+    shape: tuple[int, int]
+
+    @property
+    def ncell(self) -> int:
+        return self.shape[0] * self.shape[1]
+
+    @classmethod
+    def for_domain(cls, domain: Domain, support: float) -> CellGrid:
+        origin, cell, shape = [], [], []
+        for axis in range(2):
+            length = domain.hi[axis] - domain.lo[axis]
+            if domain.periodic[axis]:
+                n = int(length // support)
+                if n < 3:
+                    raise ValueError(
+                        f"periodic length {length:g} m along {'xy'[axis]} must be at least three"
+                        f" kernel supports ({3 * support:g} m)"
+                    )
+                origin.append(domain.lo[axis])
+                cell.append(length / n)
+            else:
+                extent = length + 2.0 * domain.margin
+                n = max(1, math.ceil(extent / support))
+                # Centre the grid on the box so that walls and fluid lie well inside it.
+                origin.append(domain.lo[axis] - domain.margin - 0.5 * (n * support - extent))
+                cell.append(support)
+            shape.append(n)
+        return cls(tuple(origin), tuple(cell), tuple(shape))

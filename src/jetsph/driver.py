@@ -1,0 +1,259 @@
+"""The time loop: build a run from a validated config, step it, write outputs, check health.
+
+Output events (snapshots and checkpoints every `interval` seconds of simulated time, and the
+end time) are hit exactly: the step before an event is shortened to land on it. Checkpoints
+are only taken from states that passed the health check, so a failing run keeps its last
+good checkpoint; the failing state itself is written as a snapshot for inspection.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Mapping
+from pathlib import Path
+
+import numba
+import numpy as np
+import yaml
+
+from . import health
+from .integrator import TimeStepControl
+from .io import SnapshotWriter, atomic_write_text, load_checkpoint, save_checkpoint
+from .kernels.integration import max_speed_and_acceleration
+from .models import BodyForce, ParticleShifting
+from .options import Options
+from .particles import CORE_FIELDS, FLUID, ParticleStore
+from .phases import PhaseTable
+from .scenes import SCENES
+from .step import Stepper
+
+log = logging.getLogger(__name__)
+
+# Snapshot field name -> store fields (two names make an (N, 2) vector).
+OUTPUT_FIELDS = {
+    "position": ("x", "y"),
+    "velocity": ("u", "v"),
+    "acceleration": ("ax", "ay"),
+    "pressure": ("p",),
+    "density": ("rho",),
+    "volume": ("vol",),
+    "mass": ("m",),
+    "kind": ("kind",),
+    "phase": ("phase",),
+}
+# Config blocks a restart must share with the checkpoint (the rest may change, e.g. time.end).
+RESTART_INVARIANT = ("scene", "phases", "physics")
+
+
+class _Event:
+    """A periodic output event at k * interval (k = 1, 2, ...); None means never."""
+
+    def __init__(self, interval: float | None):
+        self.interval = interval
+        self.k = 1
+
+    @property
+    def time(self) -> float:
+        return math.inf if self.interval is None else self.k * self.interval
+
+    def due(self, t: float) -> bool:
+        return self.interval is not None and t >= self.time
+
+
+class Simulation:
+    """One run of one scene. Use `run()` for a whole run, `advance_to(t)` to drive it."""
+
+    def __init__(self, config: Mapping, scene_setup=None):
+        self.config = config
+        scene = SCENES[config["scene"]["type"]]
+        self.setup = scene_setup or scene.build(config)
+        models = self.setup.models
+        specs = list(CORE_FIELDS)
+        for model in models:
+            specs.extend(model.fields())
+        n = len(self.setup.particles["x"])
+        self.store = ParticleStore(n, specs)
+        self.store.load(self.setup.particles)
+        self.phases = PhaseTable.from_config(config["phases"])
+        self.options = Options.from_models(models)
+        body = next((m for m in models if isinstance(m, BodyForce)), BodyForce())
+        physics = config["physics"]
+        self.stepper = Stepper(
+            self.store, self.setup.domain, self.setup.dx, self.phases, self.options, body,
+            physics["background_pressure"],
+            next((m for m in models if isinstance(m, ParticleShifting)), None),
+        )  # fmt: skip
+        tc = config["time"]
+        self.control = TimeStepControl(
+            h=self.setup.dx, c_max=self.phases.c_max, nu_max=self.phases.nu_max,
+            cfl=tc["cfl"], viscous_factor=tc["viscous_factor"], force_factor=tc["force_factor"],
+            fixed_dt=tc.get("dt"),
+        )  # fmt: skip
+        run = config["run"]
+        self.max_dev = run["max_density_deviation"]
+        self.check_interval = run["check_interval"]
+        self.progress_interval = run["progress_interval"]
+        out = config["output"]
+        self.directory = Path(out["directory"])
+        self.snapshot_event = _Event(out.get("snapshot_interval"))
+        self.checkpoint_event = _Event(out.get("checkpoint_interval"))
+        self._writer: SnapshotWriter | None = None
+        self.n_fluid = int(np.count_nonzero(self.store["kind"] == FLUID))
+        self.t = 0.0
+        self.step = 0
+        self.u_max = 0.0
+        self._ready = False
+        numba.set_num_threads(min(run["threads"], numba.config.NUMBA_NUM_THREADS))
+
+    # -- state ----------------------------------------------------------------------------
+    @property
+    def fluid(self) -> np.ndarray:
+        return self.store["kind"] == FLUID
+
+    def initialise(self) -> None:
+        """Evaluate the accelerations of the initial state (once, before the first step)."""
+        if not self._ready:
+            self.stepper.evaluate(self.t)
+            self._ready = True
+
+    def restore(self, path: str | Path) -> None:
+        """Continue from a checkpoint: same particles, time, step and output counters."""
+        ck = load_checkpoint(path)
+        saved = yaml.safe_load(ck.config_text)
+        for block in RESTART_INVARIANT:
+            if saved.get(block) != self.config.get(block):
+                raise ValueError(
+                    f"checkpoint {path} was written with a different '{block}' block; a restart"
+                    f" may only change time, output and run settings"
+                )
+        self.store.load({k: ck.arrays[k] for k in self.store.state_fields})
+        self.t, self.step = ck.time, ck.step
+        self.snapshot_event.k = int(ck.scalars["next_snapshot"])
+        self.checkpoint_event.k = int(ck.scalars["next_checkpoint"])
+        # The store is sorted already (re-sorting is the identity), so refreshing the derived
+        # fields without the force stage leaves the restart state bit-identical.
+        for stage in self.stepper.stages[:-1]:
+            stage.run(self.t)
+        self._ready = True
+        self.writer.truncate_after(self.step)
+        log.info("restarted from %s at step %d, t = %.6g s", path, self.step, self.t)
+
+    # -- outputs --------------------------------------------------------------------------
+    @property
+    def writer(self) -> SnapshotWriter:
+        if self._writer is None:
+            self._writer = SnapshotWriter(self.directory)
+        return self._writer
+
+    def snapshot_fields(self, names=None) -> dict[str, np.ndarray]:
+        s = self.store
+        out = {}
+        for name in names or self.config["output"]["fields"]:
+            cols = OUTPUT_FIELDS[name]
+            out[name] = np.column_stack([s[c] for c in cols]) if len(cols) == 2 else s[cols[0]]
+        out.setdefault("position", np.column_stack([s["x"], s["y"]]))
+        return out
+
+    def write_snapshot(self) -> Path:
+        attrs = {"scene": self.config["scene"]["type"], "name": self.config["name"]}
+        return self.writer.write(self.step, self.t, self.snapshot_fields(), attrs)
+
+    def write_checkpoint(self) -> Path:
+        s = self.store
+        return save_checkpoint(
+            self.directory, self.step, self.t,
+            {k: s[k] for k in s.state_fields},
+            {"next_snapshot": self.snapshot_event.k, "next_checkpoint": self.checkpoint_event.k},
+            yaml.safe_dump(dict(self.config), sort_keys=True),
+        )  # fmt: skip
+
+    # -- the loop -------------------------------------------------------------------------
+    def check_health(self) -> None:
+        d = self.setup.domain
+        lo = tuple(-math.inf if d.periodic[a] else d.lo[a] for a in range(2))
+        hi = tuple(math.inf if d.periodic[a] else d.hi[a] for a in range(2))
+        health.check(self.store, self.phases, self.max_dev, (lo, hi), self.step, self.t, self.u_max)
+
+    def advance_to(self, t_stop: float, max_steps: int | None = None) -> None:
+        """Step until t == t_stop exactly (or max_steps steps), writing due outputs."""
+        self.initialise()
+        s = self.store
+        wall0 = last = time.perf_counter()
+        step0, t0 = self.step, self.t
+        while self.t < t_stop and (max_steps is None or self.step - step0 < max_steps):
+            self.u_max, a_max = max_speed_and_acceleration(
+                s["kind"], s["u"], s["v"], s["ax"], s["ay"]
+            )
+            dt = self.control.dt(self.u_max, a_max)
+            target = min(t_stop, self.snapshot_event.time, self.checkpoint_event.time)
+            land = self.t + dt >= target
+            if land:
+                dt = target - self.t
+            self.stepper.advance(self.t, dt, self.u_max)
+            self.t = target if land else self.t + dt
+            self.step += 1
+            if land or self.step % self.check_interval == 0:
+                self._checked_or_fail()
+            if self.snapshot_event.due(self.t):
+                self.snapshot_event.k += 1
+                self.write_snapshot()
+            if self.checkpoint_event.due(self.t):
+                self.checkpoint_event.k += 1
+                self.write_checkpoint()
+            now = time.perf_counter()
+            if self.progress_interval and now - last >= self.progress_interval:
+                last = now
+                self._progress(now - wall0, self.step - step0, t0, t_stop, dt)
+
+    def _checked_or_fail(self) -> None:
+        try:
+            self.check_health()
+        except health.SimulationError as failure:
+            log.error("run stopped: %s", failure)
+            if self.config["output"].get("directory"):
+                self.directory.mkdir(parents=True, exist_ok=True)
+                atomic_write_text(self.directory / "failure.txt", str(failure) + "\n")
+                SnapshotWriter(self.directory, prefix="failure").write(
+                    self.step, self.t, self.snapshot_fields(list(OUTPUT_FIELDS))
+                )
+            raise
+
+    def _progress(self, wall: float, steps: int, t0: float, t_stop: float, dt: float) -> None:
+        rate = steps * self.n_fluid / wall if wall > 0 else 0.0
+        sim_rate = (self.t - t0) / wall if wall > 0 else 0.0
+        eta = (t_stop - self.t) / sim_rate if sim_rate > 0 else math.inf
+        eta_text = time.strftime("%H:%M:%S", time.gmtime(eta)) if math.isfinite(eta) else "?"
+        log.info(
+            "step %d  t = %.6g s (%.1f%%)  dt = %.3g s  %.3f M particle-steps/s  ETA %s",
+            self.step, self.t, 100.0 * self.t / t_stop, dt, rate / 1e6, eta_text,
+        )  # fmt: skip
+
+    def run(self, restart: bool = False) -> None:
+        """The whole run: from t = 0 (or the latest checkpoint) to time.end."""
+        from .io import latest_checkpoint
+
+        if restart:
+            path = latest_checkpoint(self.directory)
+            if path is None:
+                log.warning("no checkpoint in %s: starting from t = 0", self.directory)
+            else:
+                self.restore(path)
+        if self.step == 0:
+            self.initialise()
+            self._checked_or_fail()
+            if self.snapshot_event.interval is not None:
+                self.write_snapshot()
+        wall0 = time.perf_counter()
+        step0 = self.step
+        self.advance_to(self.config["time"]["end"], self.config["time"].get("max_steps"))
+        wall = time.perf_counter() - wall0
+        if self.step not in self.writer.steps:
+            self.write_snapshot()
+        self.write_checkpoint()
+        steps = self.step - step0
+        log.info(
+            "done: %d steps to t = %.6g s in %.2f s wall, %.3f M particle-steps/s (%d fluid)",
+            steps, self.t, wall, steps * self.n_fluid / max(wall, 1e-12) / 1e6, self.n_fluid,
+        )  # fmt: skip

@@ -1,0 +1,68 @@
+"""Health checks of a running simulation and their diagnoses."""
+
+from __future__ import annotations
+
+from .kernels.integration import DENSITY_RUNAWAY, HEALTHY, LEFT_DOMAIN, NOT_FINITE, health_scan
+from .particles import KIND_NAMES, ParticleStore
+from .phases import PhaseTable
+
+
+class SimulationError(RuntimeError):
+    """The run went unstable; the message is the diagnosis."""
+
+    def __init__(self, diagnosis: str, step: int, time: float):
+        super().__init__(diagnosis)
+        self.step = step
+        self.time = time
+
+
+def check(
+    store: ParticleStore,
+    phases: PhaseTable,
+    max_density_deviation: float,
+    bounds: tuple[tuple[float, float], tuple[float, float]],
+    step: int,
+    t: float,
+    u_max: float,
+) -> None:
+    """Raise SimulationError naming the first unhealthy particle and the likely cause."""
+    s = store
+    (lo_x, lo_y), (hi_x, hi_y) = bounds
+    code, i = health_scan(
+        s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["ax"], s["ay"], s["rho"],
+        phases.rho0, max_density_deviation, lo_x, lo_y, hi_x, hi_y,
+    )  # fmt: skip
+    if code == HEALTHY:
+        return
+    ph = int(s["phase"][i])
+    where = (
+        f"step {step}, t = {t:.6g} s: particle {i} ({KIND_NAMES[int(s['kind'][i])]}, phase "
+        f"{phases.names[ph]!r}) at ({s['x'][i]:.6g}, {s['y'][i]:.6g}) m"
+    )
+    c = phases.sound_speed[ph]
+    mach = f"max |u| = {u_max:.3g} m/s against c = {c:.3g} m/s (need c >= 10 max |u|)"
+    if code == NOT_FINITE:
+        fields = {k: s[k][i] for k in ("x", "y", "u", "v", "ax", "ay", "rho")}
+        bad = ", ".join(f"{k} = {val!r}" for k, val in fields.items())
+        raise SimulationError(
+            f"{where}: non-finite state ({bad}). The time step is probably too large for the"
+            f" forces (lower time.cfl / time.force_factor); {mach}.",
+            step, t,
+        )  # fmt: skip
+    if code == DENSITY_RUNAWAY:
+        ratio = s["rho"][i] / phases.rho0[ph]
+        raise SimulationError(
+            f"{where}: density {s['rho'][i]:.6g} kg/m^3 is {100 * (ratio - 1):+.1f}% off"
+            f" rho0 = {phases.rho0[ph]:.6g} (limit run.max_density_deviation ="
+            f" {100 * max_density_deviation:.0f}%). Compression beyond the weakly-compressible"
+            f" range: raise the sound speed or lower the time step; {mach}.",
+            step, t,
+        )  # fmt: skip
+    if code == LEFT_DOMAIN:
+        raise SimulationError(
+            f"{where}: the particle left the fluid region [{lo_x:.6g}, {hi_x:.6g}] x"
+            f" [{lo_y:.6g}, {hi_y:.6g}] m (through a wall or out of the box). Walls too thin"
+            f" or time step too large; {mach}.",
+            step, t,
+        )  # fmt: skip
+    raise AssertionError(f"unknown health code {code}")

@@ -1,0 +1,41 @@
+"""Time-step control for the kick-drift-kick scheme.
+
+The paper is silent on integration; we use the symplectic kick-drift-kick (velocity Verlet)
+with one force evaluation per step, which suits Eq. 6 (positions alone give the density):
+  u^{n+1/2} = u^n + dt/2 a^n,  x^{n+1} = x^n + dt u^{n+1/2},
+  a^{n+1} = a(x^{n+1}, u^{n+1/2}),  u^{n+1} = u^{n+1/2} + dt/2 a^{n+1}.
+Limits (Adami, Hu & Adams 2012/2013; Morris et al. 1997), h the smoothing length:
+  acoustic  dt <= cfl h / (c_max + |u|_max)
+  viscous   dt <= viscous_factor h^2 / nu_max
+  force     dt <= force_factor sqrt(h / |a|_max)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class TimeStepControl:
+    h: float
+    c_max: float
+    nu_max: float
+    cfl: float = 0.25
+    viscous_factor: float = 0.125
+    force_factor: float = 0.25
+    fixed_dt: float | None = None
+
+    def limits(self, u_max: float, a_max: float) -> dict[str, float]:
+        """Each stability limit in seconds (infinite where the term is absent)."""
+        out = {"acoustic": self.cfl * self.h / (self.c_max + u_max)}
+        out["viscous"] = (
+            self.viscous_factor * self.h**2 / self.nu_max if self.nu_max > 0 else math.inf
+        )
+        out["force"] = self.force_factor * math.sqrt(self.h / a_max) if a_max > 0 else math.inf
+        return out
+
+    def dt(self, u_max: float, a_max: float) -> float:
+        if self.fixed_dt is not None:
+            return self.fixed_dt
+        return min(self.limits(u_max, a_max).values())

@@ -1,0 +1,27 @@
+"""Output layer: atomic writes, HDF5/XDMF particle snapshots and restart checkpoints."""
+
+from .atomic import atomic_path, atomic_write_text
+from .checkpoints import (
+    FORMAT_VERSION,
+    Checkpoint,
+    CheckpointError,
+    checkpoint_path,
+    latest_checkpoint,
+    load_checkpoint,
+    save_checkpoint,
+)
+from .snapshots import SnapshotWriter, read_snapshot
+
+__all__ = [
+    "FORMAT_VERSION",
+    "Checkpoint",
+    "CheckpointError",
+    "SnapshotWriter",
+    "atomic_path",
+    "atomic_write_text",
+    "checkpoint_path",
+    "latest_checkpoint",
+    "load_checkpoint",
+    "read_snapshot",
+    "save_checkpoint",
+]

@@ -1,0 +1,76 @@
+"""Atomic file writing.
+
+Files are written to a hidden temporary file in the destination directory
+(``.<name>.<random>.tmp``), flushed to disk with ``fsync`` and then moved onto
+the final name with :func:`os.replace`, which is atomic on POSIX and Windows.
+Readers therefore see either the complete old file or the complete new one,
+never a partial write. If writing fails the temporary file is removed and any
+existing file at the destination is left untouched.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import uuid
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+__all__ = ["atomic_path", "atomic_write_text"]
+
+logger = logging.getLogger(__name__)
+
+_TMP_SUFFIX = ".tmp"
+
+
+def _fsync_file(path: Path) -> None:
+    """Flush the contents of ``path`` to stable storage."""
+    fd = os.open(path, os.O_RDWR)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _fsync_dir(directory: Path) -> None:
+    """Persist a rename in ``directory`` (POSIX only; a no-op elsewhere)."""
+    if os.name != "posix":
+        return
+    fd = os.open(directory, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+@contextmanager
+def atomic_path(final_path: str | os.PathLike[str]) -> Iterator[Path]:
+    """Yield a temporary path whose contents replace ``final_path`` on success.
+
+    The temporary file already exists (empty) when yielded; write to it and close
+    it inside the ``with`` block, e.g. ``with h5py.File(tmp, "w") as f: ...``.
+    On normal exit the file is fsync'ed and atomically renamed onto
+    ``final_path``. If the block raises, the temporary file is deleted, the
+    exception propagates and ``final_path`` keeps its previous content.
+    """
+    final = Path(final_path)
+    tmp = final.with_name(f".{final.name}.{uuid.uuid4().hex[:12]}{_TMP_SUFFIX}")
+    # O_EXCL guarantees we never clobber someone else's file; mode 0o666 is
+    # filtered by the umask, giving the same permissions as a plain open().
+    os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+    try:
+        yield tmp
+        _fsync_file(tmp)
+        os.replace(tmp, final)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    _fsync_dir(final.parent)
+    logger.debug("atomically wrote %s", final)
+
+
+def atomic_write_text(path: str | os.PathLike[str], text: str, encoding: str = "utf-8") -> None:
+    """Atomically replace the file at ``path`` with ``text``."""
+    with atomic_path(path) as tmp:
+        tmp.write_text(text, encoding=encoding)

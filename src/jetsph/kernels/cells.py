@@ -1,0 +1,112 @@
+"""Cell-linked list kernels: cell binning, stable counting sort, fixed-stride neighbour lists.
+
+Particles are binned into square cells no smaller than the kernel support and sorted by cell
+(x fastest), so the three cells of one row of the 3x3 stencil are contiguous in memory and a
+row is scanned as one index range. Periodic directions use the minimum image convention; the
+grid then has at least three cells in that direction, so no neighbour is found twice.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(inline="always", cache=True)
+def wrap_delta(d: float, period: float) -> float:
+    """Minimum image of a coordinate difference (period 0 means not periodic)."""
+    if period > 0.0:
+        half = 0.5 * period
+        if d > half:
+            d -= period
+        elif d < -half:
+            d += period
+    return d
+
+
+@njit(cache=True)
+def bin_particles(x, y, origin_x, origin_y, inv_cell_x, inv_cell_y, nx, ny, cell_of):
+    """Cell index of every particle (clipped to the grid; leaving it is a health failure)."""
+    for i in range(x.shape[0]):
+        cx = int(np.floor((x[i] - origin_x) * inv_cell_x))
+        cy = int(np.floor((y[i] - origin_y) * inv_cell_y))
+        cx = min(max(cx, 0), nx - 1)
+        cy = min(max(cy, 0), ny - 1)
+        cell_of[i] = cy * nx + cx
+
+
+@njit(cache=True)
+def counting_sort(cell_of, cell_start, fill, order):
+    """Stable counting sort by cell: order[k] is the particle that goes to slot k.
+
+    cell_start (length ncell + 1) receives the first slot of each cell; fill (length ncell)
+    is scratch. On return cell_of holds the cell of each sorted slot. Stability keeps the
+    result a function of the input order only, which makes restarts bit-identical.
+    """
+    ncell = cell_start.shape[0] - 1
+    cell_start[:] = 0
+    for i in range(cell_of.shape[0]):
+        cell_start[cell_of[i] + 1] += 1
+    for c in range(ncell):
+        cell_start[c + 1] += cell_start[c]
+    fill[:] = cell_start[:-1]
+    for i in range(cell_of.shape[0]):
+        c = cell_of[i]
+        order[fill[c]] = i
+        fill[c] += 1
+    # cell_of now describes the sorted slots.
+    for c in range(ncell):
+        cell_of[cell_start[c] : cell_start[c + 1]] = c
+
+
+@njit(parallel=True, cache=True)
+def build_neighbour_lists(
+    x, y, cell_of, cell_start, nx, ny, period_x, period_y, support, nbr, nbr_count
+):
+    """Fixed-stride neighbour lists: nbr[i, :nbr_count[i]] are the particles within support.
+
+    Must run after the particles were sorted by cell. Self is excluded. When a particle has
+    more neighbours than the stride holds, nbr_count still receives the true count, so the
+    caller can grow the stride and call again. Returns the largest count.
+    """
+    n = x.shape[0]
+    cap = nbr.shape[1]
+    support2 = support * support
+    for i in prange(n):
+        xi = x[i]
+        yi = y[i]
+        c = cell_of[i]
+        ci = c % nx
+        cj = c // nx
+        count = 0
+        for dj in range(-1, 2):
+            cj2 = cj + dj
+            if cj2 < 0 or cj2 >= ny:
+                if period_y == 0.0:
+                    continue
+                cj2 = cj2 % ny
+            row = cj2 * nx
+            # Core range: the (clipped) cells ci-1..ci+1 of this row are contiguous.
+            lo0 = cell_start[row + max(ci - 1, 0)]
+            hi0 = cell_start[row + min(ci + 1, nx - 1) + 1]
+            lo1 = 0
+            hi1 = 0
+            if period_x > 0.0:
+                if ci == 0:
+                    lo1 = cell_start[row + nx - 1]
+                    hi1 = cell_start[row + nx]
+                elif ci == nx - 1:
+                    lo1 = cell_start[row]
+                    hi1 = cell_start[row + 1]
+            for seg in range(2):
+                lo = lo0 if seg == 0 else lo1
+                hi = hi0 if seg == 0 else hi1
+                for k in range(lo, hi):
+                    if k == i:
+                        continue
+                    dx = wrap_delta(xi - x[k], period_x)
+                    dy = wrap_delta(yi - y[k], period_y)
+                    if dx * dx + dy * dy < support2:
+                        if count < cap:
+                            nbr[i, count] = k
+                        count += 1
+        nbr_count[i] = count
+    return nbr_count.max()

@@ -1,0 +1,102 @@
+"""Kick-drift-kick updates and the per-step reductions (time-step limits, health scan)."""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..particles import FLUID
+
+
+@njit(cache=True)
+def kick_drift(kind, x, y, u, v, ax, ay, dt, origin_x, origin_y, period_x, period_y):
+    """u += dt/2 a, then x += dt u, for fluid particles; wrap periodic coordinates."""
+    half = 0.5 * dt
+    for i in range(x.shape[0]):
+        if kind[i] != FLUID:
+            continue
+        u[i] += half * ax[i]
+        v[i] += half * ay[i]
+        xi = x[i] + dt * u[i]
+        yi = y[i] + dt * v[i]
+        if period_x > 0.0:
+            xi -= period_x * math.floor((xi - origin_x) / period_x)
+        if period_y > 0.0:
+            yi -= period_y * math.floor((yi - origin_y) / period_y)
+        x[i] = xi
+        y[i] = yi
+
+
+@njit(cache=True)
+def shift_particles(kind, x, y, gcx, gcy, coeff, max_shift, origin_x, origin_y, period_x, period_y):
+    """Particle shifting dr = -coeff grad C (Lind et al. 2012), |dr| <= max_shift."""
+    for i in range(x.shape[0]):
+        if kind[i] != FLUID:
+            continue
+        sx = -coeff * gcx[i]
+        sy = -coeff * gcy[i]
+        mag = math.sqrt(sx * sx + sy * sy)
+        if mag > max_shift:
+            sx *= max_shift / mag
+            sy *= max_shift / mag
+        xi = x[i] + sx
+        yi = y[i] + sy
+        if period_x > 0.0:
+            xi -= period_x * math.floor((xi - origin_x) / period_x)
+        if period_y > 0.0:
+            yi -= period_y * math.floor((yi - origin_y) / period_y)
+        x[i] = xi
+        y[i] = yi
+
+
+@njit(cache=True)
+def kick(kind, u, v, ax, ay, dt):
+    """Second half kick: u += dt/2 a for fluid particles."""
+    half = 0.5 * dt
+    for i in range(u.shape[0]):
+        if kind[i] == FLUID:
+            u[i] += half * ax[i]
+            v[i] += half * ay[i]
+
+
+@njit(cache=True)
+def max_speed_and_acceleration(kind, u, v, ax, ay):
+    """(max |u|, max |a|) over fluid particles, for the time-step limits."""
+    u2 = 0.0
+    a2 = 0.0
+    for i in range(u.shape[0]):
+        if kind[i] == FLUID:
+            u2 = max(u2, u[i] * u[i] + v[i] * v[i])
+            a2 = max(a2, ax[i] * ax[i] + ay[i] * ay[i])
+    return math.sqrt(u2), math.sqrt(a2)
+
+
+# Health scan codes (see health.py for the diagnoses).
+HEALTHY = 0
+NOT_FINITE = 1
+DENSITY_RUNAWAY = 2
+LEFT_DOMAIN = 3
+
+
+@njit(cache=True)
+def health_scan(kind, phase, x, y, u, v, ax, ay, rho, rho0, max_dev, lo_x, lo_y, hi_x, hi_y):
+    """First unhealthy fluid particle as (code, index), or (HEALTHY, -1).
+
+    Not finite: any of x, y, u, v, ax, ay, rho is NaN or infinite. Density runaway:
+    |rho/rho0 - 1| > max_dev. Left the domain: outside [lo, hi] (the fluid region,
+    through a wall or out of the grid in a non-periodic direction).
+    """
+    for i in range(x.shape[0]):
+        if kind[i] != FLUID:
+            continue
+        if not (
+            np.isfinite(x[i]) and np.isfinite(y[i]) and np.isfinite(u[i])
+            and np.isfinite(v[i]) and np.isfinite(ax[i]) and np.isfinite(ay[i])
+            and np.isfinite(rho[i])
+        ):  # fmt: skip
+            return NOT_FINITE, i
+        if abs(rho[i] / rho0[phase[i]] - 1.0) > max_dev:
+            return DENSITY_RUNAWAY, i
+        if x[i] < lo_x or x[i] > hi_x or y[i] < lo_y or y[i] > hi_y:
+            return LEFT_DOMAIN, i
+    return HEALTHY, -1

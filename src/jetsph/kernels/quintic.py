@@ -1,0 +1,68 @@
+"""Quintic spline smoothing kernel in 2D (paper Eq. 4; Morris, Fox & Zhu 1997).
+
+W(r, h) = sigma * [(3-q)^5 - 6 (2-q)^5 + 15 (1-q)^5],  q = r/h, each bracket term only
+while positive, support radius 3h, sigma = 7 / (478 pi h^2) in 2D.
+
+The gradient of Eq. 5a is grad_a W_ab = (dW/dr) r_ab / r = F_ab r_ab; the kernels below
+return W and F = (dW/dr)/r so that a force pass needs one call per pair.
+"""
+
+import math
+
+from numba import njit
+
+SUPPORT_RADIUS = 3.0  # in units of h
+NORM_2D = 7.0 / (478.0 * math.pi)
+
+
+@njit(inline="always", cache=True)
+def w_value(q: float, inv_h2: float) -> float:
+    """Kernel value W(q h, h) for q >= 0 (zero beyond q = 3)."""
+    if q >= 3.0:
+        return 0.0
+    t3 = 3.0 - q
+    w = t3 * t3 * t3 * t3 * t3
+    if q < 2.0:
+        t2 = 2.0 - q
+        w -= 6.0 * t2 * t2 * t2 * t2 * t2
+        if q < 1.0:
+            t1 = 1.0 - q
+            w += 15.0 * t1 * t1 * t1 * t1 * t1
+    return NORM_2D * inv_h2 * w
+
+
+@njit(inline="always", cache=True)
+def w_dq(q: float) -> float:
+    """dW/dq without the normalisation sigma (zero at q = 0 and beyond q = 3)."""
+    if q >= 3.0:
+        return 0.0
+    t3 = 3.0 - q
+    d = -5.0 * t3 * t3 * t3 * t3
+    if q < 2.0:
+        t2 = 2.0 - q
+        d += 30.0 * t2 * t2 * t2 * t2
+        if q < 1.0:
+            t1 = 1.0 - q
+            d -= 75.0 * t1 * t1 * t1 * t1
+    return d
+
+
+@njit(inline="always", cache=True)
+def w_value_and_f(r: float, inv_h: float) -> tuple[float, float]:
+    """(W, F) at distance r > 0, with F = (dW/dr) / r so that grad_a W_ab = F * r_ab."""
+    q = r * inv_h
+    inv_h2 = inv_h * inv_h
+    return w_value(q, inv_h2), NORM_2D * inv_h2 * inv_h * w_dq(q) / r
+
+
+@njit(inline="always", cache=True)
+def f_value(r: float, inv_h: float) -> float:
+    """F = (dW/dr) / r at distance r > 0 (Eq. 5a, 8a, 8b use grad W = F r_ab)."""
+    q = r * inv_h
+    return NORM_2D * inv_h * inv_h * inv_h * w_dq(q) / r
+
+
+@njit(inline="always", cache=True)
+def dw_dr(r: float, inv_h: float) -> float:
+    """dW/dr, the radial derivative used by the Laplacian of Eq. 5b."""
+    return NORM_2D * inv_h * inv_h * inv_h * w_dq(r * inv_h)

@@ -1,0 +1,65 @@
+"""Stage 2 (scenes with walls): generalized wall boundary of Adami, Hu & Adams (2012).
+
+For each wall particle w, from the fluid particles f around it:
+  p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf] / sum_f W_wf   (their Eq. 27)
+  rho_w from the inverse of Eq. 9, V_w = m_w / rho_w
+  u_w = 2 u_prescribed - sum_f u_f W_wf / sum_f W_wf   for no-slip walls (their Eq. 22-23)
+Free-slip walls take part in the pressure force only; the force pass skips their viscosity.
+Walls here move at a constant prescribed velocity, so a_w = 0.
+"""
+
+from numba import njit, prange
+
+from ..particles import FLUID, WALL_NO_SLIP
+from .cells import wrap_delta
+from .eos import tait_density
+from .quintic import w_value
+
+
+@njit(parallel=True, cache=True)
+def wall_pass(
+    kind, phase, m, x, y, u, v, rho, p, vol, u_wall, v_wall, nbr, nbr_count, inv_h,
+    period_x, period_y, gx, gy, rho0, sound_speed, gamma, p_back,
+):  # fmt: skip
+    """Set p, rho, vol and the viscous velocity (u, v) of every wall particle."""
+    inv_h2 = inv_h * inv_h
+    for i in prange(x.shape[0]):
+        if kind[i] == FLUID:
+            continue
+        sw = 0.0
+        sp = 0.0
+        srx = 0.0
+        sry = 0.0
+        su = 0.0
+        sv = 0.0
+        for j in range(nbr_count[i]):
+            k = nbr[i, j]
+            if kind[k] != FLUID:
+                continue
+            dx = wrap_delta(x[i] - x[k], period_x)
+            dy = wrap_delta(y[i] - y[k], period_y)
+            w = w_value((dx * dx + dy * dy) ** 0.5 * inv_h, inv_h2)
+            sw += w
+            sp += p[k] * w
+            srx += rho[k] * dx * w
+            sry += rho[k] * dy * w
+            su += u[k] * w
+            sv += v[k] * w
+        ph = phase[i]
+        if sw > 0.0:
+            pw = (sp + gx * srx + gy * sry) / sw
+            ut = su / sw
+            vt = sv / sw
+        else:
+            pw = p_back
+            ut = u_wall[i]
+            vt = v_wall[i]
+        p[i] = pw
+        rho[i] = tait_density(pw, rho0[ph], sound_speed[ph], gamma[ph], p_back)
+        vol[i] = m[i] / rho[i]
+        if kind[i] == WALL_NO_SLIP:
+            u[i] = 2.0 * u_wall[i] - ut
+            v[i] = 2.0 * v_wall[i] - vt
+        else:
+            u[i] = ut
+            v[i] = vt

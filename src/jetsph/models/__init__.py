@@ -1,0 +1,92 @@
+"""Models: what a scene can ask for. Each declares its fields, stage and parameters.
+
+A scene returns a list of models; the builder allocates the union of their fields and
+derives the frozen flags the kernels are compiled for, so physics that no model asks for is
+neither allocated nor computed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+from ..particles import FieldSpec
+
+
+@dataclass(frozen=True)
+class Model:
+    """Base: a named piece of physics acting in one stage of the step."""
+
+    stage: ClassVar[str] = ""
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return ()
+
+
+@dataclass(frozen=True)
+class TaitEOS(Model):
+    """Density by summation (Eq. 6) and Tait pressure (Eq. 9) per phase."""
+
+    stage: ClassVar[str] = "density"
+
+
+@dataclass(frozen=True)
+class NewtonianViscosity(Model):
+    """Viscous force with the inter-particle viscosity of Eq. 10.
+
+    operator 'monaghan' is the paper's Eq. 8b, K sum V_b mu_ab (u_ab.r_ab)/(r^2+eta^2) grad W;
+    'morris' is Morris, Fox & Zhu (1997), 2 sum V_b mu_ab F r^2/(r^2+eta^2) u_ab. Both give
+    the Laplacian for a divergence-free field in the continuum limit; see docs/numerics.md
+    for why the default is 'morris' (lattice error of Eq. 8b at h = dx).
+    """
+
+    stage: ClassVar[str] = "forces"
+    operator: str = "morris"
+
+
+@dataclass(frozen=True)
+class BodyForce(Model):
+    """Uniform body force g [m/s^2], ramped as in Adami et al. (2012) over `ramp` seconds."""
+
+    stage: ClassVar[str] = "forces"
+    g: tuple[float, float] = (0.0, 0.0)
+    ramp: float = 0.0
+
+    def at(self, t: float) -> tuple[float, float]:
+        """g(t) = g * (sin((t/ramp - 1/2) pi) + 1) / 2 while t < ramp, then g."""
+        if t >= self.ramp:
+            return self.g
+        f = 0.5 * (math.sin((t / self.ramp - 0.5) * math.pi) + 1.0)
+        return (f * self.g[0], f * self.g[1])
+
+
+@dataclass(frozen=True)
+class AdamiWalls(Model):
+    """Generalized wall boundary (Adami, Hu & Adams 2012) with prescribed wall velocity."""
+
+    stage: ClassVar[str] = "walls"
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return (
+            FieldSpec("u_wall", state=True, doc="prescribed wall velocity x [m/s]"),
+            FieldSpec("v_wall", state=True, doc="prescribed wall velocity y [m/s]"),
+        )
+
+
+@dataclass(frozen=True)
+class ParticleShifting(Model):
+    """Particle shifting after each step, dr = -D grad C (Lind et al. 2012), with the
+    diffusion coefficient D = coefficient * h * |u|_max * dt of Skillen et al. (2013) and
+    |dr| <= max_shift * h. Not part of the paper's method: an option against the particle
+    disorder of standard SPH in flows with stagnation points (Taylor-Green vortex)."""
+
+    stage: ClassVar[str] = "forces"
+    coefficient: float = 0.5
+    max_shift: float = 0.1
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return (
+            FieldSpec("gcx", doc="particle-concentration gradient x [1/m]"),
+            FieldSpec("gcy", doc="particle-concentration gradient y [1/m]"),
+        )

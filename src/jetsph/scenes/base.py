@@ -1,0 +1,130 @@
+"""What every scene returns, and the pieces scenes share: lattices, walls, common models."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..domain import Domain
+from ..kernels.quintic import SUPPORT_RADIUS
+from ..models import (
+    AdamiWalls,
+    BodyForce,
+    Model,
+    NewtonianViscosity,
+    ParticleShifting,
+    TaitEOS,
+)
+from ..particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
+
+WALL_KINDS = {"no-slip": WALL_NO_SLIP, "free-slip": WALL_FREE_SLIP}
+WALL_LAYERS = int(SUPPORT_RADIUS)  # wall depth = kernel support (h = dx)
+
+
+@dataclass(frozen=True)
+class Wall:
+    """A wall on one side of the box: 'no-slip' or 'free-slip', moving at `velocity`."""
+
+    kind: str = "no-slip"
+    velocity: tuple[float, float] = (0.0, 0.0)
+
+
+@dataclass
+class SceneSetup:
+    """Initial particles, the box, the spacing (h = dx) and the models the scene needs."""
+
+    particles: dict[str, np.ndarray]
+    domain: Domain
+    dx: float
+    models: list[Model]
+    # Reference solution for verification, when the scene has one: (x, y, t) -> fields.
+    exact: Callable | None = None
+    info: dict = field(default_factory=dict)
+
+
+def phase_index(config: Mapping) -> int:
+    """Index of the phase the scene fills with (scene.phase, default the first phase)."""
+    names = [ph["name"] for ph in config["phases"]]
+    return names.index(config["scene"].get("phase", names[0]))
+
+
+def common_models(config: Mapping, walls: bool) -> list[Model]:
+    """EOS always; viscosity when the phase is viscous; body force; walls when present."""
+    physics = config["physics"]
+    models: list[Model] = [TaitEOS()]
+    if any(ph["viscosity"] > 0 for ph in config["phases"]):
+        models.append(NewtonianViscosity(physics["viscous_operator"]))
+    models.append(BodyForce(tuple(physics["body_force"]), physics["body_force_ramp"]))
+    if walls:
+        models.append(AdamiWalls())
+    shifting = physics["shifting"]
+    if shifting["enabled"]:
+        models.append(ParticleShifting(shifting["coefficient"], shifting["max_shift"]))
+    return models
+
+
+def lattice(lo: tuple[float, float], hi: tuple[float, float], dx: float) -> np.ndarray:
+    """Cell-centred square lattice filling [lo, hi] (points at lo + (i + 1/2) dx)."""
+    nx = int(round((hi[0] - lo[0]) / dx))
+    ny = int(round((hi[1] - lo[1]) / dx))
+    xs = lo[0] + (np.arange(nx) + 0.5) * dx
+    ys = lo[1] + (np.arange(ny) + 0.5) * dx
+    X, Y = np.meshgrid(xs, ys)
+    return np.column_stack([X.ravel(), Y.ravel()])
+
+
+def box_particles(
+    domain: Domain,
+    dx: float,
+    rho0: float,
+    phase: int,
+    walls: Mapping[str, Wall],
+) -> dict[str, np.ndarray]:
+    """Fluid lattice in the box and WALL_LAYERS of wall particles on its non-periodic sides.
+
+    `walls` maps 'left', 'right', 'bottom', 'top' to a Wall for each non-periodic side.
+    Corner particles belong to the bottom and top walls. Masses are rho0 dx^2.
+    """
+    depth = WALL_LAYERS * dx
+    lo = [domain.lo[a] - (0.0 if domain.periodic[a] else depth) for a in range(2)]
+    hi = [domain.hi[a] + (0.0 if domain.periodic[a] else depth) for a in range(2)]
+    pts = lattice(tuple(lo), tuple(hi), dx)
+    x, y = pts[:, 0], pts[:, 1]
+    below, above = y < domain.lo[1], y > domain.hi[1]
+    left, right = x < domain.lo[0], x > domain.hi[0]
+    n = len(x)
+    kind = np.full(n, FLUID, dtype=np.int8)
+    u_wall = np.zeros(n)
+    v_wall = np.zeros(n)
+    for side, mask in (
+        ("left", left & ~below & ~above),
+        ("right", right & ~below & ~above),
+        ("bottom", below),
+        ("top", above),
+    ):
+        if not mask.any():
+            continue
+        wall = walls[side]
+        kind[mask] = WALL_KINDS[wall.kind]
+        u_wall[mask], v_wall[mask] = wall.velocity
+    out = {
+        "x": x.copy(),
+        "y": y.copy(),
+        "m": np.full(n, rho0 * dx * dx),
+        "kind": kind,
+        "phase": np.full(n, phase, dtype=np.int8),
+    }
+    if (kind != FLUID).any():
+        out["u_wall"] = u_wall
+        out["v_wall"] = v_wall
+    return out
+
+
+WALL_SCHEMA = {
+    "type": "string",
+    "enum": sorted(WALL_KINDS),
+    "description": "wall boundary: no-slip or free-slip (Adami, Hu & Adams 2012)",
+}
+PHASE_SCHEMA = {"type": "string", "description": "name of the phase that fills the scene"}

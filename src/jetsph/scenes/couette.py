@@ -1,0 +1,32 @@
+"""Plane Couette flow started from rest by the upper wall moving at scene.wall_velocity;
+compared with the series solution of Morris, Fox & Zhu (1997)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from ..verify.exact import couette_startup
+from .base import SceneSetup, Wall
+from .channel import build_channel, channel_schema
+
+SCHEMA = channel_schema(
+    "couette",
+    {
+        "wall_velocity": {
+            "type": "number",
+            "description": "velocity of the upper wall along x [m/s]",
+        }
+    },
+)
+SCHEMA["required"] = [*SCHEMA["required"], "wall_velocity"]
+
+
+def build(config: Mapping) -> SceneSetup:
+    U = float(config["scene"]["wall_velocity"])
+    setup = build_channel(config, Wall("no-slip"), Wall("no-slip", (U, 0.0)))
+    ph = config["phases"][int(setup.particles["phase"][0])]
+    nu = ph["viscosity"] / ph["density"]
+    width = float(config["scene"]["width"])
+    setup.exact = lambda x, y, t: couette_startup(y, t, width, nu, U)
+    setup.info = {"u_max_steady": abs(U)}
+    return setup

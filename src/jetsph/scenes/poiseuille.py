@@ -1,0 +1,23 @@
+"""Plane Poiseuille flow started from rest by a body force along x (physics.body_force),
+between no-slip walls; compared with the series solution of Morris, Fox & Zhu (1997)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from ..verify.exact import poiseuille_startup
+from .base import SceneSetup, Wall
+from .channel import build_channel, channel_schema
+
+SCHEMA = channel_schema("poiseuille", {})
+
+
+def build(config: Mapping) -> SceneSetup:
+    setup = build_channel(config, Wall("no-slip"), Wall("no-slip"))
+    ph = config["phases"][int(setup.particles["phase"][0])]
+    nu = ph["viscosity"] / ph["density"]
+    width = float(config["scene"]["width"])
+    force = float(config["physics"]["body_force"][0])
+    setup.exact = lambda x, y, t: poiseuille_startup(y, t, width, nu, force)
+    setup.info = {"u_max_steady": force * width**2 / (8.0 * nu)}
+    return setup

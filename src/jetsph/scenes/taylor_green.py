@@ -1,0 +1,62 @@
+"""Taylor-Green vortex in a periodic square: the decay of a viscous vortex array.
+
+u = -U e^{bt} cos(2 pi x/L) sin(2 pi y/L),  v = U e^{bt} sin(2 pi x/L) cos(2 pi y/L),
+b = -8 pi^2 nu / L^2 (= -8 pi^2 / Re with Re = U L / nu), so |u|_max = U e^{bt}.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from ..domain import Domain
+from .base import PHASE_SCHEMA, SceneSetup, box_particles, common_models, phase_index
+
+SCHEMA = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["type", "particles_across"],
+    "properties": {
+        "type": {"const": "taylor_green"},
+        "particles_across": {
+            "type": "integer", "minimum": 9, "maximum": 10000,
+            "description": "particles along one side of the periodic square",
+        },
+        "length": {
+            "type": "number", "exclusiveMinimum": 0, "default": 1.0,
+            "description": "side L of the periodic square [m]",
+        },
+        "velocity": {
+            "type": "number", "exclusiveMinimum": 0, "default": 1.0,
+            "description": "velocity amplitude U [m/s]",
+        },
+        "phase": PHASE_SCHEMA,
+    },
+}  # fmt: skip
+
+
+def build(config: Mapping) -> SceneSetup:
+    sc = config["scene"]
+    L, U, n = float(sc["length"]), float(sc["velocity"]), int(sc["particles_across"])
+    ip = phase_index(config)
+    ph = config["phases"][ip]
+    dx = L / n
+    domain = Domain((0.0, 0.0), (L, L), (True, True))
+    parts = box_particles(domain, dx, ph["density"], ip, {})
+    k = 2.0 * math.pi / L
+    x, y = parts["x"], parts["y"]
+    parts["u"] = -U * np.cos(k * x) * np.sin(k * y)
+    parts["v"] = U * np.sin(k * x) * np.cos(k * y)
+    nu = ph["viscosity"] / ph["density"]
+    decay = -2.0 * k * k * nu  # = -8 pi^2 nu / L^2
+
+    def exact(x, y, t):
+        amp = U * math.exp(decay * t)
+        return -amp * np.cos(k * x) * np.sin(k * y), amp * np.sin(k * x) * np.cos(k * y)
+
+    return SceneSetup(
+        parts, domain, dx, common_models(config, walls=False), exact,
+        info={"reynolds": U * L / nu if nu > 0 else math.inf, "decay_rate": decay, "U": U},
+    )  # fmt: skip

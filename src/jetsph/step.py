@@ -1,0 +1,146 @@
+"""One time step as a fixed sequence of neighbour passes (stages) with sync points.
+
+Stages: neighbours (bin, sort, lists) -> density (Eq. 6, 9) -> walls (Adami 2012, scenes with
+walls only) -> forces (Eq. 7, 8a, 8b, 10). After each stage sits a sync point that refreshes
+the halo copies of exactly the fields the next stage reads: nothing in a serial run.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .domain import Domain
+from .kernels.density import density_pass
+from .kernels.forces import make_force_pass
+from .kernels.integration import kick, kick_drift, shift_particles
+from .kernels.walls import wall_pass
+from .models import BodyForce, ParticleShifting
+from .neighbours import NeighbourSearch
+from .options import Options
+from .parallel import SerialSync
+from .particles import ParticleStore
+from .phases import PhaseTable
+
+_EMPTY = np.empty(0)
+
+
+@dataclass
+class Stage:
+    name: str
+    run: Callable[[float], None]
+    halo_fields: tuple[str, ...]  # what the next stage reads of the neighbours
+    seconds: float = 0.0  # wall time spent, for the profile by pass
+
+
+class Stepper:
+    """Evaluates accelerations and advances the particles by one kick-drift-kick step."""
+
+    def __init__(
+        self,
+        store: ParticleStore,
+        domain: Domain,
+        h: float,
+        phases: PhaseTable,
+        options: Options,
+        body_force: BodyForce,
+        background_pressure: float,
+        shifting: ParticleShifting | None = None,
+        sync: SerialSync | None = None,
+    ):
+        self.store = store
+        self.domain = domain
+        self.h = h
+        self.inv_h = 1.0 / h
+        self.phases = phases
+        self.options = options
+        self.body_force = body_force
+        self.p_back = background_pressure
+        self.shifting = shifting
+        self.sync = sync or SerialSync()
+        self.search = NeighbourSearch(domain, h, store.n)
+        self._force_pass = make_force_pass(
+            options.has_walls, options.viscous, options.viscous_operator, options.shifting
+        )
+        self.stages = [Stage("neighbours", self._neighbours, ("x", "y", "u", "v", "kind"))]
+        self.stages.append(Stage("density", self._density, ("rho", "p", "vol")))
+        if options.has_walls:
+            self.stages.append(Stage("walls", self._walls, ("rho", "p", "vol", "u", "v")))
+        self.stages.append(Stage("forces", self._forces, ()))
+        self.kick_seconds = 0.0
+
+    # -- stages ---------------------------------------------------------------------------
+    def _neighbours(self, t: float) -> None:
+        self.search.update(self.store)
+
+    def _density(self, t: float) -> None:
+        s, ph, ns = self.store, self.phases, self.search
+        density_pass(
+            s["kind"], s["phase"], s["m"], s["x"], s["y"], ns.nbr, ns.nbr_count, self.inv_h,
+            ns.period_x, ns.period_y, ph.rho0, ph.sound_speed, ph.gamma, self.p_back,
+            s["rho"], s["p"], s["vol"],
+        )  # fmt: skip
+
+    def _walls(self, t: float) -> None:
+        s, ph, ns = self.store, self.phases, self.search
+        gx, gy = self.body_force.at(t)
+        wall_pass(
+            s["kind"], s["phase"], s["m"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"],
+            s["vol"], s["u_wall"], s["v_wall"], ns.nbr, ns.nbr_count, self.inv_h,
+            ns.period_x, ns.period_y, gx, gy, ph.rho0, ph.sound_speed, ph.gamma, self.p_back,
+        )  # fmt: skip
+
+    def _forces(self, t: float) -> None:
+        s, ns = self.store, self.search
+        gx, gy = self.body_force.at(t)
+        self._force_pass(
+            s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"], s["vol"],
+            ns.nbr, ns.nbr_count, self.inv_h, ns.period_x, ns.period_y, gx, gy,
+            self.phases.mu, s["ax"], s["ay"], *self._shift_gradient(),
+        )  # fmt: skip
+
+    def _shift_gradient(self) -> tuple[np.ndarray, np.ndarray]:
+        if self.shifting is None:
+            return _EMPTY, _EMPTY
+        return self.store["gcx"], self.store["gcy"]
+
+    # -- the step -------------------------------------------------------------------------
+    def evaluate(self, t: float) -> None:
+        """Run every stage at time t: fills rho, p, vol and the accelerations."""
+        for stage in self.stages:
+            t0 = time.perf_counter()
+            stage.run(t)
+            self.sync.exchange(self.store, stage.halo_fields)
+            stage.seconds += time.perf_counter() - t0
+
+    def advance(self, t: float, dt: float, u_max: float = 0.0) -> None:
+        """One kick-drift-kick step from t to t + dt (accelerations at t must be current).
+
+        u_max (the largest speed at t) scales the particle shifting, when the scene has it.
+        """
+        s, d = self.store, self.domain
+        t0 = time.perf_counter()
+        kick_drift(
+            s["kind"], s["x"], s["y"], s["u"], s["v"], s["ax"], s["ay"], dt,
+            d.lo[0], d.lo[1], d.period(0), d.period(1),
+        )  # fmt: skip
+        self.kick_seconds += time.perf_counter() - t0
+        self.evaluate(t + dt)
+        t0 = time.perf_counter()
+        kick(s["kind"], s["u"], s["v"], s["ax"], s["ay"], dt)
+        if self.shifting is not None:
+            sh = self.shifting
+            shift_particles(
+                s["kind"], s["x"], s["y"], s["gcx"], s["gcy"], sh.coefficient * self.h * u_max * dt,
+                sh.max_shift * self.h, d.lo[0], d.lo[1], d.period(0), d.period(1),
+            )  # fmt: skip
+        self.kick_seconds += time.perf_counter() - t0
+
+    def profile(self) -> dict[str, float]:
+        """Wall seconds spent per stage since the start (the kick-drift-kick as 'update')."""
+        out = {st.name: st.seconds for st in self.stages}
+        out["update"] = self.kick_seconds
+        return out

@@ -1,0 +1,1 @@
+"""Verification: exact and reference solutions, error measures and the verification cases."""
