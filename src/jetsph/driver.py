@@ -19,6 +19,7 @@ import numpy as np
 import yaml
 
 from . import health
+from .config import ConfigError
 from .integrator import TimeStepControl
 from .io import SnapshotWriter, atomic_write_text, load_checkpoint, save_checkpoint
 from .kernels.integration import max_speed_and_acceleration
@@ -100,6 +101,7 @@ class Simulation:
         self.snapshot_event = _Event(out.get("snapshot_interval"))
         self.checkpoint_event = _Event(out.get("checkpoint_interval"))
         self._writer: SnapshotWriter | None = None
+        self._checkpoint_step = -1
         self.n_fluid = int(np.count_nonzero(self.store["kind"] == FLUID))
         self.t = 0.0
         self.step = 0
@@ -124,9 +126,9 @@ class Simulation:
         saved = yaml.safe_load(ck.config_text)
         for block in RESTART_INVARIANT:
             if saved.get(block) != self.config.get(block):
-                raise ValueError(
-                    f"checkpoint {path} was written with a different '{block}' block; a restart"
-                    f" may only change time, output and run settings"
+                raise ConfigError(
+                    f"{block}: differs from the checkpoint {path}; a restart may only change"
+                    f" the time, output and run blocks"
                 )
         self.store.load({k: ck.arrays[k] for k in self.store.state_fields})
         self.t, self.step = ck.time, ck.step
@@ -162,6 +164,7 @@ class Simulation:
 
     def write_checkpoint(self) -> Path:
         s = self.store
+        self._checkpoint_step = self.step
         return save_checkpoint(
             self.directory, self.step, self.t,
             {k: s[k] for k in s.state_fields},
@@ -251,7 +254,8 @@ class Simulation:
         wall = time.perf_counter() - wall0
         if self.step not in self.writer.steps:
             self.write_snapshot()
-        self.write_checkpoint()
+        if self._checkpoint_step != self.step:
+            self.write_checkpoint()
         steps = self.step - step0
         log.info(
             "done: %d steps to t = %.6g s in %.2f s wall, %.3f M particle-steps/s (%d fluid)",

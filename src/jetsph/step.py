@@ -25,8 +25,6 @@ from .parallel import SerialSync
 from .particles import ParticleStore
 from .phases import PhaseTable
 
-_EMPTY = np.empty(0)
-
 
 @dataclass
 class Stage:
@@ -60,6 +58,8 @@ class Stepper:
         self.body_force = body_force
         self.p_back = background_pressure
         self.shifting = shifting
+        # grad C and grad u for the shift: only allocated when the scene shifts particles.
+        self._shift_gradients = np.zeros((store.n if shifting else 0, 6))
         self.sync = sync or SerialSync()
         self.search = NeighbourSearch(domain, h, store.n)
         self._force_pass = make_force_pass(
@@ -99,13 +99,8 @@ class Stepper:
         self._force_pass(
             s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"], s["vol"],
             ns.nbr, ns.nbr_count, self.inv_h, ns.period_x, ns.period_y, gx, gy,
-            self.phases.mu, s["ax"], s["ay"], *self._shift_gradient(),
+            self.phases.mu, s["ax"], s["ay"], self._shift_gradients,
         )  # fmt: skip
-
-    def _shift_gradient(self) -> tuple[np.ndarray, np.ndarray]:
-        if self.shifting is None:
-            return _EMPTY, _EMPTY
-        return self.store["gcx"], self.store["gcy"]
 
     # -- the step -------------------------------------------------------------------------
     def evaluate(self, t: float) -> None:
@@ -134,7 +129,8 @@ class Stepper:
         if self.shifting is not None:
             sh = self.shifting
             shift_particles(
-                s["kind"], s["x"], s["y"], s["gcx"], s["gcy"], sh.coefficient * self.h * u_max * dt,
+                s["kind"], s["x"], s["y"], s["u"], s["v"], self._shift_gradients,
+                sh.coefficient * self.h * u_max * dt,
                 sh.max_shift * self.h, d.lo[0], d.lo[1], d.period(0), d.period(1),
             )  # fmt: skip
         self.kick_seconds += time.perf_counter() - t0

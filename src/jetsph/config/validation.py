@@ -96,6 +96,21 @@ def format_path(path_elements: Iterable[str | int]) -> str:
     return text or "config"
 
 
+class _ConfigLoader(yaml.SafeLoader):
+    """SafeLoader that also reads YAML 1.2 floats such as 1e-3 and 2E5 as numbers.
+
+    PyYAML follows YAML 1.1, where an exponent needs a decimal point and a sign (1.0e-3);
+    a config in SI units is full of exponents, so the 1.2 spelling is accepted too.
+    """
+
+
+_ConfigLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
+
+
 def load_config(path: str | os.PathLike[str], scene_schemas: Mapping[str, dict]) -> dict:
     """Read a YAML run config from ``path`` and validate it with :func:`validate_config`.
 
@@ -111,7 +126,7 @@ def load_config(path: str | os.PathLike[str], scene_schemas: Mapping[str, dict])
     except (OSError, UnicodeDecodeError) as exc:
         raise ConfigError(f"{name}: cannot read config file: {_one_line(exc)}") from None
     try:
-        raw = yaml.safe_load(text)
+        raw = yaml.load(text, Loader=_ConfigLoader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.MarkedYAMLError as exc:
         raise ConfigError(f"{name}: invalid YAML{_yaml_problem(exc)}") from None
     except (yaml.YAMLError, ValueError) as exc:  # PyYAML raises ValueError for bad dates

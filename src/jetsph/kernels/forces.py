@@ -29,7 +29,9 @@ def make_force_pass(
     """Compile the force pass for one set of flags (cached per process).
 
     With shifting, the pass also accumulates the particle-concentration gradient of Lind et
-    al. (2012), grad C_a = sum_b V_b (1 + 0.2 (W_ab / W(dx))^4) grad W_ab, into gcx, gcy.
+    al. (2012), grad C_a = sum_b V_b (1 + 0.2 (W_ab / W(dx))^4) grad W_ab, into gc[:, 0:2],
+    and the velocity gradient of Eq. 13, grad u_a = sum_b V_b (u_b - u_a) (x) grad W_ab,
+    into gc[:, 2:6] (du/dx, du/dy, dv/dx, dv/dy), so the shift can carry the velocity along.
     """
     K = VISCOUS_K_2D
     monaghan = viscous_operator == "monaghan"
@@ -37,7 +39,7 @@ def make_force_pass(
     @njit(parallel=True)
     def force_pass(
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
-        gx, gy, mu, ax, ay, gcx, gcy,
+        gx, gy, mu, ax, ay, gc,
     ):  # fmt: skip
         """Acceleration of every fluid particle; mu is the dynamic viscosity per phase."""
         eta2 = (ETA_OVER_H / inv_h) ** 2
@@ -53,6 +55,10 @@ def make_force_pass(
             fy = 0.0
             cx = 0.0
             cy = 0.0
+            uxx = 0.0
+            uxy = 0.0
+            uyx = 0.0
+            uyy = 0.0
             for j in range(nbr_count[i]):
                 k = nbr[i, j]
                 dx = wrap_delta(x[i] - x[k], period_x)
@@ -79,10 +85,20 @@ def make_force_pass(
                     c = vb * (1.0 + 0.2 * wr * wr * wr * wr) * F
                     cx += c * dx
                     cy += c * dy
+                    dub = vb * F * (u[k] - u[i])
+                    dvb = vb * F * (v[k] - v[i])
+                    uxx += dub * dx
+                    uxy += dub * dy
+                    uyx += dvb * dx
+                    uyy += dvb * dy
             ax[i] = fx / rhoa + gx
             ay[i] = fy / rhoa + gy
             if shifting:
-                gcx[i] = cx
-                gcy[i] = cy
+                gc[i, 0] = cx
+                gc[i, 1] = cy
+                gc[i, 2] = uxx
+                gc[i, 3] = uxy
+                gc[i, 4] = uyx
+                gc[i, 5] = uyy
 
     return force_pass

@@ -28,17 +28,23 @@ def kick_drift(kind, x, y, u, v, ax, ay, dt, origin_x, origin_y, period_x, perio
 
 
 @njit(cache=True)
-def shift_particles(kind, x, y, gcx, gcy, coeff, max_shift, origin_x, origin_y, period_x, period_y):
-    """Particle shifting dr = -coeff grad C (Lind et al. 2012), |dr| <= max_shift."""
+def shift_particles(kind, x, y, u, v, gc, coeff, max_shift, origin_x, origin_y, period_x, period_y):
+    """Particle shifting dr = -coeff grad C (Lind et al. 2012), |dr| <= max_shift, with the
+    velocity carried to the new position to first order, u += (dr . grad) u.
+
+    gc holds grad C in columns 0-1 and grad u (du/dx, du/dy, dv/dx, dv/dy) in columns 2-5.
+    """
     for i in range(x.shape[0]):
         if kind[i] != FLUID:
             continue
-        sx = -coeff * gcx[i]
-        sy = -coeff * gcy[i]
+        sx = -coeff * gc[i, 0]
+        sy = -coeff * gc[i, 1]
         mag = math.sqrt(sx * sx + sy * sy)
         if mag > max_shift:
             sx *= max_shift / mag
             sy *= max_shift / mag
+        u[i] += sx * gc[i, 2] + sy * gc[i, 3]
+        v[i] += sx * gc[i, 4] + sy * gc[i, 5]
         xi = x[i] + sx
         yi = y[i] + sy
         if period_x > 0.0:

@@ -84,9 +84,3 @@ class ParticleShifting(Model):
     stage: ClassVar[str] = "forces"
     coefficient: float = 0.5
     max_shift: float = 0.1
-
-    def fields(self) -> tuple[FieldSpec, ...]:
-        return (
-            FieldSpec("gcx", doc="particle-concentration gradient x [1/m]"),
-            FieldSpec("gcy", doc="particle-concentration gradient y [1/m]"),
-        )

@@ -1,6 +1,7 @@
 """Taylor-Green vortex in a periodic square: the decay of a viscous vortex array.
 
 u = -U e^{bt} cos(2 pi x/L) sin(2 pi y/L),  v = U e^{bt} sin(2 pi x/L) cos(2 pi y/L),
+p = -rho0 U^2 e^{2bt} (cos(4 pi x/L) + cos(4 pi y/L)) / 4,
 b = -8 pi^2 nu / L^2 (= -8 pi^2 / Re with Re = U L / nu), so |u|_max = U e^{bt}.
 """
 
@@ -32,6 +33,11 @@ SCHEMA = {
             "type": "number", "exclusiveMinimum": 0, "default": 1.0,
             "description": "velocity amplitude U [m/s]",
         },
+        "initial_pressure": {
+            "type": "string", "enum": ["exact", "uniform"], "default": "exact",
+            "description": "'exact' sets the particle masses so that Eq. 6 and 9 give the"
+            " analytical pressure at t = 0; 'uniform' starts at p_back and lets it build up",
+        },
         "phase": PHASE_SCHEMA,
     },
 }  # fmt: skip
@@ -49,6 +55,11 @@ def build(config: Mapping) -> SceneSetup:
     x, y = parts["x"], parts["y"]
     parts["u"] = -U * np.cos(k * x) * np.sin(k * y)
     parts["v"] = U * np.sin(k * x) * np.cos(k * y)
+    if sc["initial_pressure"] == "exact":
+        # p = -rho0 U^2/4 (cos 2kx + cos 2ky) on top of p_back; the lattice volume is dx^2.
+        p = -ph["density"] * U * U / 4.0 * (np.cos(2 * k * x) + np.cos(2 * k * y))
+        stiffness = ph["density"] * ph["sound_speed"] ** 2 / ph["gamma"]
+        parts["m"] *= (1.0 + p / stiffness) ** (1.0 / ph["gamma"])
     nu = ph["viscosity"] / ph["density"]
     decay = -2.0 * k * k * nu  # = -8 pi^2 nu / L^2
 

@@ -1,0 +1,147 @@
+"""Command line: jetsph run | validate | verify | bench | scenes.
+
+Exit codes: 0 success, 2 bad input (config, arguments, checkpoint), 3 the run went unstable.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import logging
+import sys
+from importlib import resources
+from pathlib import Path
+
+import yaml
+
+from .config import ConfigError, load_config
+from .health import SimulationError
+from .io import CheckpointError
+from .scenes import SCENES, scene_schemas
+
+log = logging.getLogger("jetsph")
+
+EXIT_INPUT = 2
+EXIT_UNSTABLE = 3
+
+
+def builtin_config(name: str) -> Path:
+    """Path of the default config shipped with a scene."""
+    return Path(str(resources.files("jetsph.scenes") / "configs" / f"{name}.yaml"))
+
+
+def resolve_config_path(arg: str) -> Path:
+    """A config file, or the name of a built-in scene (its default config)."""
+    path = Path(arg)
+    if path.exists() or arg not in SCENES:
+        return path
+    return builtin_config(arg)
+
+
+def read_config(arg: str, output: str | None = None, threads: int | None = None) -> dict:
+    config = load_config(resolve_config_path(arg), scene_schemas())
+    if output is not None:
+        config["output"]["directory"] = output
+    if threads is not None:
+        config["run"]["threads"] = threads
+    return config
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from .driver import Simulation
+
+    config = read_config(args.config, args.output, args.threads)
+    sim = Simulation(config)
+    log.info(
+        "%s: %d particles (%d fluid), dx = %.4g m, output in %s",
+        config["name"], sim.store.n, sim.n_fluid, sim.setup.dx, sim.directory,
+    )  # fmt: skip
+    sim.run(restart=args.restart)
+    return 0
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    config = read_config(args.config)
+    sys.stdout.write(yaml.safe_dump(copy.deepcopy(config), sort_keys=False))
+    return 0
+
+
+def cmd_scenes(args: argparse.Namespace) -> int:
+    for name, module in SCENES.items():
+        doc = (module.__doc__ or "").strip().splitlines()[0]
+        sys.stdout.write(f"{name:14s} {doc}\n    default config: {builtin_config(name)}\n")
+    return 0
+
+
+def cmd_verify(args: argparse.Namespace) -> int:
+    from .verify.runner import run_verification
+
+    cases = args.cases.split(",") if args.cases else None
+    ladder = [int(n) for n in args.ladder.split(",")] if args.ladder else None
+    rows = run_verification(cases, ladder, Path(args.csv), quick=args.quick)
+    failed = [r for r in rows if not r["passed"]]
+    return 1 if failed else 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from .bench import run_benchmarks
+
+    threads = [int(t) for t in args.threads.split(",")]
+    run_benchmarks(args.particles, threads, args.steps)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="jetsph", description=__doc__.splitlines()[0])
+    parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
+    parser.add_argument("-q", "--quiet", action="store_true", help="warnings and errors only")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("run", help="run a scene from its YAML config")
+    p.add_argument("config", help="config file, or a built-in scene name (see 'jetsph scenes')")
+    p.add_argument("--restart", action="store_true", help="continue from the latest checkpoint")
+    p.add_argument("--output", help="override output.directory")
+    p.add_argument("--threads", type=int, help="override run.threads (numba threads)")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("validate", help="check a config and print it with defaults filled in")
+    p.add_argument("config")
+    p.set_defaults(func=cmd_validate)
+
+    p = sub.add_parser("scenes", help="list the built-in scenes and their default configs")
+    p.set_defaults(func=cmd_scenes)
+
+    p = sub.add_parser("verify", help="run the verification cases over resolution ladders")
+    p.add_argument("--cases", help="comma-separated case names (default: all)")
+    p.add_argument("--ladder", help="comma-separated resolutions overriding each case's ladder")
+    p.add_argument("--csv", default="results/verification.csv", help="where to write the CSV")
+    p.add_argument("--quick", action="store_true", help="the small sizes of the test suite")
+    p.set_defaults(func=cmd_verify)
+
+    p = sub.add_parser("bench", help="particle-steps per second and memory per particle")
+    p.add_argument("--particles", type=int, default=40000, help="Taylor-Green particle count")
+    p.add_argument("--threads", default="1,2", help="comma-separated numba thread counts")
+    p.add_argument("--steps", type=int, default=200, help="timed steps per measurement")
+    p.set_defaults(func=cmd_bench)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    level = logging.DEBUG if args.verbose else logging.WARNING if args.quiet else logging.INFO
+    logging.basicConfig(level=level, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    try:
+        return args.func(args)
+    except ConfigError as exc:
+        log.error("config error:\n%s", exc)
+        return EXIT_INPUT
+    except CheckpointError as exc:
+        log.error("%s", exc)
+        return EXIT_INPUT
+    except SimulationError as exc:
+        log.error("simulation stopped: %s", exc)
+        return EXIT_UNSTABLE
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,142 @@
+"""The verification cases: each runs a built-in scene at one resolution and measures its
+error against an exact solution. The test suite runs them small; `jetsph verify` runs the
+whole resolution ladder and writes error and wall time per run to a CSV."""
+
+from __future__ import annotations
+
+import copy
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..config import load_config
+from ..driver import Simulation
+from ..scenes import scene_schemas
+from .exact import relative_l2
+
+MORRIS_TIMES = (0.0225, 0.1125, 0.225)  # Morris, Fox & Zhu (1997), Fig. 3 and 4
+STEADY_TIME = 1.0  # L^2/nu = 1 s: the slowest mode has decayed to e^{-pi^2} = 5e-5
+
+
+def case_config(scene: str, resolution: int, directory: Path, **scene_overrides) -> dict:
+    """The built-in config of a scene at `resolution`, with outputs only at the end."""
+    from ..cli import builtin_config
+
+    config = load_config(builtin_config(scene), scene_schemas())
+    config = copy.deepcopy(config)
+    config["scene"]["particles_across"] = resolution
+    config["scene"].update(scene_overrides)
+    config["output"] = {**config["output"], "directory": str(directory)}
+    config["output"].pop("snapshot_interval", None)
+    config["output"].pop("checkpoint_interval", None)
+    config["run"]["progress_interval"] = 0.0
+    return config
+
+
+def _timed(sim: Simulation, times) -> tuple[list[dict], float]:
+    """Advance to each time, recording the fluid state; returns (states, wall seconds)."""
+    s, states = sim.store, []
+    t0 = time.perf_counter()
+    for t in times:
+        sim.advance_to(t)
+        f = sim.fluid
+        states.append({k: s[k][f].copy() for k in ("x", "y", "u", "v", "p", "m")})
+    return states, time.perf_counter() - t0
+
+
+def channel_startup(scene: str) -> Callable[[int, Path], dict]:
+    """Poiseuille or Couette start-up: worst relative L2 error of u(y) over the Morris
+    times and the steady state."""
+
+    def run(resolution: int, directory: Path) -> dict:
+        sim = Simulation(case_config(scene, resolution, directory))
+        times = (*MORRIS_TIMES, STEADY_TIME)
+        states, wall = _timed(sim, times)
+        out = {"particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall}
+        errors = []
+        for t, st in zip(times, states, strict=True):
+            err = relative_l2(st["u"], sim.setup.exact(st["x"], st["y"], t))
+            out[f"l2_t{t:g}"] = err
+            errors.append(err)
+        out["error"] = max(errors)
+        return out
+
+    return run
+
+
+def taylor_green(resolution: int, directory: Path) -> dict:
+    """Decay rate of the vortex to t = 1: the amplitude A(t) of the Taylor-Green mode
+    (least-squares projection of the particle velocities on it, so A is the maximum velocity
+    of the fitted field) is fitted by exp(-b t) and b compared with 8 pi^2 / Re. The largest
+    particle speed is reported beside it: it carries the particle-scale noise."""
+    sim = Simulation(case_config("taylor_green", resolution, directory))
+    times = np.linspace(0.05, 1.0, 20)
+    states, wall = _timed(sim, times)
+    rate = -sim.setup.info["decay_rate"]
+    amps, peaks = [], []
+    for st in states:
+        ue, ve = sim.setup.exact(st["x"], st["y"], 0.0)
+        amps.append(np.sum(st["u"] * ue + st["v"] * ve) / np.sum(ue**2 + ve**2))
+        peaks.append(np.hypot(st["u"], st["v"]).max())
+    exact = np.exp(-rate * times)
+    fit = -np.polyfit(times, np.log(amps), 1)[0]
+    fit_peak = -np.polyfit(times, np.log(peaks), 1)[0]
+    return {
+        "particles": sim.n_fluid,
+        "steps": sim.step,
+        "wall_time_s": wall,
+        "error": abs(fit / rate - 1.0),
+        "amplitude_max_deviation": float(np.max(np.abs(np.array(amps) / exact - 1.0))),
+        "peak_speed_rate_error": abs(fit_peak / rate - 1.0),
+        "peak_speed_max_deviation": float(np.max(np.abs(np.array(peaks) / exact - 1.0))),
+    }
+
+
+def hydrostatic(resolution: int, directory: Path) -> dict:
+    """Settled column: p(0) - p(H) from a linear fit of p(y) over the fluid, against
+    rho0 |g| H; the largest speed left, as a fraction of sqrt(g H), is the spurious velocity."""
+    config = case_config("hydrostatic", resolution, directory)
+    sim = Simulation(config)
+    (st,), wall = _timed(sim, (config["time"]["end"],))
+    info = sim.setup.info
+    slope = np.polyfit(st["y"], st["p"], 1)[0]
+    dp = -slope * info["height"]
+    return {
+        "particles": sim.n_fluid,
+        "steps": sim.step,
+        "wall_time_s": wall,
+        "error": abs(dp / info["delta_p_exact"] - 1.0),
+        "delta_p_pa": dp,
+        "spurious_velocity": float(
+            np.hypot(st["u"], st["v"]).max() / math.sqrt(info["g"] * info["height"])
+        ),
+    }
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    metric: str
+    tolerance: float
+    ladder: tuple[int, ...]  # resolutions of the verification suite
+    quick: tuple[int, ...]  # resolutions of the test suite
+    run: Callable[[int, Path], dict]
+
+
+CASES = {
+    c.name: c
+    for c in (
+        Case("poiseuille", "max relative L2 error of u(y) at t = 0.0225, 0.1125, 0.225, 1 s",
+             0.02, (10, 20, 40, 80), (20, 40), channel_startup("poiseuille")),
+        Case("couette", "max relative L2 error of u(y) at t = 0.0225, 0.1125, 0.225, 1 s",
+             0.02, (10, 20, 40, 80), (20, 40), channel_startup("couette")),
+        Case("taylor_green", "relative error of the decay rate 8 pi^2/Re to t = 1 (Re = 100)",
+             0.05, (25, 50, 100), (25,), taylor_green),
+        Case("hydrostatic", "relative error of p(0) - p(H) against rho g H after settling",
+             0.02, (10, 20, 40), (10, 20), hydrostatic),
+    )
+}  # fmt: skip

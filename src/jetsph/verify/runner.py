@@ -1,0 +1,63 @@
+"""Run verification cases over their resolution ladders and write one CSV row per run."""
+
+from __future__ import annotations
+
+import csv
+import io
+import logging
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+from ..io import atomic_write_text
+from .cases import CASES
+
+log = logging.getLogger(__name__)
+
+LEADING_COLUMNS = ("case", "resolution", "particles", "steps", "wall_time_s", "metric",
+                   "error", "tolerance", "passed")  # fmt: skip
+
+
+def run_case(name: str, resolution: int, directory: Path | None = None) -> dict:
+    """One verification run: the case's measured quantities plus its verdict."""
+    case = CASES[name]
+    with tempfile.TemporaryDirectory(prefix=f"verify-{name}-") as tmp:
+        out = case.run(resolution, Path(directory or tmp))
+    row = {"case": name, "resolution": resolution, "metric": case.metric, **out}
+    row["tolerance"] = case.tolerance
+    row["passed"] = bool(out["error"] <= case.tolerance)
+    log.info(
+        "%s at %d: error %.4g (tolerance %g) %s, %d particles, %d steps, %.1f s",
+        name, resolution, out["error"], case.tolerance, "pass" if row["passed"] else "FAIL",
+        out["particles"], out["steps"], out["wall_time_s"],
+    )  # fmt: skip
+    return row
+
+
+def run_verification(
+    cases: Sequence[str] | None, ladder: Sequence[int] | None, csv_path: Path, quick: bool
+) -> list[dict]:
+    """Run each case at each resolution of its ladder (or `ladder`) and write the CSV."""
+    names = list(cases or CASES)
+    unknown = [n for n in names if n not in CASES]
+    if unknown:
+        raise SystemExit(f"unknown verification case(s) {unknown}; allowed: {sorted(CASES)}")
+    rows = []
+    for name in names:
+        case = CASES[name]
+        for resolution in ladder or (case.quick if quick else case.ladder):
+            rows.append(run_case(name, resolution))
+            write_csv(rows, csv_path)  # after each run: a killed ladder keeps what it did
+    return rows
+
+
+def write_csv(rows: list[dict], path: Path) -> None:
+    columns = list(LEADING_COLUMNS)
+    for row in rows:
+        columns.extend(k for k in row if k not in columns)
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=columns, restval="")
+    writer.writeheader()
+    writer.writerows(rows)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path, buf.getvalue())

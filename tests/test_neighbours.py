@@ -1,0 +1,212 @@
+"""Verification of the cell-linked neighbour search against brute force.
+
+NeighbourSearch.update sorts the store by cell, so every comparison is made on the sorted
+positions; the field m carries each particle's original index through the permutation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from jetsph.domain import CellGrid, Domain
+from jetsph.kernels.quintic import SUPPORT_RADIUS
+from jetsph.neighbours import INITIAL_CAPACITY, NeighbourSearch
+from jetsph.particles import CORE_FIELDS, ParticleStore
+
+H = 0.031  # support 0.093: cells of 0.0933 (periodic x, L = 1.4), 0.1 (L = 0.8), 0.093
+
+
+def make_store(x: np.ndarray, y: np.ndarray) -> ParticleStore:
+    store = ParticleStore(len(x), CORE_FIELDS)
+    store.load({"x": x, "y": y, "m": np.arange(len(x), dtype=float), "u": np.sin(x + 2 * y)})
+    return store
+
+
+def wrap(d: np.ndarray, period: float) -> np.ndarray:
+    """Minimum image, the same floating-point operations as kernels.cells.wrap_delta."""
+    if period <= 0.0:
+        return d
+    half = 0.5 * period
+    return np.where(d > half, d - period, np.where(d < -half, d + period, d))
+
+
+def brute_force(x, y, period_x, period_y, support) -> list[np.ndarray]:
+    """Sorted neighbour indices of every particle, O(N^2), self excluded."""
+    support2 = support * support
+    out = []
+    for i in range(len(x)):
+        dx = wrap(x[i] - x, period_x)
+        dy = wrap(y[i] - y, period_y)
+        hit = dx * dx + dy * dy < support2
+        hit[i] = False
+        out.append(np.flatnonzero(hit))
+    return out
+
+
+def domains() -> dict[str, Domain]:
+    return {
+        "periodic": Domain((0.0, 0.0), (1.4, 0.8), (True, True)),
+        "periodic-x": Domain((-0.3, 0.1), (1.1, 0.7), (True, False), margin=3 * H),
+        "closed": Domain((-0.5, 0.2), (0.4, 0.9), (False, False), margin=3 * H),
+    }
+
+
+def particle_set(domain: Domain, grid: CellGrid, seed: int, cluster: bool) -> tuple:
+    """Random particles in the grid's region plus particles exactly on cell boundaries and
+    corners and, in periodic directions, at the seams (lo, one ulp inside hi, and hi itself,
+    which kick_drift's wrap can return for a coordinate of -1e-20)."""
+    rng = np.random.default_rng(seed)
+    lo = [domain.lo[a] if domain.periodic[a] else grid.origin[a] for a in range(2)]
+    hi = [
+        domain.hi[a] if domain.periodic[a] else grid.origin[a] + grid.shape[a] * grid.cell[a]
+        for a in range(2)
+    ]
+    n = 500
+    x = rng.uniform(lo[0], hi[0], n)
+    y = rng.uniform(lo[1], hi[1], n)
+    # Cell boundaries and corners (the last boundary of a periodic axis is its seam).
+    bx = grid.origin[0] + np.arange(grid.shape[0] + 1) * grid.cell[0]
+    by = grid.origin[1] + np.arange(grid.shape[1] + 1) * grid.cell[1]
+    bx = bx[bx < hi[0]] if domain.periodic[0] else bx[:-1]
+    by = by[by < hi[1]] if domain.periodic[1] else by[:-1]
+    X, Y = np.meshgrid(bx, by)
+    x = np.concatenate([x, X.ravel(), bx, rng.uniform(lo[0], hi[0], len(by))])
+    y = np.concatenate([y, Y.ravel(), rng.uniform(lo[1], hi[1], len(bx)), by])
+    # Seams: pairs straddling them must be found through the periodic image.
+    for axis in (0, 1):
+        if not domain.periodic[axis]:
+            continue
+        seam = [lo[axis], np.nextafter(hi[axis], lo[axis]), hi[axis], lo[axis] + 1e-9 * H]
+        seam += list(hi[axis] - rng.uniform(0.0, 0.5 * H, 6))
+        seam += list(lo[axis] + rng.uniform(0.0, 0.5 * H, 6))
+        other = rng.uniform(lo[1 - axis], hi[1 - axis], len(seam))
+        sx, sy = (seam, other) if axis == 0 else (other, seam)
+        x = np.concatenate([x, sx])
+        y = np.concatenate([y, sy])
+    if cluster:
+        # 150 particles within 0.3 support of one point: each has >= 149 neighbours, far
+        # above the initial stride of 40, so the stride must grow.
+        c = (lo[0] + 0.5 * (hi[0] - lo[0]), lo[1] + 0.5 * (hi[1] - lo[1]))
+        rad = 0.3 * SUPPORT_RADIUS * H * np.sqrt(rng.uniform(0.0, 1.0, 150))
+        ang = rng.uniform(0.0, 2.0 * np.pi, 150)
+        x = np.concatenate([x, c[0] + rad * np.cos(ang)])
+        y = np.concatenate([y, c[1] + rad * np.sin(ang)])
+    # Shuffle so that the sort has real work to do.
+    perm = rng.permutation(len(x))
+    return x[perm], y[perm]
+
+
+CASES = [(name, seed, cluster) for name in domains() for seed, cluster in ((1, False), (2, True))]
+
+
+@pytest.mark.parametrize(("name", "seed", "cluster"), CASES)
+def test_lists_equal_brute_force(name, seed, cluster):
+    domain = domains()[name]
+    search = NeighbourSearch(domain, H, 0)  # sized below, once the set is known
+    x0, y0 = particle_set(domain, search.grid, seed, cluster)
+    n = len(x0)
+    search = NeighbourSearch(domain, H, n)
+    assert search.nbr.shape[1] == INITIAL_CAPACITY
+    store = make_store(x0, y0)
+    search.update(store)
+    x, y = store["x"], store["y"]
+    # The store was permuted consistently: slot k holds particle m[k] of the input.
+    ids = store["m"].astype(np.int64)
+    assert np.array_equal(np.sort(ids), np.arange(n))
+    assert np.array_equal(x, x0[ids]) and np.array_equal(y, y0[ids])
+    assert np.array_equal(store["u"], np.sin(x0 + 2 * y0)[ids])
+
+    expected = brute_force(x, y, search.period_x, search.period_y, search.support)
+    mismatched = []
+    for i in range(n):
+        got = np.sort(search.nbr[i, : search.nbr_count[i]])  # duplicates would show here
+        if not np.array_equal(got, expected[i]):
+            mismatched.append(i)
+    counts = np.array([len(e) for e in expected])
+    print(
+        f"{name}, seed {seed}: {n} particles, neighbours {counts.min()}..{counts.max()}, "
+        f"stride {search.nbr.shape[1]}, {len(mismatched)} lists differ from brute force"
+    )
+    assert not mismatched, f"particles {mismatched[:10]} differ from brute force"
+    assert np.array_equal(search.nbr_count, counts)
+    if cluster:
+        assert counts.max() >= 149
+        assert search.nbr.shape[1] >= counts.max() > INITIAL_CAPACITY
+    # Symmetry of the relation, a consequence of the above but cheap to state.
+    pairs = {(i, int(k)) for i in range(n) for k in search.nbr[i, : search.nbr_count[i]]}
+    assert all((k, i) in pairs for i, k in pairs)
+
+
+@pytest.mark.parametrize("name", list(domains()))
+def test_sort_is_stable_and_idempotent(name):
+    domain = domains()[name]
+    grid = CellGrid.for_domain(domain, SUPPORT_RADIUS * H)
+    x0, y0 = particle_set(domain, grid, 7, False)
+    n = len(x0)
+    search = NeighbourSearch(domain, H, n)
+    store = make_store(x0, y0)
+    search.update(store)
+    cell = search.cell_of.copy()
+    ids = store["m"].astype(np.int64)
+    # Cells are non-decreasing over the slots, and cell_start delimits them.
+    assert np.all(np.diff(cell) >= 0)
+    starts = search.cell_start
+    assert starts[0] == 0 and starts[-1] == n
+    for c in np.unique(cell):
+        assert np.all(cell[starts[c] : starts[c + 1]] == c)
+    # Each slot's cell is where its (sorted) position falls, clipped to the grid.
+    cx = np.clip(np.floor((store["x"] - grid.origin[0]) / grid.cell[0]), 0, grid.shape[0] - 1)
+    cy = np.clip(np.floor((store["y"] - grid.origin[1]) / grid.cell[1]), 0, grid.shape[1] - 1)
+    recomputed = (cy * grid.shape[0] + cx).astype(np.int64)
+    # floor((x - o) / c) and the kernel's floor((x - o) * (1 / c)) may differ by one cell
+    # for a particle on a cell boundary; such particles lie on both cells' closure.
+    off = np.abs(recomputed - cell)
+    print(
+        f"{name}: {n} particles in {len(np.unique(cell))} cells; {np.count_nonzero(off)} on a boundary binned by 1/c"
+    )
+    assert np.all((off == 0) | (off == 1))
+    # Stability: inside each cell the original order is kept.
+    same_cell = cell[1:] == cell[:-1]
+    assert np.all(ids[1:][same_cell] > ids[:-1][same_cell])
+    # A second update is the identity permutation and leaves everything unchanged.
+    before = {k: store[k].copy() for k in store.state_fields}
+    nbr, count = search.nbr.copy(), search.nbr_count.copy()
+    search.update(store)
+    assert np.array_equal(search.order, np.arange(n))
+    assert np.array_equal(search.cell_of, cell)
+    for k, arr in before.items():
+        assert np.array_equal(store[k], arr), k
+    assert np.array_equal(search.nbr_count, count)
+    for i in range(n):
+        assert np.array_equal(search.nbr[i, : count[i]], nbr[i, : count[i]])
+
+
+@pytest.mark.parametrize("axis", [0, 1])
+def test_short_periodic_length_is_refused(axis):
+    support = SUPPORT_RADIUS * H
+    hi = [1.0, 1.0]
+    hi[axis] = 2.9 * support
+    domain = Domain((0.0, 0.0), tuple(hi), (True, True))
+    with pytest.raises(ValueError, match=f"along {'xy'[axis]}"):
+        CellGrid.for_domain(domain, support)
+    with pytest.raises(ValueError, match=f"along {'xy'[axis]}"):
+        NeighbourSearch(domain, H, 10)
+    # The other axis, and a non-periodic short axis, are fine.
+    CellGrid.for_domain(Domain((0.0, 0.0), tuple(hi), (axis == 1, axis == 0)), support)
+    CellGrid.for_domain(Domain((0.0, 0.0), (3.01 * support, 3.01 * support), (True, True)), support)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="src bug: CellGrid.for_domain uses length // support, which rounds an exact "
+    "three supports (0.3 // 0.1 == 2.0) down and refuses it",
+)
+def test_exactly_three_supports_is_accepted():
+    """Taylor-Green with particles_across = 9 (the schema minimum) and length 0.3 has a
+    period of exactly three supports (9 dx = 3 * 3 dx), which the grid should accept."""
+    length, n = 0.3, 9
+    dx = length / n
+    domain = Domain((0.0, 0.0), (length, length), (True, True))
+    grid = CellGrid.for_domain(domain, SUPPORT_RADIUS * dx)
+    assert grid.shape == (3, 3)
