@@ -246,12 +246,10 @@ def test_duplicate_phase_name():
     )
 
 
-def test_intervals_longer_than_end_time():
+def test_time_step_longer_than_end_time():
     raw = with_change(("time", "dt"), 2.0)
-    raw["output"]["checkpoint_interval"] = 3.0
+    raw["output"]["checkpoint_interval"] = 3.0  # allowed: the end state is always written
     assert errors_of(raw).splitlines() == [
-        "output.checkpoint_interval: 3.0 is longer than time.end = 1.0; "
-        "allowed: 0 < checkpoint_interval <= time.end",
         "time.dt: 2.0 is longer than time.end = 1.0; allowed: 0 < dt <= time.end",
     ]
 

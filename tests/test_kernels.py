@@ -25,20 +25,20 @@ from jetsph.kernels.quintic import (
 H_VALUES = (1.0, 0.0137)
 
 
-def W(r: np.ndarray, h: float) -> np.ndarray:
+def kernel_w(r: np.ndarray, h: float) -> np.ndarray:
     """Kernel value at distances r (any shape), through the numba kernel."""
     inv_h = 1.0 / h
     r = np.asarray(r, dtype=float)
     return np.array([w_value(q, inv_h * inv_h) for q in (r * inv_h).ravel()]).reshape(r.shape)
 
 
-def F(r: np.ndarray, h: float) -> np.ndarray:
+def kernel_f(r: np.ndarray, h: float) -> np.ndarray:
     """F = (dW/dr) / r at distances r > 0."""
     r = np.asarray(r, dtype=float)
     return np.array([f_value(ri, 1.0 / h) for ri in r.ravel()]).reshape(r.shape)
 
 
-def DW(r: np.ndarray, h: float) -> np.ndarray:
+def kernel_dwdr(r: np.ndarray, h: float) -> np.ndarray:
     """dW/dr at distances r."""
     r = np.asarray(r, dtype=float)
     return np.array([dw_dr(ri, 1.0 / h) for ri in r.ravel()]).reshape(r.shape)
@@ -74,9 +74,9 @@ def test_normalisation_over_the_plane(h):
     for k in range(3):
         a, b = k * h, (k + 1) * h
         r = 0.5 * (b - a) * nodes + 0.5 * (a + b)
-        total += 0.5 * (b - a) * np.sum(weights * 2.0 * math.pi * r * W(r, h))
+        total += 0.5 * (b - a) * np.sum(weights * 2.0 * math.pi * r * kernel_w(r, h))
     r = np.linspace(0.0, 3.0 * h, 3 * 2000 + 1)
-    f = 2.0 * math.pi * r * W(r, h)
+    f = 2.0 * math.pi * r * kernel_w(r, h)
     dr = r[1] - r[0]
     simpson = dr / 3.0 * (f[0] + f[-1] + 4.0 * f[1:-1:2].sum() + 2.0 * f[2:-1:2].sum())
     print(f"h = {h}: Gauss |int W - 1| = {abs(total - 1):.2e}, Simpson {abs(simpson - 1):.2e}")
@@ -89,14 +89,17 @@ def test_lattice_sum_is_one(origin):
     """sum_b W(r_ab) dx^2 over a square lattice with dx = h (the spacing every scene uses).
 
     This is a quadrature of int W = 1 whose error is aliasing from the kernel's spectrum at
-    the reciprocal lattice vectors (Poisson summation); measured 6.3e-5 on the node. The
-    1e-3 bound asked for leaves a wide margin and still catches a wrong normalisation
-    constant (7/(478 pi)) or a wrong piece, which would move the sum by O(1e-2) or more.
+    the reciprocal lattice vectors (Poisson summation); measured +6.3e-5 centred on a node and
+    +2.0e-5 at the offset (0.3, 0.7) dx. The 1e-3 bound asked for leaves a wide margin and
+    still catches a wrong normalisation constant (7/(478 pi)) or a wrong piece, which would
+    move the sum by O(1e-2) or more.
     """
     h = dx = 0.02
     ox, oy = lattice_offsets(dx, h, origin)
     at_node = origin == (0.0, 0.0)
-    total = (W(np.hypot(ox, oy), h).sum() + (W(np.zeros(1), h)[0] if at_node else 0.0)) * dx**2
+    total = (
+        kernel_w(np.hypot(ox, oy), h).sum() + (kernel_w(np.zeros(1), h)[0] if at_node else 0.0)
+    ) * dx**2
     print(f"lattice sum at offset {origin} (dx = h): sum W dx^2 - 1 = {total - 1:+.3e}")
     assert abs(total - 1.0) < 1e-3
 
@@ -113,17 +116,17 @@ def test_derivatives_match_finite_differences(h):
     q = np.linspace(0.0, 3.0, 3001)[1:-1]
     r = q * h
     step = 1e-4 * h * np.minimum(1.0, 3.0 - q)
-    fd = (W(r + step, h) - W(r - step, h)) / (2.0 * step)
-    err_f = np.max(np.abs(F(r, h) * r - fd) / np.abs(fd))
-    err_d = np.max(np.abs(DW(r, h) - fd) / np.abs(fd))
+    fd = (kernel_w(r + step, h) - kernel_w(r - step, h)) / (2.0 * step)
+    err_f = np.max(np.abs(kernel_f(r, h) * r - fd) / np.abs(fd))
+    err_d = np.max(np.abs(kernel_dwdr(r, h) - fd) / np.abs(fd))
     pairs = np.array([w_value_and_f(ri, 1.0 / h) for ri in r])
     print(f"h = {h}: max rel err F r vs FD {err_f:.2e}, dw_dr vs FD {err_d:.2e}")
     assert np.all(fd < 0.0)  # W decreases strictly on (0, 3h)
     assert err_f < 1e-6
     assert err_d < 1e-6
     # The combined kernel returns the same numbers as the separate ones (same formulas).
-    np.testing.assert_allclose(pairs[:, 0], W(r, h), rtol=1e-14, atol=0.0)
-    np.testing.assert_allclose(pairs[:, 1], F(r, h), rtol=1e-14, atol=0.0)
+    np.testing.assert_allclose(pairs[:, 0], kernel_w(r, h), rtol=1e-14, atol=0.0)
+    np.testing.assert_allclose(pairs[:, 1], kernel_f(r, h), rtol=1e-14, atol=0.0)
 
 
 def test_compact_support_and_continuity():
@@ -140,7 +143,7 @@ def test_compact_support_and_continuity():
         assert dw_dr(q * h, inv_h) == 0.0
         assert f_value(q * h, inv_h) == 0.0
     w0 = w_value(0.0, inv_h**2)
-    dmax = np.max(np.abs(DW(np.linspace(0.0, 3.0 * h, 3001), h)))
+    dmax = np.max(np.abs(kernel_dwdr(np.linspace(0.0, 3.0 * h, 3001), h)))
     jumps = {}
     for q0 in (1.0, 2.0, 3.0):
         lo, hi = np.nextafter(q0, 0.0), np.nextafter(q0, 4.0)
@@ -151,7 +154,7 @@ def test_compact_support_and_continuity():
         assert jd < 1e-12, f"dW/dr jumps at q = {q0}"
     # W'(0) = 0 (smooth peak) and the kernel is positive inside its support.
     assert w_dq(0.0) == 0.0
-    assert np.all(W(np.linspace(0.0, 2.999 * h, 1000), h) > 0.0)
+    assert np.all(kernel_w(np.linspace(0.0, 2.999 * h, 1000), h) > 0.0)
     print(
         "relative jumps (W, dW/dr) at q = 1, 2, 3:",
         {k: f"{a:.1e}, {b:.1e}" for k, (a, b) in jumps.items()},
@@ -187,7 +190,7 @@ def test_gradient_of_linear_field_on_lattice():
         ox, oy = lattice_offsets(dx, h)
         xb, yb = xa[0] + ox, xa[1] + oy
         r = np.hypot(ox, oy)
-        Fab = F(r, h)
+        Fab = kernel_f(r, h)
         vol = dx * dx
         rab = np.stack([-ox, -oy])  # r_a - r_b
         fa, fb = field(*xa), field(xb, yb)
@@ -214,7 +217,7 @@ def morris_laplacian(f, xa, ox, oy, h, dx, eta=0.0):
     r = np.hypot(ox, oy)
     damp = r * r / (r * r + eta * eta)
     fa, fb = f(*xa), f(xa[0] + ox, xa[1] + oy)
-    return 2.0 * np.sum(dx * dx * (fa - fb) * F(r, h) * damp)
+    return 2.0 * np.sum(dx * dx * (fa - fb) * kernel_f(r, h) * damp)
 
 
 def monaghan_laplacian(u, xa, ox, oy, h, dx, eta):
@@ -225,7 +228,7 @@ def monaghan_laplacian(u, xa, ox, oy, h, dx, eta):
     uab = ua - ub
     rab = np.stack([-ox, -oy])
     dot = np.sum(uab * rab, axis=0)
-    return VISCOUS_K_2D * np.sum(dx * dx * dot / (r * r + eta * eta) * F(r, h) * rab, axis=1)
+    return VISCOUS_K_2D * np.sum(dx * dx * dot / (r * r + eta * eta) * kernel_f(r, h) * rab, axis=1)
 
 
 def test_morris_laplacian_of_parabola():
@@ -316,9 +319,13 @@ def test_force_pass_viscous_term_on_shear_wave(operator, tmp_path):
     vol, rho = s["vol"][0], s["rho"][0]  # uniform (checked below)
     one_minus_cos = 1.0 - np.cos(k * oy)
     if operator == "morris":
-        G = 2.0 * nu * np.sum(vol * F(r, h) * r * r / (r * r + eta2) * one_minus_cos)
+        G = 2.0 * nu * np.sum(vol * kernel_f(r, h) * r * r / (r * r + eta2) * one_minus_cos)
     else:
-        G = VISCOUS_K_2D * nu * np.sum(vol * one_minus_cos * ox * ox / (r * r + eta2) * F(r, h))
+        G = (
+            VISCOUS_K_2D
+            * nu
+            * np.sum(vol * one_minus_cos * ox * ox / (r * r + eta2) * kernel_f(r, h))
+        )
     # mu_ab = mu (= nu, rho0 = 1) for uniform rho; a = f / rho_a, rho_a = rho0 (1 + 6e-5).
     G /= rho
     expected = G * np.sin(k * s["y"])

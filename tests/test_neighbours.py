@@ -158,14 +158,16 @@ def test_sort_is_stable_and_idempotent(name):
     # Each slot's cell is where its (sorted) position falls, clipped to the grid.
     cx = np.clip(np.floor((store["x"] - grid.origin[0]) / grid.cell[0]), 0, grid.shape[0] - 1)
     cy = np.clip(np.floor((store["y"] - grid.origin[1]) / grid.cell[1]), 0, grid.shape[1] - 1)
-    recomputed = (cy * grid.shape[0] + cx).astype(np.int64)
-    # floor((x - o) / c) and the kernel's floor((x - o) * (1 / c)) may differ by one cell
-    # for a particle on a cell boundary; such particles lie on both cells' closure.
-    off = np.abs(recomputed - cell)
-    print(
-        f"{name}: {n} particles in {len(np.unique(cell))} cells; {np.count_nonzero(off)} on a boundary binned by 1/c"
-    )
-    assert np.all((off == 0) | (off == 1))
+    # floor((x - o) / c) here and the kernel's floor((x - o) * (1 / c)) may differ by one
+    # cell for a particle on a cell boundary, which lies on the closure of both cells.
+    off_x = np.abs(cx - cell % grid.shape[0])
+    off_y = np.abs(cy - cell // grid.shape[0])
+    on_boundary = np.count_nonzero(off_x + off_y)
+    print(f"{name}: {n} particles, {len(np.unique(cell))} cells, {on_boundary} binned across")
+    assert np.all(off_x <= 1) and np.all(off_y <= 1)
+    for off, coord, a in ((off_x, store["x"], 0), (off_y, store["y"], 1)):
+        t = (coord[off > 0] - grid.origin[a]) / grid.cell[a]
+        assert np.all(np.abs(t - np.round(t)) < 1e-9)  # only particles on a boundary
     # Stability: inside each cell the original order is kept.
     same_cell = cell[1:] == cell[:-1]
     assert np.all(ids[1:][same_cell] > ids[:-1][same_cell])
@@ -210,3 +212,27 @@ def test_exactly_three_supports_is_accepted():
     domain = Domain((0.0, 0.0), (length, length), (True, True))
     grid = CellGrid.for_domain(domain, SUPPORT_RADIUS * dx)
     assert grid.shape == (3, 3)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="src bug (harmless for the physics): with cells exactly one support wide, a pair "
+    "just inside the support can be binned two cells apart by round-off and is missed",
+)
+def test_pair_just_inside_support_on_cell_boundaries():
+    """Non-periodic cells are exactly one support wide (and periodic ones can be, e.g.
+    Taylor-Green with 24 across). a sits on a cell boundary and is binned below it, b one
+    support further on is binned above the next boundary: 2 cells apart, yet
+    (x_a - x_b)^2 < support^2, so brute force sees the pair and the search does not.
+    W and F at 3h - 3e-17 are ~1e-80, so the forces are unaffected."""
+    h = 0.01
+    domain = Domain((-0.5, 0.2), (0.4, 0.9), (False, False), margin=3 * h)
+    x = np.array([-0.23000000000000007, -0.2000000000000001])
+    y = np.array([0.5, 0.5])
+    search = NeighbourSearch(domain, h, 2)
+    store = make_store(x, y)
+    search.update(store)
+    d = store["x"][0] - store["x"][1]
+    assert d * d < search.support**2  # within the support, by the kernel's own test
+    print(f"distance {abs(d)!r}, support {search.support!r}, cells {search.cell_of}")
+    assert list(search.nbr_count) == [1, 1]

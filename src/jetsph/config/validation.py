@@ -357,11 +357,8 @@ def _cross_field_issues(config: dict) -> list[_Issue]:
             )
         first_use.setdefault(name, index)
     end = config["time"]["end"]
-    for section, key in (
-        ("time", "dt"),
-        ("output", "snapshot_interval"),
-        ("output", "checkpoint_interval"),
-    ):
+    # Output intervals longer than the run are allowed (the end state is always written).
+    for section, key in (("time", "dt"),):
         value = config[section].get(key)
         if value is not None and value > end:
             issues.append(

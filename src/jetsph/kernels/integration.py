@@ -88,9 +88,10 @@ LEFT_DOMAIN = 3
 def health_scan(kind, phase, x, y, u, v, ax, ay, rho, rho0, max_dev, lo_x, lo_y, hi_x, hi_y):
     """First unhealthy fluid particle as (code, index), or (HEALTHY, -1).
 
-    Not finite: any of x, y, u, v, ax, ay, rho is NaN or infinite. Density runaway:
-    |rho/rho0 - 1| > max_dev. Left the domain: outside [lo, hi] (the fluid region,
-    through a wall or out of the grid in a non-periodic direction).
+    Checked in this order, so that the root cause is named: not finite (any of x, y, u, v,
+    ax, ay, rho is NaN or infinite); left the domain (outside [lo, hi], the fluid region:
+    through a wall or out of the grid in a non-periodic direction); density runaway
+    (|rho/rho0 - 1| > max_dev).
     """
     for i in range(x.shape[0]):
         if kind[i] != FLUID:
@@ -101,8 +102,8 @@ def health_scan(kind, phase, x, y, u, v, ax, ay, rho, rho0, max_dev, lo_x, lo_y,
             and np.isfinite(rho[i])
         ):  # fmt: skip
             return NOT_FINITE, i
-        if abs(rho[i] / rho0[phase[i]] - 1.0) > max_dev:
-            return DENSITY_RUNAWAY, i
         if x[i] < lo_x or x[i] > hi_x or y[i] < lo_y or y[i] > hi_y:
             return LEFT_DOMAIN, i
+        if abs(rho[i] / rho0[phase[i]] - 1.0) > max_dev:
+            return DENSITY_RUNAWAY, i
     return HEALTHY, -1

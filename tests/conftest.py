@@ -1,0 +1,30 @@
+"""Shared helpers for the tests: small validated configs of the built-in scenes."""
+
+from __future__ import annotations
+
+import copy
+
+import pytest
+
+from jetsph.cli import builtin_config
+from jetsph.config import load_config, validate_config
+from jetsph.scenes import scene_schemas
+
+
+def scene_config(scene_type: str, directory, /, **overrides) -> dict:
+    """The built-in config of `scene_type`, output in `directory`, with nested overrides
+    given as block=dict (e.g. scene={"particles_across": 10}, time={"end": 0.1})."""
+    config = copy.deepcopy(load_config(builtin_config(scene_type), scene_schemas()))
+    config["output"]["directory"] = str(directory)
+    config["run"]["progress_interval"] = 0.0
+    for block, values in overrides.items():
+        config[block].update(values)
+    return validate_config(config, scene_schemas())
+
+
+@pytest.fixture
+def make_config(tmp_path):
+    def make(scene_type: str, subdir: str = "run", /, **overrides) -> dict:
+        return scene_config(scene_type, tmp_path / subdir, **overrides)
+
+    return make

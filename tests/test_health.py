@@ -1,0 +1,51 @@
+"""A run that goes unstable stops with a diagnosis, writes the failing state and keeps its
+last good checkpoint."""
+
+import numpy as np
+import pytest
+
+from jetsph.driver import Simulation
+from jetsph.health import SimulationError
+from jetsph.io import latest_checkpoint, load_checkpoint, read_snapshot
+
+
+def test_too_large_time_step_is_caught_and_last_good_checkpoint_kept(make_config):
+    cfg = make_config(
+        "taylor_green",
+        scene={"particles_across": 20},
+        time={"end": 0.5, "dt": 0.01},  # 20 x the acoustic limit 0.25 dx / (c + U)
+        output={"checkpoint_interval": 0.02},
+    )
+    sim = Simulation(cfg)
+    with pytest.raises(SimulationError) as info:
+        sim.run()
+    message = str(info.value)
+    print("\n" + message)
+    assert "particle" in message and f"step {info.value.step}" in message
+    assert "density" in message or "non-finite" in message
+    directory = sim.directory
+    assert (directory / "failure.txt").read_text().strip() == message
+    fields, attrs = read_snapshot(directory / f"failure_{info.value.step:08d}.h5")
+    assert attrs["step"] == info.value.step and "density" in fields
+    good = load_checkpoint(latest_checkpoint(directory))
+    assert good.step < info.value.step
+    assert all(np.isfinite(v).all() for v in good.arrays.values())
+
+
+def test_nan_is_diagnosed(make_config):
+    sim = Simulation(make_config("couette", scene={"particles_across": 10}, time={"end": 1.0}))
+    sim.initialise()
+    sim.store["u"][np.flatnonzero(sim.fluid)[3]] = np.nan
+    with pytest.raises(SimulationError, match="non-finite state"):
+        sim.advance_to(1.0, max_steps=1)
+
+
+def test_particle_through_a_wall_is_diagnosed(make_config):
+    # A fixed time step: the adaptive one would shorten to keep the particle within 0.25 h.
+    cfg = make_config("couette", scene={"particles_across": 10}, time={"end": 1.0, "dt": 1e-3})
+    sim = Simulation(cfg)
+    sim.initialise()
+    i = np.flatnonzero(sim.fluid)[0]
+    sim.store["v"][i] = -1.0  # one step of 1 ms carries it 10 dx, through the lower wall
+    with pytest.raises(SimulationError, match="left the fluid region"):
+        sim.advance_to(1.0, max_steps=1)

@@ -1,0 +1,54 @@
+"""A run that stops at a checkpoint and restarts ends bit-identical to one that did not."""
+
+import numpy as np
+import pytest
+
+from jetsph.driver import Simulation
+from jetsph.io import latest_checkpoint, load_checkpoint, read_snapshot
+
+CASES = {
+    # periodic, with particle shifting (its gradients are recomputed, not checkpointed)
+    "taylor_green": {"scene": {"particles_across": 20}, "time": {"end": 0.04}},
+    # walls with a moving lid
+    "couette": {"scene": {"particles_across": 10}, "time": {"end": 0.02}},
+}
+
+
+@pytest.mark.parametrize("scene", sorted(CASES))
+def test_restart_is_bit_identical(scene, make_config):
+    over = CASES[scene]
+    end = over["time"]["end"]
+    output = {"checkpoint_interval": end / 2, "snapshot_interval": end / 4}
+    whole = make_config(scene, "whole", **over, output=output)
+    Simulation(whole).run()
+
+    first = make_config(scene, "split", scene=over["scene"], time={"end": end / 2}, output=output)
+    Simulation(first).run()
+    second = make_config(scene, "split", **over, output=output)
+    resumed = Simulation(second)
+    resumed.run(restart=True)
+
+    a = load_checkpoint(latest_checkpoint(whole["output"]["directory"]))
+    b = load_checkpoint(latest_checkpoint(second["output"]["directory"]))
+    assert a.step == b.step and a.time == b.time
+    for name, values in a.arrays.items():
+        assert values.tobytes() == b.arrays[name].tobytes(), name
+    # the snapshot series of the restarted run is complete and ends on the same state
+    steps = resumed.writer.steps
+    assert len(steps) == 5
+    fa, _ = read_snapshot(Simulation(whole).writer.path_for(a.step))
+    fb, _ = read_snapshot(resumed.writer.path_for(b.step))
+    np.testing.assert_array_equal(fa["velocity"], fb["velocity"])
+    print(f"\n{scene}: {a.step} steps, restart at step {steps[2]} bit-identical")
+
+
+def test_restart_refuses_a_changed_scene(make_config):
+    from jetsph.config import ConfigError
+
+    cfg = make_config("couette", scene={"particles_across": 10}, time={"end": 0.002})
+    Simulation(cfg).run()
+    changed = make_config(
+        "couette", scene={"particles_across": 10, "wall_velocity": 1.0e-5}, time={"end": 0.004}
+    )
+    with pytest.raises(ConfigError, match="scene: differs from the checkpoint"):
+        Simulation(changed).run(restart=True)
