@@ -1,0 +1,31 @@
+# One-command set-up: `make demo` runs the default job, `make test` the test suite.
+PYTHON ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+
+.PHONY: venv demo test lint verify bench clean
+
+$(BIN)/jetsph: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[test]"
+	touch $@
+
+venv: $(BIN)/jetsph
+
+demo: venv            ## run every built-in scene at its default config into results/scenes
+	for scene in poiseuille couette taylor_green hydrostatic; do $(BIN)/jetsph run $$scene || exit 1; done
+
+test: venv            ## lint and the test suite
+	$(BIN)/ruff check src tests
+	$(BIN)/ruff format --check src tests
+	$(BIN)/python -m pytest -q
+
+verify: venv          ## the verification suite over the full resolution ladders
+	$(BIN)/jetsph verify --csv results/verification.csv
+
+bench: venv           ## particle-steps per second and memory per particle
+	$(BIN)/jetsph bench
+
+clean:
+	rm -rf results .pytest_cache .ruff_cache .hypothesis

@@ -1,0 +1,96 @@
+"""Benchmark: particle-steps per second of the Taylor-Green scene and memory per particle.
+
+Each measurement runs in a fresh child process, so that its peak resident memory belongs to
+it alone: memory per particle is the slope of peak memory between a small and the full run
+(what the particles cost, without the interpreter and the compiled kernels).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+log = logging.getLogger(__name__)
+
+WARMUP_STEPS = 5  # compiles the kernels and fills the buffers before timing
+SMALL_SIDE = 20  # the small run of the memory slope
+
+
+def measure(side: int, steps: int, threads: int) -> dict:
+    """Time `steps` Taylor-Green steps of side x side particles on `threads` threads."""
+    from .config import validate_config
+    from .driver import Simulation
+    from .scenes import scene_schemas
+
+    with tempfile.TemporaryDirectory() as tmp:
+        from .cli import builtin_config
+        from .config import load_config
+
+        config = load_config(builtin_config("taylor_green"), scene_schemas())
+        config["scene"]["particles_across"] = side
+        config["output"] = {"directory": tmp}
+        config["run"].update(threads=threads, progress_interval=0.0)
+        sim = Simulation(validate_config(config, scene_schemas()))
+        sim.advance_to(math.inf, max_steps=WARMUP_STEPS)
+        profile0 = sim.stepper.profile()
+        t0 = time.perf_counter()
+        sim.advance_to(math.inf, max_steps=steps)
+        wall = time.perf_counter() - t0
+        profile = {k: v - profile0[k] for k, v in sim.stepper.profile().items()}
+        return {
+            "particles": sim.n_fluid,
+            "steps": steps,
+            "threads": threads,
+            "wall_s": wall,
+            "particle_steps_per_s": sim.n_fluid * steps / wall,
+            "profile_s": profile,
+            "field_bytes_per_particle": (sim.store.nbytes() + sim.stepper.search.nbytes())
+            / sim.store.n,
+            "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
+        }
+
+
+def _child(side: int, steps: int, threads: int) -> dict:
+    cmd = [sys.executable, "-m", "jetsph.bench", str(side), str(steps), str(threads)]
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def run_benchmarks(particles: int, threads: list[int], steps: int) -> list[dict]:
+    side = max(SMALL_SIDE + 1, round(math.sqrt(particles)))
+    small = _child(SMALL_SIDE, 2, 1)
+    rows = []
+    for n_threads in threads:
+        r = _child(side, steps, n_threads)
+        r["bytes_per_particle"] = (r["peak_rss_bytes"] - small["peak_rss_bytes"]) / (
+            r["particles"] - small["particles"]
+        )
+        rows.append(r)
+        shares = ", ".join(
+            f"{k} {100 * v / r['wall_s']:.0f}%" for k, v in r["profile_s"].items()
+        )
+        log.info(
+            "taylor_green %d particles, %d thread(s): %.3f M particle-steps/s "
+            "(%.2f us per particle-step), peak memory %.0f B/particle (arrays %.0f B); %s",
+            r["particles"], n_threads, r["particle_steps_per_s"] / 1e6,
+            1e6 / r["particle_steps_per_s"], r["bytes_per_particle"],
+            r["field_bytes_per_particle"], shares,
+        )  # fmt: skip
+    if len(rows) > 1:
+        log.info(
+            "speed-up %d -> %d threads: %.2fx",
+            rows[0]["threads"], rows[-1]["threads"],
+            rows[-1]["particle_steps_per_s"] / rows[0]["particle_steps_per_s"],
+        )  # fmt: skip
+    return rows
+
+
+if __name__ == "__main__":
+    side_, steps_, threads_ = (int(a) for a in sys.argv[1:4])
+    sys.stdout.write(json.dumps(measure(side_, steps_, threads_)) + "\n")
