@@ -19,7 +19,7 @@ demo: venv            ## run every built-in scene at its default config into res
 test: venv            ## lint and the test suite
 	$(BIN)/ruff check src tests
 	$(BIN)/ruff format --check src tests
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q || { rc=$$?; [ $$rc -eq 5 ] && echo "pytest collected no tests" >&2; exit $$rc; }
 
 verify: venv          ## the verification suite over the full resolution ladders
 	$(BIN)/jetsph verify --csv results/verification.csv

@@ -199,11 +199,6 @@ def test_short_periodic_length_is_refused(axis):
     CellGrid.for_domain(Domain((0.0, 0.0), (3.01 * support, 3.01 * support), (True, True)), support)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="src bug: CellGrid.for_domain uses length // support, which rounds an exact "
-    "three supports (0.3 // 0.1 == 2.0) down and refuses it",
-)
 def test_exactly_three_supports_is_accepted():
     """Taylor-Green with particles_across = 9 (the schema minimum) and length 0.3 has a
     period of exactly three supports (9 dx = 3 * 3 dx), which the grid should accept."""
@@ -214,17 +209,10 @@ def test_exactly_three_supports_is_accepted():
     assert grid.shape == (3, 3)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="src bug (harmless for the physics): with cells exactly one support wide, a pair "
-    "just inside the support can be binned two cells apart by round-off and is missed",
-)
 def test_pair_just_inside_support_on_cell_boundaries():
-    """Non-periodic cells are exactly one support wide (and periodic ones can be, e.g.
-    Taylor-Green with 24 across). a sits on a cell boundary and is binned below it, b one
-    support further on is binned above the next boundary: 2 cells apart, yet
-    (x_a - x_b)^2 < support^2, so brute force sees the pair and the search does not.
-    W and F at 3h - 3e-17 are ~1e-80, so the forces are unaffected."""
+    """Regression: with cells exactly one support wide, a on a cell boundary binned below
+    it and b one support further on binned above the next boundary were two cells apart,
+    though (x_a - x_b)^2 < support^2. Non-periodic cells are now a hair wider."""
     h = 0.01
     domain = Domain((-0.5, 0.2), (0.4, 0.9), (False, False), margin=3 * h)
     x = np.array([-0.23000000000000007, -0.2000000000000001])

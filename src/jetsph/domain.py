@@ -20,6 +20,9 @@ class Domain:
         return self.hi[axis] - self.lo[axis] if self.periodic[axis] else 0.0
 
 
+CELL_SLACK = 1e-12
+
+
 @dataclass(frozen=True)
 class CellGrid:
     """Square-ish cells of at least the kernel support covering the domain and its walls."""
@@ -34,11 +37,16 @@ class CellGrid:
 
     @classmethod
     def for_domain(cls, domain: Domain, support: float) -> CellGrid:
+        """Cells a hair wider than the support, so that binning round-off cannot put two
+        particles closer than the support two cells apart. A periodic length of exactly
+        three supports is accepted: its cells are then the support to round-off, and a pair
+        missed at r = 3h (1 - 1e-12) has W ~ 1e-60 of W(0)."""
         origin, cell, shape = [], [], []
+        support_cell = support * (1.0 + CELL_SLACK)
         for axis in range(2):
             length = domain.hi[axis] - domain.lo[axis]
             if domain.periodic[axis]:
-                n = int(length // support)
+                n = int(length / support_cell * (1.0 + 2 * CELL_SLACK))
                 if n < 3:
                     raise ValueError(
                         f"periodic length {length:g} m along {'xy'[axis]} must be at least three"
@@ -48,9 +56,9 @@ class CellGrid:
                 cell.append(length / n)
             else:
                 extent = length + 2.0 * domain.margin
-                n = max(1, math.ceil(extent / support))
+                n = max(1, math.ceil(extent / support_cell))
                 # Centre the grid on the box so that walls and fluid lie well inside it.
-                origin.append(domain.lo[axis] - domain.margin - 0.5 * (n * support - extent))
-                cell.append(support)
+                origin.append(domain.lo[axis] - domain.margin - 0.5 * (n * support_cell - extent))
+                cell.append(support_cell)
             shape.append(n)
         return cls(tuple(origin), tuple(cell), tuple(shape))

@@ -13,7 +13,8 @@ from .particles import ParticleStore
 
 log = logging.getLogger(__name__)
 
-# A particle in a regular lattice has 28 neighbours within 3h (h = dx); the stride starts
+# A particle in a regular lattice has 24 to 28 neighbours within 3h (h = dx, the ring at
+# exactly 3h comes and goes with round-off); the stride starts
 # with room for compression and grows when a particle has more.
 INITIAL_CAPACITY = 40
 
