@@ -72,9 +72,7 @@ def run_benchmarks(particles: int, threads: list[int], steps: int) -> list[dict]
             r["particles"] - small["particles"]
         )
         rows.append(r)
-        shares = ", ".join(
-            f"{k} {100 * v / r['wall_s']:.0f}%" for k, v in r["profile_s"].items()
-        )
+        shares = ", ".join(f"{k} {100 * v / r['wall_s']:.0f}%" for k, v in r["profile_s"].items())
         log.info(
             "taylor_green %d particles, %d thread(s): %.3f M particle-steps/s "
             "(%.2f us per particle-step), peak memory %.0f B/particle (arrays %.0f B); %s",
