@@ -52,3 +52,19 @@ def test_restart_refuses_a_changed_scene(make_config):
     )
     with pytest.raises(ConfigError, match="scene: differs from the checkpoint"):
         Simulation(changed).run(restart=True)
+
+
+def test_thread_count_does_not_change_the_result(make_config):
+    """Every neighbour sum is gathered by one thread in a fixed order, so 1 and 2 threads
+    give the same bits."""
+    results = []
+    for threads in (1, 2):
+        cfg = make_config(
+            "taylor_green", f"t{threads}", scene={"particles_across": 20},
+            time={"end": 0.02}, run={"threads": threads},
+        )  # fmt: skip
+        sim = Simulation(cfg)
+        sim.advance_to(0.02)
+        results.append({k: sim.store[k].copy() for k in sim.store.state_fields})
+    for name, values in results[0].items():
+        assert values.tobytes() == results[1][name].tobytes(), name

@@ -15,6 +15,8 @@ def test_case_within_tolerance(name, resolution, tmp_path):
     row = run_case(name, resolution, tmp_path)
     extras = {k: v for k, v in row.items() if k not in ("case", "metric", "passed")}
     print(f"\n{name} at {resolution}: {row['metric']}: error {row['error']:.4g}; {extras}")
+    if resolution >= CASES[name].claimed_from:
+        assert row["passed"] is True
     assert row["error"] <= CASES[name].tolerance
 
 

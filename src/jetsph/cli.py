@@ -79,7 +79,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
     cases = args.cases.split(",") if args.cases else None
     ladder = [int(n) for n in args.ladder.split(",")] if args.ladder else None
     rows = run_verification(cases, ladder, Path(args.csv), quick=args.quick)
-    failed = [r for r in rows if not r["passed"]]
+    failed = [r for r in rows if r["passed"] is False]
     return 1 if failed else 0
 
 

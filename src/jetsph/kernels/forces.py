@@ -6,7 +6,8 @@ body forces. Built by a factory over frozen flags so that switched-off terms com
   mu_ab = 2 rho_a rho_b / (rho_a + rho_b) (nu_a + nu_b) / 2                 (Eq. 10)
   du_a/dt = (f_p + f_v) / rho_a + g
 
-with K = 8 in 2D and eta = 0.1 h. Since rho_a = m_a / V_a exactly (Eq. 6), m_a du_a/dt is
+with K = 8 in 2D and eta = 0.1 h. The default viscous term is instead the Morris, Fox & Zhu
+(1997) form f_v = 2 sum_b V_b mu_ab F_ab u_ab (grad W_ab = F_ab r_ab), see NewtonianViscosity. Since rho_a = m_a / V_a exactly (Eq. 6), m_a du_a/dt is
 V_a (f_p + f_v): antisymmetric in a and b, so momentum is conserved to round-off.
 """
 
@@ -75,7 +76,9 @@ def make_force_pass(
                         du_dot_dr = (u[i] - u[k]) * dx + (v[i] - v[k]) * dy
                         s += K * vb * mu_ab * du_dot_dr / (r2 + eta2) * F
                     else:
-                        m_ab = 2.0 * vb * mu_ab * F * r2 / (r2 + eta2)
+                        # F is finite at r = 0: this form needs no eta (which would bias
+                        # the viscosity low by ~0.6% at h = dx).
+                        m_ab = 2.0 * vb * mu_ab * F
                         fx += m_ab * (u[i] - u[k])
                         fy += m_ab * (v[i] - v[k])
                 fx += s * dx

@@ -122,6 +122,7 @@ class Case:
     name: str
     metric: str
     tolerance: float
+    claimed_from: int  # the tolerance is claimed from this resolution up (the size)
     ladder: tuple[int, ...]  # resolutions of the verification suite
     quick: tuple[int, ...]  # resolutions of the test suite
     run: Callable[[int, Path], dict]
@@ -131,12 +132,12 @@ CASES = {
     c.name: c
     for c in (
         Case("poiseuille", "max relative L2 error of u(y) at t = 0.0225, 0.1125, 0.225, 1 s",
-             0.02, (10, 20, 40, 80), (20, 40), channel_startup("poiseuille")),
+             0.02, 40, (10, 20, 40, 80), (20, 40), channel_startup("poiseuille")),
         Case("couette", "max relative L2 error of u(y) at t = 0.0225, 0.1125, 0.225, 1 s",
-             0.02, (10, 20, 40, 80), (20, 40), channel_startup("couette")),
+             0.02, 40, (10, 20, 40, 80), (20, 40), channel_startup("couette")),
         Case("taylor_green", "relative error of the decay rate 8 pi^2/Re to t = 1 (Re = 100)",
-             0.05, (25, 50, 100), (25,), taylor_green),
+             0.05, 25, (25, 50, 100), (25,), taylor_green),
         Case("hydrostatic", "relative error of p(0) - p(H) against rho g H after settling",
-             0.02, (10, 20, 40), (10, 20), hydrostatic),
+             0.02, 10, (10, 20, 40), (10, 20), hydrostatic),
     )
 }  # fmt: skip

@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import logging
+import math
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -15,7 +16,7 @@ from .cases import CASES
 log = logging.getLogger(__name__)
 
 LEADING_COLUMNS = ("case", "resolution", "particles", "steps", "wall_time_s", "metric",
-                   "error", "tolerance", "passed")  # fmt: skip
+                   "error", "observed_order", "tolerance", "passed")  # fmt: skip
 
 
 def run_case(name: str, resolution: int, directory: Path | None = None) -> dict:
@@ -25,13 +26,25 @@ def run_case(name: str, resolution: int, directory: Path | None = None) -> dict:
         out = case.run(resolution, Path(directory or tmp))
     row = {"case": name, "resolution": resolution, "metric": case.metric, **out}
     row["tolerance"] = case.tolerance
-    row["passed"] = bool(out["error"] <= case.tolerance)
+    # Below the resolution the tolerance is claimed for, a rung only feeds the convergence.
+    claimed = resolution >= case.claimed_from
+    row["passed"] = bool(out["error"] <= case.tolerance) if claimed else ""
+    verdict = ("pass" if row["passed"] else "FAIL") if claimed else "not claimed"
     log.info(
         "%s at %d: error %.4g (tolerance %g) %s, %d particles, %d steps, %.1f s",
-        name, resolution, out["error"], case.tolerance, "pass" if row["passed"] else "FAIL",
+        name, resolution, out["error"], case.tolerance, verdict,
         out["particles"], out["steps"], out["wall_time_s"],
     )  # fmt: skip
     return row
+
+
+def observed_order(coarse: dict, fine: dict) -> float:
+    """Convergence order between two rungs: log(e_coarse / e_fine) / log(n_fine / n_coarse)."""
+    if coarse["error"] <= 0 or fine["error"] <= 0:
+        return math.nan
+    return math.log(coarse["error"] / fine["error"]) / math.log(
+        fine["resolution"] / coarse["resolution"]
+    )
 
 
 def run_verification(
@@ -45,8 +58,12 @@ def run_verification(
     rows = []
     for name in names:
         case = CASES[name]
+        previous = None
         for resolution in ladder or (case.quick if quick else case.ladder):
-            rows.append(run_case(name, resolution))
+            row = run_case(name, resolution)
+            row["observed_order"] = observed_order(previous, row) if previous else ""
+            previous = row
+            rows.append(row)
             write_csv(rows, csv_path)  # after each run: a killed ladder keeps what it did
     return rows
 
