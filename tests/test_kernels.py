@@ -234,9 +234,10 @@ def monaghan_laplacian(u, xa, ox, oy, h, dx, eta):
 def test_morris_laplacian_of_parabola():
     """Laplacian of f = y^2 (exactly 2) by the Morris operator on a lattice with dx = h.
 
-    Without eta the error is the quadrature error of the second moment (measured +8e-4);
-    with the force pass's regularisation eta = 0.1 h, r^2 / (r^2 + eta^2) >= 0.99 for
-    r >= dx, and the result drops by ~0.6 % (measured 1.988). 1 % covers both.
+    The force pass uses it without eta: the error is the lattice quadrature error of the
+    second moment (measured +8e-4, bound 1.5e-3). With a regularisation eta = 0.1 h, as
+    Eq. 8b has, r^2 / (r^2 + eta^2) >= 0.99 for r >= dx and the result drops by ~0.6 %
+    (measured 1.988): the resolution-independent bias that made us drop eta from it.
     """
     h = dx = 0.03
     xa = (0.5, 0.21)  # the linear part of f about y_a != 0 cancels by lattice symmetry
@@ -248,8 +249,8 @@ def test_morris_laplacian_of_parabola():
     lap = morris_laplacian(f, xa, ox, oy, h, dx)
     lap_eta = morris_laplacian(f, xa, ox, oy, h, dx, ETA_OVER_H * h)
     print(f"Morris Laplacian of y^2: {lap:.6f} (eta = 0), {lap_eta:.6f} (eta = 0.1 h); exact 2")
-    assert abs(lap - 2.0) < 0.01 * 2.0
-    assert abs(lap_eta - 2.0) < 0.01 * 2.0
+    assert abs(lap - 2.0) < 1.5e-3 * 2.0
+    assert 0.003 < (2.0 - lap_eta) / 2.0 < 0.01
 
 
 def test_eq8b_operator_is_low_on_lattice():
@@ -290,7 +291,7 @@ def test_force_pass_viscous_term_on_shear_wave(operator, tmp_path):
     Agreement is to round-off of the pressure term: uniform p ~ 1 Pa summed over 24
     neighbours with |V F r| ~ 0.1/h, times ~1e-16 relative differences in rho, gives
     ~1e-12 of max |a_x| ~ 0.4; the bound is 1e-9. The continuum ratio G / (-nu k^2) is
-    printed: Morris ~0.98 (k h = 0.26), Eq. 8b ~0.82 (the 17 % of the test above).
+    printed: Morris ~0.99 (k h = 0.26), Eq. 8b ~0.82 (the 17 % of the test above).
     """
     from jetsph.config import validate_config
     from jetsph.driver import Simulation
@@ -319,7 +320,7 @@ def test_force_pass_viscous_term_on_shear_wave(operator, tmp_path):
     vol, rho = s["vol"][0], s["rho"][0]  # uniform (checked below)
     one_minus_cos = 1.0 - np.cos(k * oy)
     if operator == "morris":
-        G = 2.0 * nu * np.sum(vol * kernel_f(r, h) * r * r / (r * r + eta2) * one_minus_cos)
+        G = 2.0 * nu * np.sum(vol * kernel_f(r, h) * one_minus_cos)  # no eta in this form
     else:
         G = (
             VISCOUS_K_2D
