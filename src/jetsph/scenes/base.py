@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..domain import Domain
-from ..kernels.quintic import SUPPORT_RADIUS
+from ..kernels.quintic import SUPPORT_RADIUS, w_value
 from ..models import (
     AdamiWalls,
     BodyForce,
@@ -65,6 +65,17 @@ def common_models(config: Mapping, walls: bool) -> list[Model]:
     return models
 
 
+def lattice_volume(dx: float) -> float:
+    """Volume of Eq. 6 of a particle inside a square lattice of spacing dx = h:
+    1 / sum_b W_ab, which differs from dx^2 by 6e-5 (the lattice quadrature of W). Masses
+    rho0 * lattice_volume make the initial lattice exactly rho0, i.e. p = p_back."""
+    reach = int(SUPPORT_RADIUS) + 1
+    i = np.arange(-reach, reach + 1)
+    r = np.hypot(*np.meshgrid(i, i)).ravel() * dx
+    inv_h = 1.0 / dx
+    return 1.0 / sum(w_value(q * inv_h, inv_h * inv_h) for q in r)
+
+
 def lattice(lo: tuple[float, float], hi: tuple[float, float], dx: float) -> np.ndarray:
     """Cell-centred square lattice filling [lo, hi] (points at lo + (i + 1/2) dx)."""
     nx = int(round((hi[0] - lo[0]) / dx))
@@ -85,7 +96,7 @@ def box_particles(
     """Fluid lattice in the box and WALL_LAYERS of wall particles on its non-periodic sides.
 
     `walls` maps 'left', 'right', 'bottom', 'top' to a Wall for each non-periodic side.
-    Corner particles belong to the bottom and top walls. Masses are rho0 dx^2.
+    Corner particles belong to the bottom and top walls. Masses are rho0 lattice_volume(dx).
     """
     depth = WALL_LAYERS * dx
     lo = [domain.lo[a] - (0.0 if domain.periodic[a] else depth) for a in range(2)]
@@ -112,7 +123,7 @@ def box_particles(
     out = {
         "x": x.copy(),
         "y": y.copy(),
-        "m": np.full(n, rho0 * dx * dx),
+        "m": np.full(n, rho0 * lattice_volume(dx)),
         "kind": kind,
         "phase": np.full(n, phase, dtype=np.int8),
     }

@@ -56,7 +56,7 @@ def build(config: Mapping) -> SceneSetup:
     parts["u"] = -U * np.cos(k * x) * np.sin(k * y)
     parts["v"] = U * np.sin(k * x) * np.cos(k * y)
     if sc["initial_pressure"] == "exact":
-        # p = -rho0 U^2/4 (cos 2kx + cos 2ky) on top of p_back; the lattice volume is dx^2.
+        # p = -rho0 U^2/4 (cos 2kx + cos 2ky) on top of p_back, on the lattice volume.
         p = -ph["density"] * U * U / 4.0 * (np.cos(2 * k * x) + np.cos(2 * k * y))
         stiffness = ph["density"] * ph["sound_speed"] ** 2 / ph["gamma"]
         parts["m"] *= (1.0 + p / stiffness) ** (1.0 / ph["gamma"])

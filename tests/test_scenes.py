@@ -1,0 +1,60 @@
+"""Scenes ask for their models; only those models' fields are allocated and compiled."""
+
+import numpy as np
+import pytest
+
+from jetsph.driver import Simulation
+from jetsph.particles import FLUID, WALL_NO_SLIP
+
+SIZES = {
+    "taylor_green": {"particles_across": 12},
+    "poiseuille": {"particles_across": 8},
+    "couette": {"particles_across": 8},
+    "hydrostatic": {"particles_across": 8},
+}
+
+
+@pytest.mark.parametrize("scene", sorted(SIZES))
+def test_fields_follow_the_models(scene, make_config):
+    sim = Simulation(make_config(scene, scene=SIZES[scene]))
+    walls = scene != "taylor_green"
+    assert sim.options.has_walls is walls
+    assert ("u_wall" in sim.store) is walls
+    assert sim.options.viscous
+    assert sim.options.shifting is (scene == "taylor_green")
+    # shifting gradients exist only where the scene shifts particles
+    assert sim.stepper._shift_gradients.shape[0] == (sim.store.n if sim.options.shifting else 0)
+    stages = [st.name for st in sim.stepper.stages]
+    assert ("walls" in stages) is walls
+
+
+def test_channel_geometry(make_config):
+    """40 x 12 fluid particles, 3 wall layers above and below, walls at y = 0 and y = L."""
+    sim = Simulation(make_config("poiseuille", scene={"particles_across": 40}))
+    s = sim.store
+    fluid = s["kind"] == FLUID
+    assert fluid.sum() == 40 * 12
+    assert (s["kind"] == WALL_NO_SLIP).sum() == 2 * 3 * 12
+    dx = sim.setup.dx
+    assert np.isclose(s["y"][fluid].min(), dx / 2) and np.isclose(
+        s["y"][fluid].max(), 1e-3 - dx / 2
+    )
+
+
+def test_couette_lid_moves(make_config):
+    sim = Simulation(make_config("couette", scene={"particles_across": 10}))
+    s = sim.store
+    top = (s["kind"] != FLUID) & (s["y"] > 1e-3)
+    assert np.all(s["u_wall"][top] == 2.5e-5) and np.all(s["u_wall"][~top] == 0.0)
+
+
+def test_taylor_green_initial_pressure_is_exact(make_config):
+    """initial_pressure: exact sets the masses so Eq. 6 and 9 give the analytical field."""
+    sim = Simulation(make_config("taylor_green", scene={"particles_across": 32}))
+    sim.initialise()
+    s = sim.store
+    x, y = s["x"], s["y"]
+    exact = -0.25 * (np.cos(4 * np.pi * x) + np.cos(4 * np.pi * y))
+    err = np.max(np.abs(s["p"] - exact)) / 0.5
+    print(f"\ninitial pressure vs analytical: max error {err:.2e} of the amplitude")
+    assert err < 1e-9  # masses use the lattice volume of Eq. 6, so only round-off is left
