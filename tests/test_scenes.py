@@ -58,3 +58,20 @@ def test_taylor_green_initial_pressure_is_exact(make_config):
     err = np.max(np.abs(s["p"] - exact)) / 0.5
     print(f"\ninitial pressure vs analytical: max error {err:.2e} of the amplitude")
     assert err < 1e-9  # masses use the lattice volume of Eq. 6, so only round-off is left
+
+
+def test_free_slip_channel_accelerates_as_a_plug(make_config):
+    """Free-slip walls exert no shear: under a body force F the channel flow is a plug,
+    u = F t everywhere, v = 0 (exact solution)."""
+    sim = Simulation(
+        make_config("poiseuille", scene={"particles_across": 10, "walls": "free-slip"})
+    )
+    sim.advance_to(0.05)
+    f = sim.fluid
+    u, v = sim.store["u"][f], sim.store["v"][f]
+    exact = 2.0e-4 * 0.05
+    err = np.max(np.abs(u - exact)) / exact
+    vmax = np.abs(v).max()
+    print(f"\nfree-slip plug flow: max relative deviation from F t {err:.2e}, max|v| {vmax:.1e}")
+    assert err < 1e-6
+    assert vmax < 1e-5 * exact  # round-off of the pressure sums (p ~ rho0 c^2 = 0.1 Pa)

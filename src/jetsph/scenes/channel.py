@@ -10,6 +10,7 @@ from ..kernels.quintic import SUPPORT_RADIUS
 from .base import (
     PHASE_SCHEMA,
     WALL_LAYERS,
+    WALL_SCHEMA,
     SceneSetup,
     Wall,
     box_particles,
@@ -40,19 +41,23 @@ def channel_schema(scene_type: str, extra: Mapping) -> dict:
                 "type": "integer", "minimum": MIN_LENGTH, "maximum": 100000, "default": 12,
                 "description": f"periodic length in particle spacings (>= {MIN_LENGTH})",
             },
+            "walls": {**WALL_SCHEMA, "default": "no-slip"},
             "phase": PHASE_SCHEMA,
             **extra,
         },
     }  # fmt: skip
 
 
-def build_channel(config: Mapping, bottom: Wall, top: Wall) -> SceneSetup:
+def build_channel(config: Mapping, lid_velocity: float = 0.0) -> SceneSetup:
+    """Walls of type scene.walls at y = 0 (at rest) and y = width (moving at lid_velocity)."""
     sc = config["scene"]
     L, n = float(sc["width"]), int(sc["particles_across"])
     dx = L / n
     ip = phase_index(config)
     length = sc["length_particles"] * dx
     domain = Domain((0.0, 0.0), (length, L), (True, False), margin=WALL_LAYERS * dx)
+    bottom = Wall(sc["walls"])
+    top = Wall(sc["walls"], (lid_velocity, 0.0))
     parts = box_particles(
         domain, dx, config["phases"][ip]["density"], ip, {"bottom": bottom, "top": top}
     )

@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from ..verify.exact import couette_startup
-from .base import SceneSetup, Wall
+from .base import SceneSetup
 from .channel import build_channel, channel_schema
 
 SCHEMA = channel_schema(
@@ -23,7 +23,7 @@ SCHEMA["required"] = [*SCHEMA["required"], "wall_velocity"]
 
 def build(config: Mapping) -> SceneSetup:
     U = float(config["scene"]["wall_velocity"])
-    setup = build_channel(config, Wall("no-slip"), Wall("no-slip", (U, 0.0)))
+    setup = build_channel(config, lid_velocity=U)
     ph = config["phases"][int(setup.particles["phase"][0])]
     nu = ph["viscosity"] / ph["density"]
     width = float(config["scene"]["width"])

@@ -1,19 +1,20 @@
 """Plane Poiseuille flow started from rest by a body force along x (physics.body_force),
-between no-slip walls; compared with the series solution of Morris, Fox & Zhu (1997)."""
+between no-slip walls; compared with the series solution of Morris, Fox & Zhu (1997).
+With scene.walls: free-slip the walls exert no shear and the fluid accelerates as a plug."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 
 from ..verify.exact import poiseuille_startup
-from .base import SceneSetup, Wall
+from .base import SceneSetup
 from .channel import build_channel, channel_schema
 
 SCHEMA = channel_schema("poiseuille", {})
 
 
 def build(config: Mapping) -> SceneSetup:
-    setup = build_channel(config, Wall("no-slip"), Wall("no-slip"))
+    setup = build_channel(config)
     ph = config["phases"][int(setup.particles["phase"][0])]
     nu = ph["viscosity"] / ph["density"]
     width = float(config["scene"]["width"])
