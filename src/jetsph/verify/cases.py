@@ -15,6 +15,7 @@ import numpy as np
 
 from ..config import load_config
 from ..driver import Simulation
+from ..kernels.interpolation import interpolate_at_particles
 from ..scenes import scene_schemas
 from .exact import relative_l2
 
@@ -69,31 +70,39 @@ def channel_startup(scene: str) -> Callable[[int, Path], dict]:
 
 
 def taylor_green(resolution: int, directory: Path) -> dict:
-    """Decay rate of the vortex to t = 1: the amplitude A(t) of the Taylor-Green mode
-    (least-squares projection of the particle velocities on it, so A is the maximum velocity
-    of the fitted field) is fitted by exp(-b t) and b compared with 8 pi^2 / Re. The largest
-    particle speed is reported beside it: it carries the particle-scale noise."""
+    """Decay of the vortex to t = 1, fitted by exp(-b t) and b compared with 8 pi^2 / Re,
+    for three measures of the maximum velocity:
+    - the amplitude of the Taylor-Green mode in the particle velocities (least-squares
+      projection; the maximum of the fitted field): the error that is claimed;
+    - the largest speed of the SPH velocity field (Eq. 4 interpolation at the particles);
+    - the largest speed of a single particle, which carries the particle-scale noise."""
     sim = Simulation(case_config("taylor_green", resolution, directory))
     times = np.linspace(0.05, 1.0, 20)
-    states, wall = _timed(sim, times)
     rate = -sim.setup.info["decay_rate"]
-    amps, peaks = [], []
-    for st in states:
-        ue, ve = sim.setup.exact(st["x"], st["y"], 0.0)
-        amps.append(np.sum(st["u"] * ue + st["v"] * ve) / np.sum(ue**2 + ve**2))
-        peaks.append(np.hypot(st["u"], st["v"]).max())
+    s, ns = sim.store, sim.stepper.search
+    smooth_u, smooth_v = np.empty(s.n), np.empty(s.n)
+    amps, fields, peaks = [], [], []
+    t0 = time.perf_counter()
+    for t in times:
+        sim.advance_to(t)
+        for src, dst in (("u", smooth_u), ("v", smooth_v)):
+            interpolate_at_particles(
+                s["x"], s["y"], s["vol"], s[src], ns.nbr, ns.nbr_count, 1.0 / sim.setup.dx,
+                ns.period_x, ns.period_y, dst,
+            )  # fmt: skip
+        ue, ve = sim.setup.exact(s["x"], s["y"], 0.0)
+        amps.append(np.sum(s["u"] * ue + s["v"] * ve) / np.sum(ue**2 + ve**2))
+        fields.append(np.hypot(smooth_u, smooth_v).max())
+        peaks.append(np.hypot(s["u"], s["v"]).max())
+    wall = time.perf_counter() - t0
     exact = np.exp(-rate * times)
-    fit = -np.polyfit(times, np.log(amps), 1)[0]
-    fit_peak = -np.polyfit(times, np.log(peaks), 1)[0]
-    return {
-        "particles": sim.n_fluid,
-        "steps": sim.step,
-        "wall_time_s": wall,
-        "error": abs(fit / rate - 1.0),
-        "amplitude_max_deviation": float(np.max(np.abs(np.array(amps) / exact - 1.0))),
-        "peak_speed_rate_error": abs(fit_peak / rate - 1.0),
-        "peak_speed_max_deviation": float(np.max(np.abs(np.array(peaks) / exact - 1.0))),
-    }
+    out = {"particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall}
+    for name, series in (("mode", amps), ("field_peak", fields), ("particle_peak", peaks)):
+        fit = -np.polyfit(times, np.log(series), 1)[0]
+        out[f"{name}_rate_error"] = abs(fit / rate - 1.0)
+        out[f"{name}_max_deviation"] = float(np.max(np.abs(np.array(series) / exact - 1.0)))
+    out["error"] = out["mode_rate_error"]
+    return out
 
 
 def hydrostatic(resolution: int, directory: Path) -> dict:
