@@ -22,6 +22,14 @@ def wrap_delta(d: float, period: float) -> float:
     return d
 
 
+@njit(inline="always", cache=True)
+def wrap_coordinate(x: float, origin: float, period: float) -> float:
+    """Map a coordinate into [origin, origin + period) (period 0 means not periodic)."""
+    if period > 0.0:
+        x -= period * np.floor((x - origin) / period)
+    return x
+
+
 @njit(cache=True)
 def bin_particles(x, y, origin_x, origin_y, inv_cell_x, inv_cell_y, nx, ny, cell_of):
     """Cell index of every particle (clipped to the grid; leaving it is a health failure)."""

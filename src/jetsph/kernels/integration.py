@@ -6,6 +6,7 @@ import numpy as np
 from numba import njit
 
 from ..particles import FLUID
+from .cells import wrap_coordinate
 
 
 @njit(cache=True)
@@ -17,14 +18,8 @@ def kick_drift(kind, x, y, u, v, ax, ay, dt, origin_x, origin_y, period_x, perio
             continue
         u[i] += half * ax[i]
         v[i] += half * ay[i]
-        xi = x[i] + dt * u[i]
-        yi = y[i] + dt * v[i]
-        if period_x > 0.0:
-            xi -= period_x * math.floor((xi - origin_x) / period_x)
-        if period_y > 0.0:
-            yi -= period_y * math.floor((yi - origin_y) / period_y)
-        x[i] = xi
-        y[i] = yi
+        x[i] = wrap_coordinate(x[i] + dt * u[i], origin_x, period_x)
+        y[i] = wrap_coordinate(y[i] + dt * v[i], origin_y, period_y)
 
 
 @njit(cache=True)
@@ -45,14 +40,8 @@ def shift_particles(kind, x, y, u, v, gc, coeff, max_shift, origin_x, origin_y, 
             sy *= max_shift / mag
         u[i] += sx * gc[i, 2] + sy * gc[i, 3]
         v[i] += sx * gc[i, 4] + sy * gc[i, 5]
-        xi = x[i] + sx
-        yi = y[i] + sy
-        if period_x > 0.0:
-            xi -= period_x * math.floor((xi - origin_x) / period_x)
-        if period_y > 0.0:
-            yi -= period_y * math.floor((yi - origin_y) / period_y)
-        x[i] = xi
-        y[i] = yi
+        x[i] = wrap_coordinate(x[i] + sx, origin_x, period_x)
+        y[i] = wrap_coordinate(y[i] + sy, origin_y, period_y)
 
 
 @njit(cache=True)
