@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from jetsph.domain import CellGrid, Domain
+from jetsph.kernels.cells import CELL_REACH
 from jetsph.kernels.quintic import SUPPORT_RADIUS
 from jetsph.neighbours import INITIAL_CAPACITY, NeighbourSearch
 from jetsph.particles import CORE_FIELDS, ParticleStore
@@ -206,7 +207,7 @@ def test_exactly_three_supports_is_accepted():
     dx = length / n
     domain = Domain((0.0, 0.0), (length, length), (True, True))
     grid = CellGrid.for_domain(domain, SUPPORT_RADIUS * dx)
-    assert grid.shape == (3, 3)
+    assert grid.shape == (3 * CELL_REACH, 3 * CELL_REACH)
 
 
 def test_pair_just_inside_support_on_cell_boundaries():

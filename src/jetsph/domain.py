@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .kernels.cells import CELL_REACH
+
 
 @dataclass(frozen=True)
 class Domain:
@@ -25,7 +27,7 @@ CELL_SLACK = 1e-12
 
 @dataclass(frozen=True)
 class CellGrid:
-    """Square-ish cells of at least the kernel support covering the domain and its walls."""
+    """Square-ish cells of support / CELL_REACH covering the domain and its walls."""
 
     origin: tuple[float, float]
     cell: tuple[float, float]
@@ -37,17 +39,17 @@ class CellGrid:
 
     @classmethod
     def for_domain(cls, domain: Domain, support: float) -> CellGrid:
-        """Cells a hair wider than the support, so that binning round-off cannot put two
-        particles closer than the support two cells apart. A periodic length of exactly
-        three supports is accepted: its cells are then the support to round-off, and a pair
-        missed at r = 3h (1 - 1e-12) has W ~ 1e-60 of W(0)."""
+        """Cells of support / CELL_REACH, a hair wider so that binning round-off cannot put
+        two particles closer than the support more than CELL_REACH cells apart. A periodic
+        length of exactly three supports is accepted: its cells are then support/CELL_REACH
+        to round-off, and a pair missed at r = 3h (1 - 1e-12) has W ~ 1e-60 of W(0)."""
         origin, cell, shape = [], [], []
-        support_cell = support * (1.0 + CELL_SLACK)
+        target = support / CELL_REACH * (1.0 + CELL_SLACK)
         for axis in range(2):
             length = domain.hi[axis] - domain.lo[axis]
             if domain.periodic[axis]:
-                n = int(length / support_cell * (1.0 + 2 * CELL_SLACK))
-                if n < 3:
+                n = int(length / target * (1.0 + 2 * CELL_SLACK))
+                if n < 3 * CELL_REACH:
                     raise ValueError(
                         f"periodic length {length:g} m along {'xy'[axis]} must be at least three"
                         f" kernel supports ({3 * support:g} m)"
@@ -56,9 +58,9 @@ class CellGrid:
                 cell.append(length / n)
             else:
                 extent = length + 2.0 * domain.margin
-                n = max(1, math.ceil(extent / support_cell))
+                n = max(1, math.ceil(extent / target))
                 # Centre the grid on the box so that walls and fluid lie well inside it.
-                origin.append(domain.lo[axis] - domain.margin - 0.5 * (n * support_cell - extent))
-                cell.append(support_cell)
+                origin.append(domain.lo[axis] - domain.margin - 0.5 * (n * target - extent))
+                cell.append(target)
             shape.append(n)
         return cls(tuple(origin), tuple(cell), tuple(shape))

@@ -1,13 +1,19 @@
 """Cell-linked list kernels: cell binning, stable counting sort, fixed-stride neighbour lists.
 
-Particles are binned into square cells no smaller than the kernel support and sorted by cell
-(x fastest), so the three cells of one row of the 3x3 stencil are contiguous in memory and a
-row is scanned as one index range. Periodic directions use the minimum image convention; the
-grid then has at least three cells in that direction, so no neighbour is found twice.
+Particles are binned into square cells no smaller than support / CELL_REACH and sorted by
+cell (x fastest), so the 2 CELL_REACH + 1 cells of one row of the stencil are contiguous in
+memory and a row is scanned as one index range. Half-support cells (CELL_REACH = 2) test 31 %
+fewer candidates than support-wide ones. Periodic directions use the minimum image
+convention; the grid then has at least 2 CELL_REACH + 1 cells in that direction, so no
+neighbour is found twice.
 """
 
 import numpy as np
 from numba import njit, prange
+
+from . import FASTMATH
+
+CELL_REACH = 2  # cells per kernel support: the stencil is (2 CELL_REACH + 1)^2 cells
 
 
 @njit(inline="always", cache=True)
@@ -65,7 +71,7 @@ def counting_sort(cell_of, cell_start, fill, order):
         cell_of[cell_start[c] : cell_start[c + 1]] = c
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def build_neighbour_lists(
     x, y, cell_of, cell_start, nx, ny, period_x, period_y, support, nbr, nbr_count
 ):
@@ -85,25 +91,26 @@ def build_neighbour_lists(
         ci = c % nx
         cj = c // nx
         count = 0
-        for dj in range(-1, 2):
+        for dj in range(-CELL_REACH, CELL_REACH + 1):
             cj2 = cj + dj
             if cj2 < 0 or cj2 >= ny:
                 if period_y == 0.0:
                     continue
                 cj2 = cj2 % ny
             row = cj2 * nx
-            # Core range: the (clipped) cells ci-1..ci+1 of this row are contiguous.
-            lo0 = cell_start[row + max(ci - 1, 0)]
-            hi0 = cell_start[row + min(ci + 1, nx - 1) + 1]
+            # Core range: the (clipped) cells ci-R..ci+R of this row are contiguous.
+            lo0 = cell_start[row + max(ci - CELL_REACH, 0)]
+            hi0 = cell_start[row + min(ci + CELL_REACH, nx - 1) + 1]
+            # Periodic x: the cells beyond the row's ends, wrapped, are one more range.
             lo1 = 0
             hi1 = 0
             if period_x > 0.0:
-                if ci == 0:
-                    lo1 = cell_start[row + nx - 1]
+                if ci - CELL_REACH < 0:
+                    lo1 = cell_start[row + nx + ci - CELL_REACH]
                     hi1 = cell_start[row + nx]
-                elif ci == nx - 1:
+                elif ci + CELL_REACH > nx - 1:
                     lo1 = cell_start[row]
-                    hi1 = cell_start[row + 1]
+                    hi1 = cell_start[row + ci + CELL_REACH - nx + 1]
             for seg in range(2):
                 lo = lo0 if seg == 0 else lo1
                 hi = hi0 if seg == 0 else hi1

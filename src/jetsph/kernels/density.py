@@ -3,12 +3,13 @@
 from numba import njit, prange
 
 from ..particles import FLUID
+from . import FASTMATH
 from .cells import wrap_delta
 from .eos import tait_pressure
 from .quintic import w_value
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def density_pass(
     kind, phase, m, x, y, nbr, nbr_count, inv_h, period_x, period_y,
     rho0, sound_speed, gamma, p_back, rho, p, vol,

@@ -17,6 +17,7 @@ from functools import cache
 from numba import njit, prange
 
 from ..particles import FLUID, WALL_FREE_SLIP
+from . import FASTMATH
 from .cells import wrap_delta
 from .quintic import f_value, w_value
 
@@ -38,7 +39,7 @@ def make_force_pass(
     K = VISCOUS_K_2D
     monaghan = viscous_operator == "monaghan"
 
-    @njit(parallel=True)
+    @njit(parallel=True, fastmath=set(FASTMATH))
     def force_pass(
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
         gx, gy, mu, ax, ay, gc,

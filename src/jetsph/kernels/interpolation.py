@@ -2,11 +2,12 @@
 
 from numba import njit, prange
 
+from . import FASTMATH
 from .cells import wrap_delta
 from .quintic import w_value
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def interpolate_at_particles(x, y, vol, f, nbr, nbr_count, inv_h, period_x, period_y, out):
     """out_a = sum_b V_b f_b W_ab over the neighbours and a itself (Eq. 4).
 

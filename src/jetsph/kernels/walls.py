@@ -11,12 +11,13 @@ Walls here move at a constant prescribed velocity, so a_w = 0.
 from numba import njit, prange
 
 from ..particles import FLUID, WALL_NO_SLIP
+from . import FASTMATH
 from .cells import wrap_delta
 from .eos import tait_density
 from .quintic import w_value
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def wall_pass(
     kind, phase, m, x, y, u, v, rho, p, vol, u_wall, v_wall, nbr, nbr_count, inv_h,
     period_x, period_y, gx, gy, rho0, sound_speed, gamma, p_back,
