@@ -68,3 +68,16 @@ def test_thread_count_does_not_change_the_result(make_config):
         results.append({k: sim.store[k].copy() for k in sim.store.state_fields})
     for name, values in results[0].items():
         assert values.tobytes() == results[1][name].tobytes(), name
+
+
+def test_a_fresh_run_replaces_the_outputs_of_an_earlier_one(make_config):
+    scene = {"particles_across": 10}
+    output = {"snapshot_interval": 0.001, "checkpoint_interval": 0.002}
+    first = make_config("couette", scene=scene, time={"end": 0.004}, output=output)
+    Simulation(first).run()
+    output = {"snapshot_interval": 0.002}
+    second = make_config("couette", scene=scene, time={"end": 0.002}, output=output)
+    sim = Simulation(second)
+    sim.run()
+    assert len(sim.writer.steps) == 2  # t = 0 and t = 0.002 of the second run only
+    assert load_checkpoint(latest_checkpoint(sim.directory)).time == 0.002

@@ -21,7 +21,13 @@ import yaml
 from . import health
 from .config import ConfigError
 from .integrator import TimeStepControl
-from .io import SnapshotWriter, atomic_write_text, load_checkpoint, save_checkpoint
+from .io import (
+    SnapshotWriter,
+    atomic_write_text,
+    load_checkpoint,
+    remove_checkpoints_after,
+    save_checkpoint,
+)
 from .kernels.integration import max_speed_and_acceleration
 from .models import BodyForce, ParticleShifting
 from .options import Options
@@ -233,6 +239,19 @@ class Simulation:
             self.step, self.t, 100.0 * self.t / t_stop, dt, rate / 1e6, eta_text,
         )  # fmt: skip
 
+    def _clear_previous_outputs(self) -> None:
+        """A run from t = 0 owns its directory: outputs of an earlier run there would mix
+        into its XDMF series and its restarts."""
+        if not self.directory.is_dir():
+            return
+        self.writer.truncate_after(-1)
+        stale = remove_checkpoints_after(self.directory, -1)
+        for path in self.directory.glob("failure*"):  # .txt, .xdmf and the failing state
+            path.unlink(missing_ok=True)
+            stale += 1
+        if stale:
+            log.warning("removed %d outputs of an earlier run in %s", stale, self.directory)
+
     def run(self, restart: bool = False) -> None:
         """The whole run: from t = 0 (or the latest checkpoint) to time.end."""
         from .io import latest_checkpoint
@@ -244,6 +263,7 @@ class Simulation:
             else:
                 self.restore(path)
         if self.step == 0:
+            self._clear_previous_outputs()
             self.initialise()
             self._checked_or_fail()
             if self.snapshot_event.interval is not None:

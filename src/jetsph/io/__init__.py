@@ -8,6 +8,7 @@ from .checkpoints import (
     checkpoint_path,
     latest_checkpoint,
     load_checkpoint,
+    remove_checkpoints_after,
     save_checkpoint,
 )
 from .snapshots import SnapshotWriter, read_snapshot
@@ -23,5 +24,6 @@ __all__ = [
     "latest_checkpoint",
     "load_checkpoint",
     "read_snapshot",
+    "remove_checkpoints_after",
     "save_checkpoint",
 ]

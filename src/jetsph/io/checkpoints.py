@@ -81,6 +81,16 @@ def _list_checkpoints(directory: Path) -> dict[int, Path]:
     return found
 
 
+def remove_checkpoints_after(directory: str | os.PathLike[str], step: int) -> int:
+    """Delete the checkpoints of ``directory`` with a step greater than ``step``; their count."""
+    removed = 0
+    for file_step, path in _list_checkpoints(Path(directory)).items():
+        if file_step > step:
+            path.unlink(missing_ok=True)
+            removed += 1
+    return removed
+
+
 def _scalar_to_hdf5(key: str, value: float | int | str) -> object:
     """Convert a scalar to the exact HDF5 attribute representation used on disk."""
     if isinstance(value, str):
