@@ -82,7 +82,7 @@ def build_neighbour_lists(
     caller can grow the stride and call again. Returns the largest count.
     """
     n = x.shape[0]
-    cap = nbr.shape[1]
+    last = nbr.shape[1] - 1
     support2 = support * support
     for i in prange(n):
         xi = x[i]
@@ -115,13 +115,10 @@ def build_neighbour_lists(
                 lo = lo0 if seg == 0 else lo1
                 hi = hi0 if seg == 0 else hi1
                 for k in range(lo, hi):
-                    if k == i:
-                        continue
                     dx = wrap_delta(xi - x[k], period_x)
                     dy = wrap_delta(yi - y[k], period_y)
-                    if dx * dx + dy * dy < support2:
-                        if count < cap:
-                            nbr[i, count] = k
-                        count += 1
+                    # Branch-free compaction: write k, keep it only if it is a neighbour.
+                    nbr[i, min(count, last)] = k
+                    count += (dx * dx + dy * dy < support2) & (k != i)
         nbr_count[i] = count
     return nbr_count.max()
