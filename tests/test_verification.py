@@ -36,3 +36,30 @@ def test_paper_viscous_operator_misses_poiseuille(make_config):
     err = relative_l2(s["u"][f], sim.setup.exact(s["x"][f], s["y"][f], 1.0))
     print(f"\nEq. 8b Poiseuille steady state at 20 across: relative L2 error {err:.4f}")
     assert 0.1 < err < 0.3
+
+
+def test_taylor_green_without_shifting_loses_the_vortex(make_config):
+    """The paper's scheme alone (no particle shifting) in the Taylor-Green vortex: the
+    lattice breaks down at the stagnation points and the vortex amplitude collapses well
+    before t = 1 (docs/numerics.md). Measured here so that a change to it is noticed."""
+    import math
+
+    import numpy as np
+
+    from jetsph.driver import Simulation
+
+    cfg = make_config(
+        "taylor_green",
+        scene={"particles_across": 25},
+        physics={"shifting": {"enabled": False, "coefficient": 5.0, "max_shift": 0.1}},
+        time={"end": 0.5},
+        run={"max_density_deviation": 1.0},
+    )
+    sim = Simulation(cfg)
+    sim.advance_to(0.5)
+    s = sim.store
+    ue, ve = sim.setup.exact(s["x"], s["y"], 0.0)
+    amp = np.sum(s["u"] * ue + s["v"] * ve) / np.sum(ue**2 + ve**2)
+    ratio = amp / math.exp(sim.setup.info["decay_rate"] * 0.5)
+    print(f"\nTaylor-Green without shifting at 25: amplitude / exact at t = 0.5: {ratio:.3f}")
+    assert ratio < 0.5
