@@ -98,3 +98,17 @@ def test_random_text_gets_a_clear_error(tmp_path, capsys, text):
     path.write_text(text, encoding="utf-8")
     assert main(["-q", "validate", str(path)]) == EXIT_INPUT
     assert "Traceback" not in capsys.readouterr().err
+
+
+def test_bad_thread_count_and_unwritable_output(tmp_path, capsys):
+    import pytest
+
+    with pytest.raises(SystemExit) as info:  # argparse: usage error, exit code 2
+        main(["run", "couette", "--threads", "0"])
+    assert info.value.code == 2
+    assert "expected an integer >= 1" in capsys.readouterr().err
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    code = main(["-q", "run", "couette", "--output", str(blocker / "out")])
+    err = capsys.readouterr().err
+    assert code == EXIT_INPUT and "cannot read or write" in err and "Traceback" not in err

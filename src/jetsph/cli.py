@@ -91,6 +91,17 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {value}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="jetsph", description=__doc__.splitlines()[0])
     parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
@@ -101,7 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("config", help="config file, or a built-in scene name (see 'jetsph scenes')")
     p.add_argument("--restart", action="store_true", help="continue from the latest checkpoint")
     p.add_argument("--output", help="override output.directory")
-    p.add_argument("--threads", type=int, help="override run.threads (numba threads)")
+    p.add_argument("--threads", type=positive_int, help="override run.threads (numba threads)")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("validate", help="check a config and print it with defaults filled in")
@@ -119,9 +130,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_verify)
 
     p = sub.add_parser("bench", help="particle-steps per second and memory per particle")
-    p.add_argument("--particles", type=int, default=40000, help="Taylor-Green particle count")
+    p.add_argument(
+        "--particles", type=positive_int, default=40000, help="Taylor-Green particle count"
+    )
     p.add_argument("--threads", default="1,2", help="comma-separated numba thread counts")
-    p.add_argument("--steps", type=int, default=200, help="timed steps per measurement")
+    p.add_argument("--steps", type=positive_int, default=200, help="timed steps per measurement")
     p.set_defaults(func=cmd_bench)
     return parser
 
@@ -143,6 +156,9 @@ def main(argv: list[str] | None = None) -> int:
     except SimulationError as exc:
         log.error("simulation stopped: %s", exc)
         return EXIT_UNSTABLE
+    except OSError as exc:  # e.g. an output directory that cannot be written
+        log.error("cannot read or write %s: %s", exc.filename or "a file", exc.strerror or exc)
+        return EXIT_INPUT
 
 
 if __name__ == "__main__":

@@ -113,7 +113,13 @@ class Simulation:
         self.step = 0
         self.u_max = 0.0
         self._ready = False
-        numba.set_num_threads(min(run["threads"], numba.config.NUMBA_NUM_THREADS))
+        threads = min(run["threads"], numba.config.NUMBA_NUM_THREADS)
+        if threads < run["threads"]:
+            log.warning(
+                "run.threads = %d, but numba has %d threads (NUMBA_NUM_THREADS): using %d",
+                run["threads"], numba.config.NUMBA_NUM_THREADS, threads,
+            )  # fmt: skip
+        numba.set_num_threads(threads)
 
     # -- state ----------------------------------------------------------------------------
     @property
@@ -256,6 +262,7 @@ class Simulation:
         """The whole run: from t = 0 (or the latest checkpoint) to time.end."""
         from .io import latest_checkpoint
 
+        self.directory.mkdir(parents=True, exist_ok=True)  # fail on a bad path before compute
         if restart:
             path = latest_checkpoint(self.directory)
             if path is None:
