@@ -29,8 +29,6 @@ from .io import (
     save_checkpoint,
 )
 from .kernels.integration import max_speed_and_acceleration
-from .models import BodyForce, ParticleShifting
-from .options import Options
 from .particles import CORE_FIELDS, FLUID, ParticleStore
 from .phases import PhaseTable
 from .scenes import SCENES
@@ -84,14 +82,11 @@ class Simulation:
         self.store = ParticleStore(n, specs)
         self.store.load(self.setup.particles)
         self.phases = PhaseTable.from_config(config["phases"])
-        self.options = Options.from_models(models)
-        body = next((m for m in models if isinstance(m, BodyForce)), BodyForce())
-        physics = config["physics"]
         self.stepper = Stepper(
-            self.store, self.setup.domain, self.setup.dx, self.phases, self.options, body,
-            physics["background_pressure"],
-            next((m for m in models if isinstance(m, ParticleShifting)), None),
+            self.store, self.setup.domain, self.setup.dx, self.phases, models,
+            config["physics"]["background_pressure"],
         )  # fmt: skip
+        self.options = self.stepper.options
         tc = config["time"]
         self.control = TimeStepControl(
             h=self.setup.dx, c_max=self.phases.c_max, nu_max=self.phases.nu_max,

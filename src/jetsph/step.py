@@ -8,7 +8,7 @@ the halo copies of exactly the fields the next stage reads: nothing in a serial 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,12 +18,16 @@ from .kernels.density import density_pass
 from .kernels.forces import make_force_pass
 from .kernels.integration import kick, kick_drift, shift_particles
 from .kernels.walls import wall_pass
-from .models import BodyForce, ParticleShifting
+from .models import BodyForce, Model, ParticleShifting
 from .neighbours import NeighbourSearch
 from .options import Options
 from .parallel import SerialSync
 from .particles import ParticleStore
 from .phases import PhaseTable
+
+
+def _first(models: Sequence[Model], kind: type) -> Model | None:
+    return next((m for m in models if isinstance(m, kind)), None)
 
 
 @dataclass
@@ -43,10 +47,8 @@ class Stepper:
         domain: Domain,
         h: float,
         phases: PhaseTable,
-        options: Options,
-        body_force: BodyForce,
+        models: Sequence[Model],
         background_pressure: float,
-        shifting: ParticleShifting | None = None,
         sync: SerialSync | None = None,
     ):
         self.store = store
@@ -54,12 +56,12 @@ class Stepper:
         self.h = h
         self.inv_h = 1.0 / h
         self.phases = phases
-        self.options = options
-        self.body_force = body_force
+        self.options = options = Options.from_models(models)
+        self.body_force = _first(models, BodyForce) or BodyForce()
         self.p_back = background_pressure
-        self.shifting = shifting
+        self.shifting = _first(models, ParticleShifting)
         # grad C and grad u for the shift: only allocated when the scene shifts particles.
-        self._shift_gradients = np.zeros((store.n if shifting else 0, 6))
+        self._shift_gradients = np.zeros((store.n if self.shifting else 0, 6))
         self.sync = sync or SerialSync()
         self.search = NeighbourSearch(domain, h, store.n)
         self._force_pass = make_force_pass(
