@@ -13,14 +13,7 @@ import numpy as np
 import pytest
 
 from jetsph.kernels.forces import ETA_OVER_H, VISCOUS_K_2D
-from jetsph.kernels.quintic import (
-    SUPPORT_RADIUS,
-    dw_dr,
-    f_value,
-    w_dq,
-    w_value,
-    w_value_and_f,
-)
+from jetsph.kernels.quintic import NORM_2D, SUPPORT_RADIUS, f_value, w_dq, w_value
 
 H_VALUES = (1.0, 0.0137)
 
@@ -36,6 +29,11 @@ def kernel_f(r: np.ndarray, h: float) -> np.ndarray:
     """F = (dW/dr) / r at distances r > 0."""
     r = np.asarray(r, dtype=float)
     return np.array([f_value(ri, 1.0 / h) for ri in r.ravel()]).reshape(r.shape)
+
+
+def dw_dr(r: float, inv_h: float) -> float:
+    """dW/dr from the kernel's dW/dq: sigma / h * w_dq(r / h)."""
+    return NORM_2D * inv_h**3 * w_dq(r * inv_h)
 
 
 def kernel_dwdr(r: np.ndarray, h: float) -> np.ndarray:
@@ -119,14 +117,10 @@ def test_derivatives_match_finite_differences(h):
     fd = (kernel_w(r + step, h) - kernel_w(r - step, h)) / (2.0 * step)
     err_f = np.max(np.abs(kernel_f(r, h) * r - fd) / np.abs(fd))
     err_d = np.max(np.abs(kernel_dwdr(r, h) - fd) / np.abs(fd))
-    pairs = np.array([w_value_and_f(ri, 1.0 / h) for ri in r])
     print(f"h = {h}: max rel err F r vs FD {err_f:.2e}, dw_dr vs FD {err_d:.2e}")
     assert np.all(fd < 0.0)  # W decreases strictly on (0, 3h)
     assert err_f < 1e-6
     assert err_d < 1e-6
-    # The combined kernel returns the same numbers as the separate ones (same formulas).
-    np.testing.assert_allclose(pairs[:, 0], kernel_w(r, h), rtol=1e-14, atol=0.0)
-    np.testing.assert_allclose(pairs[:, 1], kernel_f(r, h), rtol=1e-14, atol=0.0)
 
 
 def test_compact_support_and_continuity():

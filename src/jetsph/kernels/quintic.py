@@ -4,7 +4,7 @@ W(r, h) = sigma * [(3-q)^5 - 6 (2-q)^5 + 15 (1-q)^5],  q = r/h, each bracket ter
 while positive, support radius 3h, sigma = 7 / (478 pi h^2) in 2D.
 
 The gradient of Eq. 5a is grad_a W_ab = (dW/dr) r_ab / r = F_ab r_ab; the kernels below
-return W and F = (dW/dr)/r so that a force pass needs one call per pair.
+return W, dW/dq and F = (dW/dr)/r.
 """
 
 import math
@@ -48,21 +48,7 @@ def w_dq(q: float) -> float:
 
 
 @njit(inline="always", cache=True)
-def w_value_and_f(r: float, inv_h: float) -> tuple[float, float]:
-    """(W, F) at distance r > 0, with F = (dW/dr) / r so that grad_a W_ab = F * r_ab."""
-    q = r * inv_h
-    inv_h2 = inv_h * inv_h
-    return w_value(q, inv_h2), NORM_2D * inv_h2 * inv_h * w_dq(q) / r
-
-
-@njit(inline="always", cache=True)
 def f_value(r: float, inv_h: float) -> float:
     """F = (dW/dr) / r at distance r > 0 (Eq. 5a, 8a, 8b use grad W = F r_ab)."""
     q = r * inv_h
     return NORM_2D * inv_h * inv_h * inv_h * w_dq(q) / r
-
-
-@njit(inline="always", cache=True)
-def dw_dr(r: float, inv_h: float) -> float:
-    """dW/dr, the radial derivative used by the Laplacian of Eq. 5b."""
-    return NORM_2D * inv_h * inv_h * inv_h * w_dq(r * inv_h)
