@@ -6,8 +6,9 @@ body forces. Built by a factory over frozen flags so that switched-off terms com
   mu_ab = 2 rho_a rho_b / (rho_a + rho_b) (nu_a + nu_b) / 2                 (Eq. 10)
   du_a/dt = (f_p + f_v) / rho_a + g
 
-with K = 8 in 2D and eta = 0.1 h. The default viscous term is instead the Morris, Fox & Zhu
-(1997) form f_v = 2 sum_b V_b mu_ab F_ab u_ab (grad W_ab = F_ab r_ab), see NewtonianViscosity.
+with K = 8 in 2D and eta = 0.1 h. The default viscous term is instead mu_ab times the
+Laplacian of Eq. 5b, f_v = 2 sum_b V_b mu_ab F_ab u_ab (grad W_ab = F_ab r_ab; Morris, Fox &
+Zhu 1997), see NewtonianViscosity.
 Since rho_a = m_a / V_a exactly (Eq. 6), m_a du_a/dt is V_a (f_p + f_v): antisymmetric in a
 and b, so momentum is conserved to round-off.
 """

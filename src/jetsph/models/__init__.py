@@ -36,7 +36,8 @@ class NewtonianViscosity(Model):
     """Viscous force with the inter-particle viscosity of Eq. 10.
 
     operator 'monaghan' is the paper's Eq. 8b, K sum V_b mu_ab (u_ab.r_ab)/(r^2+eta^2) grad W;
-    'morris' is Morris, Fox & Zhu (1997), 2 sum V_b mu_ab F_ab u_ab. Both give
+    'morris' is mu_ab times the Laplacian of Eq. 5b (Brookshaw 1985; Morris, Fox & Zhu 1997),
+    2 sum V_b mu_ab F_ab u_ab. Both give
     the Laplacian for a divergence-free field in the continuum limit; see docs/numerics.md
     for why the default is 'morris' (lattice error of Eq. 8b at h = dx).
     """
