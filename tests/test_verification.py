@@ -63,3 +63,16 @@ def test_taylor_green_without_shifting_loses_the_vortex(make_config):
     ratio = amp / math.exp(sim.setup.info["decay_rate"] * 0.5)
     print(f"\nTaylor-Green without shifting at 25: amplitude / exact at t = 0.5: {ratio:.3f}")
     assert ratio < 0.5
+
+
+def test_verify_command_writes_the_csv(tmp_path):
+    """`jetsph verify` on one rung: a CSV row with error, wall time and verdict."""
+    import csv
+
+    from jetsph.cli import main
+
+    path = tmp_path / "v.csv"
+    assert main(["-q", "verify", "--cases", "couette", "--ladder", "40", "--csv", str(path)]) == 0
+    (row,) = list(csv.DictReader(path.open()))
+    assert row["case"] == "couette" and row["resolution"] == "40" and row["passed"] == "True"
+    assert float(row["error"]) < 0.02 and float(row["wall_time_s"]) > 0

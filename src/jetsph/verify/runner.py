@@ -65,7 +65,21 @@ def run_verification(
             previous = row
             rows.append(row)
             write_csv(rows, csv_path)  # after each run: a killed ladder keeps what it did
+    log.info("verification summary (%s):\n%s", csv_path, summary(rows))
     return rows
+
+
+def summary(rows: list[dict]) -> str:
+    """One line per run: case, resolution, error, observed order, verdict, wall time."""
+    lines = [f"{'case':14s} {'n':>5s} {'error':>10s} {'order':>6s} {'verdict':>11s} {'wall s':>7s}"]
+    for r in rows:
+        order = f"{r['observed_order']:.2f}" if r["observed_order"] != "" else ""
+        verdict = {True: "pass", False: "FAIL", "": "not claimed"}[r["passed"]]
+        lines.append(
+            f"{r['case']:14s} {r['resolution']:5d} {r['error']:10.3e} {order:>6s} "
+            f"{verdict:>11s} {r['wall_time_s']:7.1f}"
+        )
+    return "\n".join(lines)
 
 
 def write_csv(rows: list[dict], path: Path) -> None:
