@@ -3,11 +3,13 @@ traceback; a good one runs and writes its outputs."""
 
 import string
 
+import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from jetsph.cli import EXIT_INPUT, builtin_config, main
+from jetsph.cli import EXIT_INPUT, EXIT_UNSTABLE, builtin_config, main
+from jetsph.scenes import SCENES
 
 BASE = yaml.safe_load(builtin_config("couette").read_text())
 
@@ -40,52 +42,73 @@ def test_unknown_key_names_field(tmp_path, capsys):
     assert "time.cfll: unknown key" in err and "Traceback" not in err
 
 
-def _mutations():
-    leaves = st.one_of(
-        st.none(), st.booleans(), st.integers(-10**6, 10**6),
-        st.floats(allow_nan=True, allow_infinity=True), st.text(string.printable, max_size=8),
-        st.lists(st.integers(), max_size=3),
-    )  # fmt: skip
-    paths = st.sampled_from(
-        [("scene", "width"), ("scene", "particles_across"), ("scene", "type"),
-         ("phases", 0, "density"), ("phases", 0, "sound_speed"), ("time", "end"),
-         ("output", "directory"), ("physics",), ("scene", "wall_velocity"), ("phases",),
-         ("time",), ("run", "threads"), ("scene", "length_particles")]
-    )  # fmt: skip
-    return st.lists(st.tuples(paths, leaves, st.booleans()), min_size=1, max_size=3)
+SCENE_BASES = {name: yaml.safe_load(builtin_config(name).read_text()) for name in SCENES}
 
 
-@settings(max_examples=60, deadline=None, derandomize=True,
+def _leaf_paths(node, prefix=()):
+    """Every path to a leaf of a config (dict keys and list indices)."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            yield from _leaf_paths(value, (*prefix, key))
+    elif isinstance(node, list) and node and isinstance(node[0], dict):
+        for index, value in enumerate(node):
+            yield from _leaf_paths(value, (*prefix, index))
+    else:
+        yield prefix
+
+
+LEAVES = st.one_of(
+    st.none(), st.booleans(), st.integers(-10, 500),
+    st.floats(allow_nan=True, allow_infinity=True), st.text(string.printable, max_size=8),
+    st.lists(st.integers(-3, 3), max_size=3), st.dictionaries(st.text(max_size=3), st.none()),
+)  # fmt: skip
+
+
+def _apply(cfg, path, value, action):
+    """Set, delete, or add an unknown key beside, the node at path (a no-op when absent)."""
+    node = cfg
+    for key in path[:-1]:
+        try:
+            node = node[key]
+        except (KeyError, IndexError, TypeError):
+            return
+    if not isinstance(node, dict | list):
+        return
+    if action == "delete" and isinstance(node, dict):
+        node.pop(path[-1], None)
+    elif action == "unknown" and isinstance(node, dict):
+        node["zz_" + str(path[-1])] = value
+    else:
+        try:
+            node[path[-1]] = value
+        except (IndexError, TypeError):
+            return
+
+
+@pytest.mark.parametrize("scene", sorted(SCENE_BASES))
+@settings(max_examples=40, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture])  # fmt: skip
-@given(_mutations())
-def test_malformed_configs_get_a_clear_error(tmp_path, capsys, mutations):
+@given(data=st.data())
+def test_malformed_configs_get_a_clear_error(scene, tmp_path, capsys, data):
+    """Random edits of every leaf of each built-in config: a clear error (exit 2), or a run
+    that does its two steps (0) or is stopped with a diagnosis (3); never a traceback."""
     import copy
 
-    cfg = copy.deepcopy(BASE)
+    cfg = copy.deepcopy(SCENE_BASES[scene])
     cfg["output"] = {"directory": str(tmp_path / "never")}
     cfg["time"] = {"end": 1.0e-9, "max_steps": 2}  # a mutation that stays valid runs briefly
-    for path, value, delete in mutations:
-        node = cfg
-        for key in path[:-1]:
-            if isinstance(node, dict):
-                node = node.setdefault(key, {})
-            elif isinstance(node, list) and node:
-                node = node[0]
-            else:
-                break
-        if isinstance(node, dict):
-            if delete:
-                node.pop(path[-1], None)
-            else:
-                node[path[-1]] = value
-        elif isinstance(node, list) and node:
-            node[0] = value
+    paths = sorted(set(_leaf_paths(cfg)), key=str)
+    actions = st.sampled_from(["set", "delete", "unknown"])
+    edit = st.tuples(st.sampled_from(paths), LEAVES, actions)
+    edits = data.draw(st.lists(edit, min_size=1, max_size=3))
+    for path, value, action in edits:
+        _apply(cfg, path, value, action)
     path = tmp_path / "m.yaml"
     path.write_text(yaml.safe_dump(cfg))
     code = main(["-q", "run", str(path)])
     err = capsys.readouterr().err
     assert "Traceback" not in err
-    assert code in (0, EXIT_INPUT)
+    assert code in (0, EXIT_INPUT, EXIT_UNSTABLE)
     if code == EXIT_INPUT:
         assert "config error" in err
 
@@ -101,8 +124,6 @@ def test_random_text_gets_a_clear_error(tmp_path, capsys, text):
 
 
 def test_bad_thread_count_and_unwritable_output(tmp_path, capsys):
-    import pytest
-
     with pytest.raises(SystemExit) as info:  # argparse: usage error, exit code 2
         main(["run", "couette", "--threads", "0"])
     assert info.value.code == 2

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..config import ConfigError
 from ..domain import Domain
 from ..kernels.quintic import SUPPORT_RADIUS, w_value
 from ..models import (
@@ -21,6 +23,7 @@ from ..particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
 
 WALL_KINDS = {"no-slip": WALL_NO_SLIP, "free-slip": WALL_FREE_SLIP}
 WALL_LAYERS = int(SUPPORT_RADIUS)  # wall depth = kernel support (h = dx)
+BYTES_PER_PARTICLE = 400  # measured peak: 376 B (jetsph bench), with margin
 
 
 @dataclass(frozen=True)
@@ -76,10 +79,29 @@ def lattice_volume(dx: float) -> float:
     return 1.0 / sum(w_value(q * inv_h, inv_h * inv_h) for q in r)
 
 
+def physical_memory() -> int | None:
+    """Bytes of physical memory of this machine (None where the OS does not say)."""
+    try:
+        return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
 def lattice(lo: tuple[float, float], hi: tuple[float, float], dx: float) -> np.ndarray:
-    """Cell-centred square lattice filling [lo, hi] (points at lo + (i + 1/2) dx)."""
+    """Cell-centred square lattice filling [lo, hi] (points at lo + (i + 1/2) dx).
+
+    A scene too large for this machine is refused before anything is allocated.
+    """
     nx = int(round((hi[0] - lo[0]) / dx))
     ny = int(round((hi[1] - lo[1]) / dx))
+    memory = physical_memory()
+    if memory is not None and nx * ny * BYTES_PER_PARTICLE > memory:
+        raise ConfigError(
+            f"scene: {nx} x {ny} = {nx * ny:.3g} particles need about"
+            f" {nx * ny * BYTES_PER_PARTICLE / 2**30:.1f} GiB ({BYTES_PER_PARTICLE} B each),"
+            f" more than the {memory / 2**30:.1f} GiB of this machine; allowed: fewer"
+            " particles (particles_across, the box size)"
+        )
     xs = lo[0] + (np.arange(nx) + 0.5) * dx
     ys = lo[1] + (np.arange(ny) + 0.5) * dx
     X, Y = np.meshgrid(xs, ys)

@@ -4,7 +4,10 @@ With scene.walls: free-slip the walls exert no shear and the fluid accelerates a
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
+
+import numpy as np
 
 from ..verify.exact import poiseuille_startup
 from .base import SceneSetup
@@ -19,6 +22,10 @@ def build(config: Mapping) -> SceneSetup:
     nu = ph["viscosity"] / ph["density"]
     width = float(config["scene"]["width"])
     force = float(config["physics"]["body_force"][0])
-    setup.exact = lambda x, y, t: poiseuille_startup(y, t, width, nu, force)
-    setup.info = {"u_max_steady": force * width**2 / (8.0 * nu)}
+    if nu > 0:
+        setup.exact = lambda x, y, t: poiseuille_startup(y, t, width, nu, force)
+        setup.info = {"u_max_steady": force * width**2 / (8.0 * nu)}
+    else:  # inviscid: the whole channel accelerates as a plug
+        setup.exact = lambda x, y, t: np.full_like(np.asarray(y, dtype=float), force * t)
+        setup.info = {"u_max_steady": math.inf}
     return setup

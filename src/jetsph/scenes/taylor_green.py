@@ -12,6 +12,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from ..config import ConfigError
 from ..domain import Domain
 from .base import PHASE_SCHEMA, SceneSetup, box_particles, common_models, phase_index
 
@@ -59,6 +60,13 @@ def build(config: Mapping) -> SceneSetup:
         # p = -rho0 U^2/4 (cos 2kx + cos 2ky) on top of p_back, on the lattice volume.
         p = -ph["density"] * U * U / 4.0 * (np.cos(2 * k * x) + np.cos(2 * k * y))
         stiffness = ph["density"] * ph["sound_speed"] ** 2 / ph["gamma"]
+        if ph["density"] * U * U / 2.0 >= stiffness:
+            raise ConfigError(
+                f"scene.initial_pressure: 'exact' needs a pressure swing rho0 U^2/2 below the"
+                f" Tait stiffness rho0 c^2/gamma; allowed: phases.sound_speed >"
+                f" {U * math.sqrt(ph['gamma'] / 2.0):.4g} m/s (c >= 10 U recommended), or"
+                f" initial_pressure: uniform"
+            )
         parts["m"] *= (1.0 + p / stiffness) ** (1.0 / ph["gamma"])
     nu = ph["viscosity"] / ph["density"]
     decay = -2.0 * k * k * nu  # = -8 pi^2 nu / L^2
