@@ -244,7 +244,8 @@ class SnapshotWriter:
                 removed += 1
         self._index = {s: info for s, info in self._index.items() if s <= step}
         self._write_xdmf()
-        logger.info("removed %d snapshots after step %d in %s", removed, step, self.directory)
+        if removed:
+            logger.info("removed %d snapshots after step %d in %s", removed, step, self.directory)
 
     def _existing_files(self) -> dict[int, Path]:
         """Snapshot files of this prefix in the directory, keyed by step."""
