@@ -49,3 +49,15 @@ def test_particle_through_a_wall_is_diagnosed(make_config):
     sim.store["v"][i] = -1.0  # one step of 1 ms carries it 10 dx, through the lower wall
     with pytest.raises(SimulationError, match="left the fluid region"):
         sim.advance_to(1.0, max_steps=1)
+
+
+def test_a_run_without_checkpoint_interval_still_keeps_a_good_state(make_config):
+    """Checkpoints default to ten per run, so a failure keeps a recent healthy state."""
+    cfg = make_config("taylor_green", scene={"particles_across": 20}, time={"end": 0.5, "dt": 0.01})
+    del cfg["output"]["checkpoint_interval"]  # the built-in config sets one
+    sim = Simulation(cfg)
+    with pytest.raises(SimulationError) as info:
+        sim.run()
+    good = load_checkpoint(latest_checkpoint(sim.directory))
+    print(f"\nfailed at step {info.value.step}; last good checkpoint at step {good.step}")
+    assert 0 < good.step < info.value.step

@@ -48,6 +48,7 @@ OUTPUT_FIELDS = {
     "kind": ("kind",),
     "phase": ("phase",),
 }
+DEFAULT_CHECKPOINTS = 10
 # Config blocks a restart must share with the checkpoint (the rest may change, e.g. time.end).
 RESTART_INVARIANT = ("scene", "phases", "physics")
 
@@ -100,7 +101,10 @@ class Simulation:
         out = config["output"]
         self.directory = Path(out["directory"])
         self.snapshot_event = _Event(out.get("snapshot_interval"))
-        self.checkpoint_event = _Event(out.get("checkpoint_interval"))
+        # Default: ten checkpoints per run, so that a failing run keeps a recent good state.
+        self.checkpoint_event = _Event(
+            out.get("checkpoint_interval", config["time"]["end"] / DEFAULT_CHECKPOINTS)
+        )
         self._writer: SnapshotWriter | None = None
         self._checkpoint_step = -1
         self.n_fluid = int(np.count_nonzero(self.store["kind"] == FLUID))

@@ -214,8 +214,8 @@ RUN_SCHEMA: dict[str, Any] = {
                     "type": "number",
                     "exclusiveMinimum": 0,
                     "description": (
-                        "simulated time in s between checkpoints, 0 < interval <= time.end "
-                        "(absent: at the end only)"
+                        "simulated time in s between checkpoints, > 0 "
+                        "(absent: time.end / 10, so a failing run keeps a recent good state)"
                     ),
                 },
                 "fields": {

@@ -33,7 +33,7 @@ def case_config(scene: str, resolution: int, directory: Path, **scene_overrides)
     config["scene"].update(scene_overrides)
     config["output"] = {**config["output"], "directory": str(directory)}
     config["output"].pop("snapshot_interval", None)
-    config["output"].pop("checkpoint_interval", None)
+    config["output"]["checkpoint_interval"] = math.inf  # verification runs are not restarted
     config["run"]["progress_interval"] = 0.0
     return config
 
