@@ -24,6 +24,7 @@ from .integrator import TimeStepControl
 from .io import (
     SnapshotWriter,
     atomic_write_text,
+    latest_checkpoint,
     load_checkpoint,
     remove_checkpoints_after,
     save_checkpoint,
@@ -259,8 +260,6 @@ class Simulation:
 
     def run(self, restart: bool = False) -> None:
         """The whole run: from t = 0 (or the latest checkpoint) to time.end."""
-        from .io import latest_checkpoint
-
         self.directory.mkdir(parents=True, exist_ok=True)  # fail on a bad path before compute
         if restart:
             path = latest_checkpoint(self.directory)
