@@ -6,9 +6,8 @@ import copy
 
 import pytest
 
-from jetsph.cli import builtin_config
 from jetsph.config import load_config, validate_config
-from jetsph.scenes import scene_schemas
+from jetsph.scenes import builtin_config, scene_schemas
 
 
 def scene_config(scene_type: str, directory, /, **overrides) -> dict:

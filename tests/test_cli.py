@@ -8,8 +8,8 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from jetsph.cli import EXIT_INPUT, EXIT_UNSTABLE, builtin_config, main
-from jetsph.scenes import SCENES
+from jetsph.cli import EXIT_INPUT, EXIT_UNSTABLE, main
+from jetsph.scenes import SCENES, builtin_config
 
 BASE = yaml.safe_load(builtin_config("couette").read_text())
 

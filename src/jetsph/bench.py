@@ -16,6 +16,10 @@ import sys
 import tempfile
 import time
 
+from .config import load_config, validate_config
+from .driver import Simulation
+from .scenes import builtin_config, scene_schemas
+
 log = logging.getLogger(__name__)
 
 WARMUP_STEPS = 5  # compiles the kernels and fills the buffers before timing
@@ -24,14 +28,7 @@ SMALL_SIDE = 20  # the small run of the memory slope
 
 def measure(side: int, steps: int, threads: int) -> dict:
     """Time `steps` Taylor-Green steps of side x side particles on `threads` threads."""
-    from .config import validate_config
-    from .driver import Simulation
-    from .scenes import scene_schemas
-
     with tempfile.TemporaryDirectory() as tmp:
-        from .cli import builtin_config
-        from .config import load_config
-
         config = load_config(builtin_config("taylor_green"), scene_schemas())
         config["scene"]["particles_across"] = side
         config["output"] = {"directory": tmp}

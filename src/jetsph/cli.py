@@ -9,7 +9,6 @@ import argparse
 import copy
 import logging
 import sys
-from importlib import resources
 from pathlib import Path
 
 import yaml
@@ -17,17 +16,12 @@ import yaml
 from .config import ConfigError, load_config
 from .health import SimulationError
 from .io import CheckpointError
-from .scenes import SCENES, scene_schemas
+from .scenes import SCENES, builtin_config, scene_schemas
 
 log = logging.getLogger("jetsph")
 
 EXIT_INPUT = 2
 EXIT_UNSTABLE = 3
-
-
-def builtin_config(name: str) -> Path:
-    """Path of the default config shipped with a scene."""
-    return Path(str(resources.files("jetsph.scenes") / "configs" / f"{name}.yaml"))
 
 
 def resolve_config_path(arg: str) -> Path:

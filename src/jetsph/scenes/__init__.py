@@ -5,6 +5,8 @@ A scene module has SCHEMA (the JSON schema of its `scene` block) and build(confi
 
 from __future__ import annotations
 
+from importlib import resources
+from pathlib import Path
 from types import ModuleType
 
 from . import couette, hydrostatic, poiseuille, taylor_green
@@ -19,3 +21,8 @@ SCENES: dict[str, ModuleType] = {
 
 def scene_schemas() -> dict[str, dict]:
     return {name: module.SCHEMA for name, module in SCENES.items()}
+
+
+def builtin_config(name: str) -> Path:
+    """Path of the default config shipped with a scene."""
+    return Path(str(resources.files(__name__) / "configs" / f"{name}.yaml"))

@@ -16,7 +16,7 @@ import numpy as np
 from ..config import load_config
 from ..driver import Simulation
 from ..kernels.interpolation import interpolate_at_particles
-from ..scenes import scene_schemas
+from ..scenes import builtin_config, scene_schemas
 from .exact import relative_l2
 
 MORRIS_TIMES = (0.0225, 0.1125, 0.225)  # Morris, Fox & Zhu (1997), Fig. 3 and 4
@@ -25,8 +25,6 @@ STEADY_TIME = 1.0  # L^2/nu = 1 s: the slowest mode has decayed to e^{-pi^2} = 5
 
 def case_config(scene: str, resolution: int, directory: Path, **scene_overrides) -> dict:
     """The built-in config of a scene at `resolution`, with outputs only at the end."""
-    from ..cli import builtin_config
-
     config = load_config(builtin_config(scene), scene_schemas())
     config = copy.deepcopy(config)
     config["scene"]["particles_across"] = resolution
