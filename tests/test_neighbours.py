@@ -225,3 +225,31 @@ def test_pair_just_inside_support_on_cell_boundaries():
     assert d * d < search.support**2  # within the support, by the kernel's own test
     print(f"distance {abs(d)!r}, support {search.support!r}, cells {search.cell_of}")
     assert list(search.nbr_count) == [1, 1]
+
+
+@pytest.mark.parametrize("extra", [0, 1, 2])
+def test_a_particle_with_exactly_a_full_stride(extra):
+    """Regression: a particle with exactly `capacity` neighbours, scanned before further
+    candidates that are not neighbours, used to keep a list whose last entry had been
+    overwritten by the compaction's scratch write. A full stride must grow as well."""
+    rng = np.random.default_rng(extra)
+    capacity = 12
+    support = SUPPORT_RADIUS * H
+    # particle 0 at the centre, capacity - 1 + extra neighbours on a ring at 0.95 support
+    # (each ring particle sees only a few others, so particle 0 has the largest count), and
+    # candidates outside the support all around it (rejected: the scratch writes)
+    n_in = capacity - 1 + extra
+    ang = np.linspace(0.0, 2 * np.pi, n_in, endpoint=False) + 0.1
+    ang_out = np.linspace(0.0, 2 * np.pi, 8, endpoint=False) + rng.uniform(0, 0.5)
+    rad_out = support * rng.uniform(1.02, 1.1, 8)
+    x = np.concatenate([[0.5], 0.5 + 0.95 * support * np.cos(ang), 0.5 + rad_out * np.cos(ang_out)])
+    y = np.concatenate([[0.5], 0.5 + 0.95 * support * np.sin(ang), 0.5 + rad_out * np.sin(ang_out)])
+    domain = Domain((0.0, 0.0), (1.0, 1.0), (False, False), margin=3 * H)
+    search = NeighbourSearch(domain, H, len(x), capacity=capacity)
+    store = make_store(x, y)
+    search.update(store)
+    expected = brute_force(store["x"], store["y"], 0.0, 0.0, SUPPORT_RADIUS * H)
+    for i, want in enumerate(expected):
+        got = np.sort(search.nbr[i, : search.nbr_count[i]])
+        np.testing.assert_array_equal(got, want)
+    assert search.nbr.shape[1] > search.nbr_count.max()

@@ -51,7 +51,8 @@ class NeighbourSearch:
                 x, y, self.cell_of, self.cell_start, g.shape[0], g.shape[1],
                 self.period_x, self.period_y, self.support, self.nbr, self.nbr_count,
             )  # fmt: skip
-            if most <= self.nbr.shape[1]:
+            # The last slot is the compaction's scratch: a full stride means "grow" too.
+            if most < self.nbr.shape[1]:
                 return
             capacity = int(most * 1.25) + 1
             log.info("neighbour stride grows from %d to %d", self.nbr.shape[1], capacity)

@@ -77,9 +77,10 @@ def build_neighbour_lists(
 ):
     """Fixed-stride neighbour lists: nbr[i, :nbr_count[i]] are the particles within support.
 
-    Must run after the particles were sorted by cell. Self is excluded. When a particle has
-    more neighbours than the stride holds, nbr_count still receives the true count, so the
-    caller can grow the stride and call again. Returns the largest count.
+    Must run after the particles were sorted by cell. Self is excluded. The last slot of the
+    stride is scratch of the branch-free compaction, so the lists are complete only while
+    every count is below the stride; nbr_count always receives the true count, so the
+    caller grows the stride and calls again otherwise. Returns the largest count.
     """
     n = x.shape[0]
     last = nbr.shape[1] - 1
