@@ -336,3 +336,14 @@ def test_force_pass_viscous_term_on_shear_wave(operator, tmp_path):
     assert err_y < 1e-9
     ratio = G / (-nu * k * k)
     assert (0.95 < ratio < 1.0) if operator == "morris" else (0.78 < ratio < 0.86)
+
+
+def test_f_is_finite_for_coincident_particles():
+    """Two particles at the same point must not make NaN: F(0) is the limit W''(0)/h^2
+    (-120 sigma / h^4 unnormalised: d/dq of -5(3-q)^4 + 30(2-q)^4 - 75(1-q)^4 at 0)."""
+    h = 0.02
+    f0 = f_value(0.0, 1.0 / h)
+    limit = NORM_2D / h**4 * (20 * 27 - 120 * 8 + 300)
+    print(f"\nF(0) = {f0:.6e}, limit {limit:.6e}")
+    assert math.isfinite(f0) and abs(f0 / limit - 1.0) < 2e-8
+    assert abs(f_value(1e-6 * h, 1.0 / h) / limit - 1.0) < 2e-8
