@@ -89,10 +89,12 @@ def _apply(cfg, path, value, action):
 @settings(max_examples=40, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture])  # fmt: skip
 @given(data=st.data())
-def test_malformed_configs_get_a_clear_error(scene, tmp_path, capsys, data):
+def test_malformed_configs_get_a_clear_error(scene, tmp_path, capsys, monkeypatch, data):
     """Random edits of every leaf of each built-in config: a clear error (exit 2), or a run
     that does its two steps (0) or is stopped with a diagnosis (3); never a traceback."""
     import copy
+
+    monkeypatch.chdir(tmp_path)  # an edited output.directory is relative: keep it in tmp
 
     cfg = copy.deepcopy(SCENE_BASES[scene])
     cfg["output"] = {"directory": str(tmp_path / "never")}

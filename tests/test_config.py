@@ -93,6 +93,9 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "background_pressure": 0.0,
         "body_force_ramp": 0.0,
         "viscous_operator": "morris",
+        "pressure_operator": "sum",
+        "surface_tension": [],
+        "relaxation": {"duration": 0.0, "timescale": 0.01},
         "shifting": {"enabled": False, "coefficient": 0.5, "max_shift": 0.1},
     }
     assert config["time"] == {
@@ -101,6 +104,7 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "cfl": 0.25,
         "viscous_factor": 0.125,
         "force_factor": 0.25,
+        "capillary_factor": 0.25,
     }
     assert config["output"]["fields"] == ["position", "velocity", "pressure", "density", "kind"]
     assert config["run"] == {

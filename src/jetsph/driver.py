@@ -83,7 +83,7 @@ class Simulation:
         n = len(self.setup.particles["x"])
         self.store = ParticleStore(n, specs)
         self.store.load(self.setup.particles)
-        self.phases = PhaseTable.from_config(config["phases"])
+        self.phases = PhaseTable.from_config(config["phases"], config["physics"]["surface_tension"])
         self.stepper = Stepper(
             self.store, self.setup.domain, self.setup.dx, self.phases, models,
             config["physics"]["background_pressure"],
@@ -93,7 +93,8 @@ class Simulation:
         self.control = TimeStepControl(
             h=self.setup.dx, c_max=self.phases.c_max, nu_max=self.phases.nu_max,
             cfl=tc["cfl"], viscous_factor=tc["viscous_factor"], force_factor=tc["force_factor"],
-            fixed_dt=tc.get("dt"),
+            capillary_factor=tc["capillary_factor"],
+            capillary_pairs=tuple(self.phases.capillary_pairs()), fixed_dt=tc.get("dt"),
         )  # fmt: skip
         run = config["run"]
         self.max_dev = run["max_density_deviation"]

@@ -8,6 +8,9 @@ Limits (Adami, Hu & Adams 2012/2013; Morris et al. 1997), h the smoothing length
   acoustic  dt <= cfl h / (c_max + |u|_max)
   viscous   dt <= viscous_factor h^2 / nu_max
   force     dt <= force_factor sqrt(h / |a|_max)
+  capillary dt <= capillary_factor sqrt(rho_mean h^3 / (2 pi sigma))  per surface-tension
+            pair, rho_mean the mean of the pair's reference densities (Brackbill, Kothe &
+            Zemach 1992; Adami, Hu & Adams 2010)
 """
 
 from __future__ import annotations
@@ -24,6 +27,8 @@ class TimeStepControl:
     cfl: float = 0.25
     viscous_factor: float = 0.125
     force_factor: float = 0.25
+    capillary_factor: float = 0.25
+    capillary_pairs: tuple[tuple[float, float], ...] = ()  # (sigma, rho_mean) per pair
     fixed_dt: float | None = None
 
     def limits(self, u_max: float, a_max: float) -> dict[str, float]:
@@ -33,6 +38,13 @@ class TimeStepControl:
             self.viscous_factor * self.h**2 / self.nu_max if self.nu_max > 0 else math.inf
         )
         out["force"] = self.force_factor * math.sqrt(self.h / a_max) if a_max > 0 else math.inf
+        out["capillary"] = min(
+            (
+                self.capillary_factor * math.sqrt(rho * self.h**3 / (2.0 * math.pi * sigma))
+                for sigma, rho in self.capillary_pairs
+            ),
+            default=math.inf,
+        )
         return out
 
     def dt(self, u_max: float, a_max: float) -> float:

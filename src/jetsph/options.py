@@ -5,7 +5,14 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from .models import AdamiWalls, Model, NewtonianViscosity, ParticleShifting
+from .models import (
+    AdamiWalls,
+    Model,
+    NewtonianViscosity,
+    ParticleShifting,
+    SurfaceTensionCSF,
+    TaitEOS,
+)
 
 
 @dataclass(frozen=True)
@@ -16,14 +23,19 @@ class Options:
     viscous: bool = False
     viscous_operator: str = "morris"
     shifting: bool = False
+    surface_tension: bool = False
+    pressure_operator: str = "sum"
 
     @classmethod
     def from_models(cls, models: Iterable[Model]) -> Options:
         models = tuple(models)
+        eos = [m for m in models if isinstance(m, TaitEOS)]
         viscosity = [m for m in models if isinstance(m, NewtonianViscosity)]
         return cls(
             has_walls=any(isinstance(m, AdamiWalls) for m in models),
             viscous=bool(viscosity),
             viscous_operator=viscosity[0].operator if viscosity else "morris",
             shifting=any(isinstance(m, ParticleShifting) for m in models),
+            surface_tension=any(isinstance(m, SurfaceTensionCSF) for m in models),
+            pressure_operator=eos[0].pressure_operator if eos else "sum",
         )

@@ -67,6 +67,9 @@ class ParticleStore:
     def __getitem__(self, name: str) -> np.ndarray:
         return self.arrays[name]
 
+    def get(self, name: str, default: np.ndarray | None = None) -> np.ndarray | None:
+        return self.arrays.get(name, default)
+
     def __contains__(self, name: str) -> bool:
         return name in self.arrays
 

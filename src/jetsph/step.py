@@ -1,12 +1,15 @@
 """One time step as a fixed sequence of neighbour passes (stages) with sync points.
 
 Stages: neighbours (bin, sort, lists) -> density (Eq. 6, 9) -> walls (Adami 2012, scenes with
-walls only) -> forces (Eq. 7, 8a, 8b, 10). After each stage sits a sync point that refreshes
-the halo copies of exactly the fields the next stage reads: nothing in a serial run.
+walls only) -> interface (colour gradient and normals) -> curvature (both for scenes with
+surface tension only) -> forces (Eq. 7, 8a, 8b, 8c, 10). After each stage sits a sync
+point that refreshes the halo copies of exactly the fields the next stage reads: nothing
+in a serial run.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -16,9 +19,10 @@ import numpy as np
 from .domain import Domain
 from .kernels.density import density_pass
 from .kernels.forces import make_force_pass
-from .kernels.integration import kick, kick_drift, shift_particles
+from .kernels.integration import damp_velocities, kick, kick_drift, shift_particles
+from .kernels.surface_tension import colour_gradient_pass, curvature_pass
 from .kernels.walls import wall_pass
-from .models import BodyForce, Model, ParticleShifting
+from .models import BodyForce, Model, ParticleShifting, VelocityDamping
 from .neighbours import NeighbourSearch
 from .options import Options
 from .parallel import SerialSync
@@ -60,17 +64,25 @@ class Stepper:
         self.body_force = _first(models, BodyForce) or BodyForce()
         self.p_back = background_pressure
         self.shifting = _first(models, ParticleShifting)
+        self.damping = _first(models, VelocityDamping)
         # grad C and grad u for the shift: only allocated when the scene shifts particles.
         self._shift_gradients = np.zeros((store.n if self.shifting else 0, 6))
         self.sync = sync or SerialSync()
         self.search = NeighbourSearch(domain, h, store.n)
         self._force_pass = make_force_pass(
-            options.has_walls, options.viscous, options.viscous_operator, options.shifting
-        )
+            options.has_walls, options.viscous, options.viscous_operator, options.shifting,
+            options.surface_tension, options.pressure_operator,
+        )  # fmt: skip
+        # The force pass has one signature; absent fields are passed as empty arrays.
+        empty = np.zeros(0)
+        self._interface = tuple(store.get(f, empty) for f in ("cx", "cy", "nx", "ny", "kappa"))
         self.stages = [Stage("neighbours", self._neighbours, ("x", "y", "u", "v", "kind"))]
         self.stages.append(Stage("density", self._density, ("rho", "p", "vol")))
         if options.has_walls:
             self.stages.append(Stage("walls", self._walls, ("rho", "p", "vol", "u", "v")))
+        if options.surface_tension:
+            self.stages.append(Stage("interface", self._colour_gradient, ("nx", "ny")))
+            self.stages.append(Stage("curvature", self._curvature, ("kappa",)))
         self.stages.append(Stage("forces", self._forces, ()))
         self.kick_seconds = 0.0
 
@@ -95,13 +107,29 @@ class Stepper:
             ns.period_x, ns.period_y, gx, gy, ph.rho0, ph.sound_speed, ph.gamma, self.p_back,
         )  # fmt: skip
 
+    def _colour_gradient(self, t: float) -> None:
+        s, ph, ns = self.store, self.phases, self.search
+        colour_gradient_pass(
+            s["kind"], s["phase"], s["x"], s["y"], s["rho"], s["vol"], ns.nbr, ns.nbr_count,
+            self.inv_h, ns.period_x, ns.period_y, ph.partner, ph.rho0,
+            s["cx"], s["cy"], s["nx"], s["ny"],
+        )  # fmt: skip
+
+    def _curvature(self, t: float) -> None:
+        s, ns = self.store, self.search
+        curvature_pass(
+            s["kind"], s["phase"], s["x"], s["y"], s["vol"], ns.nbr, ns.nbr_count, self.inv_h,
+            ns.period_x, ns.period_y, self.phases.partner, s["nx"], s["ny"], s["kappa"],
+        )  # fmt: skip
+
     def _forces(self, t: float) -> None:
         s, ns = self.store, self.search
         gx, gy = self.body_force.at(t)
         self._force_pass(
             s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"], s["vol"],
             ns.nbr, ns.nbr_count, self.inv_h, ns.period_x, ns.period_y, gx, gy,
-            self.phases.mu, s["ax"], s["ay"], self._shift_gradients,
+            self.phases.mu, s["ax"], s["ay"], self._shift_gradients, self.phases.partner,
+            self.phases.sigma, *self._interface,
         )  # fmt: skip
 
     # -- the step -------------------------------------------------------------------------
@@ -128,6 +156,8 @@ class Stepper:
         self.evaluate(t + dt)
         t0 = time.perf_counter()
         kick(s["kind"], s["u"], s["v"], s["ax"], s["ay"], dt)
+        if self.damping is not None and t + dt <= self.damping.duration:
+            damp_velocities(s["kind"], s["u"], s["v"], math.exp(-dt / self.damping.timescale))
         if self.shifting is not None:
             sh = self.shifting
             shift_particles(

@@ -115,12 +115,68 @@ RUN_SCHEMA: dict[str, Any] = {
                     "default": 0.0,
                     "description": "time in s over which the body force is ramped up from 0, >= 0",
                 },
+                "pressure_operator": {
+                    "type": "string",
+                    "enum": ["density_weighted", "sum"],
+                    "default": "sum",
+                    "description": "SPH pressure force: 'sum' is the paper's Eq. 8a,"
+                    " 'density_weighted' the inter-particle averaged pressure of Hu & Adams"
+                    " (2006); the same within a phase, see docs/numerics.md",
+                },
                 "viscous_operator": {
                     "type": "string",
                     "enum": ["monaghan", "morris"],
                     "default": "morris",
                     "description": "SPH viscous term: 'monaghan' is the paper's Eq. 8b (K = 8),"
                     " 'morris' the form of Morris, Fox & Zhu (1997); see docs/numerics.md",
+                },
+                "surface_tension": {
+                    "type": "array",
+                    "maxItems": 4,
+                    "default": [],
+                    "description": "surface tension per phase pair (continuum surface force of"
+                    " Adami, Hu & Adams 2010, Eq. 8c); each phase in at most one pair",
+                    "items": {
+                        "type": "object",
+                        "additionalProperties": False,
+                        "required": ["phases", "coefficient"],
+                        "properties": {
+                            "phases": {
+                                "type": "array",
+                                "minItems": 2,
+                                "maxItems": 2,
+                                "items": {"type": "string"},
+                                "description": "names of the two phases of the interface",
+                            },
+                            "coefficient": {
+                                "type": "number",
+                                "exclusiveMinimum": 0,
+                                "description": "surface tension coefficient sigma in N/m, > 0",
+                            },
+                        },
+                    },
+                },
+                "relaxation": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "default": {},
+                    "description": "damped start (not in the paper): for t < duration the fluid"
+                    " velocities decay as exp(-t/timescale), so that a scene settles into the"
+                    " discrete equilibrium of the method before it is measured",
+                    "properties": {
+                        "duration": {
+                            "type": "number",
+                            "minimum": 0,
+                            "default": 0.0,
+                            "description": "damped time in s from t = 0, >= 0 (0: no damping)",
+                        },
+                        "timescale": {
+                            "type": "number",
+                            "exclusiveMinimum": 0,
+                            "default": 0.01,
+                            "description": "e-folding time of the damping in s, > 0",
+                        },
+                    },
                 },
                 "shifting": {
                     "type": "object",
@@ -178,6 +234,13 @@ RUN_SCHEMA: dict[str, Any] = {
                     "maximum": 1,
                     "default": 0.25,
                     "description": "acceleration time step factor, 0 < force_factor <= 1",
+                },
+                "capillary_factor": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "maximum": 1,
+                    "default": 0.25,
+                    "description": "capillary time step factor, 0 < capillary_factor <= 1",
                 },
                 "dt": {
                     "type": "number",

@@ -375,6 +375,36 @@ def _cross_field_issues(config: dict) -> list[_Issue]:
                 f"{_show(scene['phase'])} is not a defined phase; allowed: {', '.join(names)}",
             )
         )
+    issues.extend(_surface_tension_issues(config["physics"]["surface_tension"], names))
+    return issues
+
+
+def _surface_tension_issues(pairs: list[dict], names: list[str]) -> list[_Issue]:
+    """Each pair names two different defined phases; a phase is in at most one pair."""
+    issues, used = [], {}
+    for index, pair in enumerate(pairs):
+        path = ("physics", "surface_tension", index, "phases")
+        a, b = pair["phases"]
+        for slot, name in enumerate((a, b)):
+            if name not in names:
+                issues.append(
+                    _Issue(
+                        (*path, slot),
+                        f"{_show(name)} is not a defined phase; allowed: {', '.join(names)}",
+                    )
+                )
+            elif name in used:
+                issues.append(
+                    _Issue(
+                        (*path, slot),
+                        f"phase {name!r} is already in physics.surface_tension[{used[name]}];"
+                        " allowed: each phase in at most one surface-tension pair",
+                    )
+                )
+        if a == b:
+            issues.append(_Issue(path, f"the two phases must differ, got {a!r} twice"))
+        used.setdefault(a, index)
+        used.setdefault(b, index)
     return issues
 
 

@@ -1,7 +1,10 @@
-"""Stage 3: momentum equation (Eq. 7) with the pressure (Eq. 8a), viscous (Eq. 8b, 10) and
-body forces. Built by a factory over frozen flags so that switched-off terms compile away.
+"""Stage 4: momentum equation (Eq. 7) with the pressure (Eq. 8a), viscous (Eq. 8b, 10),
+surface-tension (Eq. 8c) and body forces. Built by a factory over frozen flags so that
+switched-off terms compile away.
 
   f_p = - sum_b V_b (p_b + p_a) grad W_ab                                  (Eq. 8a)
+  or, with pressure_operator 'density_weighted' (Hu & Adams 2006, used by Adami et al. 2010),
+  f_p = - 1/V_a sum_b (V_a^2 + V_b^2) (rho_b p_a + rho_a p_b)/(rho_a + rho_b) grad W_ab,
   f_v =   K sum_b V_b mu_ab (u_ab . r_ab) / (r_ab^2 + eta^2) grad W_ab       (Eq. 8b)
   mu_ab = 2 rho_a rho_b / (rho_a + rho_b) (nu_a + nu_b) / 2                 (Eq. 10)
   du_a/dt = (f_p + f_v) / rho_a + g
@@ -9,6 +12,17 @@ body forces. Built by a factory over frozen flags so that switched-off terms com
 with K = 8 in 2D and eta = 0.1 h. The default viscous term is instead mu_ab times the
 Laplacian of Eq. 5b, f_v = 2 sum_b V_b mu_ab F_ab u_ab (grad W_ab = F_ab r_ab; Morris, Fox &
 Zhu 1997), see NewtonianViscosity.
+Surface tension (Adami, Hu & Adams 2010): with the particle curvatures of the curvature
+stage (kernels/surface_tension.py), the force is f_st = -sigma kappa~_a grad C_a (Eq. 8c,
+delta n = grad C), where kappa~_a is the kernel average of the curvature over a and its
+neighbours with a reliable normal on both sides of the interface (the partner phase's
+curvature negated, so that it is the curvature of a's phase):
+  kappa~_a = sum_b V_b W_ab s_ab kappa_b / sum_b V_b W_ab,  s_ab = +1 (same phase), -1.
+A particle's curvature is that of the colour level set through it, 1/(R - d) a distance d
+inside a droplet of radius R; the density-weighted colour puts the whole surface force on
+the heavy side, so without the average the force acts with the curvature of the heavy side
+only, which on a lattice droplet is 20-60 % high while the light side's is as much low
+(their mean is within 2 %; tested).
 Since rho_a = m_a / V_a exactly (Eq. 6), m_a du_a/dt is V_a (f_p + f_v): antisymmetric in a
 and b, so momentum is conserved to round-off.
 """
@@ -28,7 +42,12 @@ ETA_OVER_H = 0.1
 
 @cache
 def make_force_pass(
-    has_walls: bool, viscous: bool, viscous_operator: str = "morris", shifting: bool = False
+    has_walls: bool,
+    viscous: bool,
+    viscous_operator: str = "morris",
+    shifting: bool = False,
+    surface_tension: bool = False,
+    pressure_operator: str = "sum",
 ):
     """Compile the force pass for one set of flags (cached per process).
 
@@ -39,13 +58,15 @@ def make_force_pass(
     """
     K = VISCOUS_K_2D
     monaghan = viscous_operator == "monaghan"
+    weighted_pressure = pressure_operator == "density_weighted"
 
     @njit(parallel=True, fastmath=set(FASTMATH))
     def force_pass(
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
-        gx, gy, mu, ax, ay, gc,
+        gx, gy, mu, ax, ay, gc, partner, sigma, cgx, cgy, nx, ny, kappa,
     ):  # fmt: skip
-        """Acceleration of every fluid particle; mu is the dynamic viscosity per phase."""
+        """Acceleration of every fluid particle; mu is the dynamic viscosity per phase,
+        partner and sigma the surface-tension partner phase and coefficient per phase."""
         eta2 = (ETA_OVER_H / inv_h) ** 2
         inv_h2 = inv_h * inv_h
         inv_w_dx = 1.0 / w_value(1.0, inv_h2)  # h = dx
@@ -63,6 +84,12 @@ def make_force_pass(
             uxy = 0.0
             uyx = 0.0
             uyy = 0.0
+            if surface_tension:
+                pha = phase[i]
+                q = partner[pha]
+                curved = nx[i] != 0.0 or ny[i] != 0.0
+                ks = w_value(0.0, inv_h2) * vol[i] * kappa[i]
+                ws = w_value(0.0, inv_h2) * vol[i]
             for j in range(nbr_count[i]):
                 k = nbr[i, j]
                 dx = wrap_delta(x[i] - x[k], period_x)
@@ -70,7 +97,12 @@ def make_force_pass(
                 r2 = dx * dx + dy * dy
                 F = f_value(r2**0.5, inv_h)
                 vb = vol[k]
-                s = -vb * (pa + p[k]) * F
+                if weighted_pressure:
+                    va = vol[i]
+                    rhob = rho[k]
+                    s = -(va * va + vb * vb) / va * (rhob * pa + rhoa * p[k]) / (rhoa + rhob) * F
+                else:
+                    s = -vb * (pa + p[k]) * F
                 # Free-slip walls exert no shear (Adami et al. 2012).
                 if viscous and (not has_walls or kind[k] != WALL_FREE_SLIP):
                     rhob = rho[k]
@@ -86,6 +118,18 @@ def make_force_pass(
                         fy += m_ab * (v[i] - v[k])
                 fx += s * dx
                 fy += s * dy
+                # The curvature average over neighbours with a reliable normal, on a's
+                # side or the partner's (other phases and walls do not take part).
+                if (
+                    surface_tension
+                    and curved
+                    and kind[k] == FLUID
+                    and (nx[k] != 0.0 or ny[k] != 0.0)
+                    and (phase[k] == pha or phase[k] == q)  # noqa: PLR1714 (numba)
+                ):
+                    wk = vb * w_value(r2**0.5 * inv_h, inv_h2)
+                    ws += wk
+                    ks += wk * kappa[k] if phase[k] == pha else -wk * kappa[k]
                 if shifting:
                     wr = w_value(r2**0.5 * inv_h, inv_h2) * inv_w_dx
                     c = vb * (1.0 + 0.2 * wr * wr * wr * wr) * F
@@ -97,6 +141,10 @@ def make_force_pass(
                     uxy += dub * dy
                     uyx += dvb * dx
                     uyy += dvb * dy
+            if surface_tension:
+                st = -sigma[pha] * ks / ws if curved else 0.0
+                fx += st * cgx[i]
+                fy += st * cgy[i]
             ax[i] = fx / rhoa + gx
             ay[i] = fy / rhoa + gy
             if shifting:

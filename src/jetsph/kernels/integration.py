@@ -45,6 +45,15 @@ def shift_particles(kind, x, y, u, v, gc, coeff, max_shift, origin_x, origin_y, 
 
 
 @njit(cache=True)
+def damp_velocities(kind, u, v, factor):
+    """u <- factor u for fluid particles (the damped start)."""
+    for i in range(u.shape[0]):
+        if kind[i] == FLUID:
+            u[i] *= factor
+            v[i] *= factor
+
+
+@njit(cache=True)
 def kick(kind, u, v, ax, ay, dt):
     """Second half kick: u += dt/2 a for fluid particles."""
     half = 0.5 * dt

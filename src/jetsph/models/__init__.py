@@ -26,9 +26,17 @@ class Model:
 
 @dataclass(frozen=True)
 class TaitEOS(Model):
-    """Density by summation (Eq. 6) and Tait pressure (Eq. 9) per phase."""
+    """Density by summation (Eq. 6) and Tait pressure (Eq. 9) per phase, and the form of
+    the pressure force: 'sum' is the paper's Eq. 8a, -sum_b V_b (p_a + p_b) grad W_ab;
+    'density_weighted' the inter-particle averaged pressure of Hu & Adams (2006) that
+    Adami, Hu & Adams (2010) pair with their density-weighted colour gradient,
+    -1/V_a sum_b (V_a^2 + V_b^2) (rho_b p_a + rho_a p_b)/(rho_a + rho_b) grad W_ab. Both are
+    the same within one phase (rho_a = rho_b, V_a = V_b); across a density jump the second
+    lets each side see the light phase's pressure, where the density-weighted surface
+    force puts the interface (see docs/numerics.md)."""
 
     stage: ClassVar[str] = "density"
+    pressure_operator: str = "sum"
 
 
 @dataclass(frozen=True)
@@ -85,3 +93,34 @@ class ParticleShifting(Model):
     stage: ClassVar[str] = "forces"
     coefficient: float = 0.5
     max_shift: float = 0.1
+
+
+@dataclass(frozen=True)
+class SurfaceTensionCSF(Model):
+    """Continuum surface force f = -sigma kappa grad C (paper Eq. 8c) after Adami, Hu &
+    Adams (2010): density-weighted colour gradient (their Eq. 14-15), normal, curvature by
+    the reproducing divergence (their Eq. 20). Coefficients per phase pair come from the
+    phase table; only scenes with a surface-tension pair carry these fields."""
+
+    stage: ClassVar[str] = "interface"
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return (
+            FieldSpec("cx", doc="colour gradient x [1/m], into the partner phase"),
+            FieldSpec("cy", doc="colour gradient y [1/m]"),
+            FieldSpec("nx", doc="interface normal x (0 where not reliable)"),
+            FieldSpec("ny", doc="interface normal y"),
+            FieldSpec("kappa", doc="interface curvature [1/m], > 0 for a convex phase"),
+        )
+
+
+@dataclass(frozen=True)
+class VelocityDamping(Model):
+    """Damped start: u <- u exp(-dt / timescale) after each step with t < duration. Not in
+    the paper; lets a scene that starts off its discrete equilibrium (e.g. a lattice droplet,
+    whose staircase interface excites an undamped acoustic breathing at a density ratio of
+    1000) settle before it is measured."""
+
+    stage: ClassVar[str] = "update"
+    duration: float = 0.0
+    timescale: float = 0.01

@@ -1,20 +1,26 @@
 """Scenes: each builds the initial particles and picks its models from the config.
 
-A scene module has SCHEMA (the JSON schema of its `scene` block) and build(config).
+A scene (a module or an object) has SCHEMA (the JSON schema of its `scene` block) and
+build(config) -> SceneSetup.
 """
 
 from __future__ import annotations
 
 from importlib import resources
 from pathlib import Path
-from types import ModuleType
+from typing import Any
 
-from . import couette, hydrostatic, poiseuille, taylor_green
+from . import couette, hydrostatic, poiseuille, shear_layer, stratified_layer, taylor_green
+from .droplet import square_droplet, static_droplet
 
-SCENES: dict[str, ModuleType] = {
+SCENES: dict[str, Any] = {
     "couette": couette,
     "hydrostatic": hydrostatic,
     "poiseuille": poiseuille,
+    "shear_layer": shear_layer,
+    "square_droplet": square_droplet,
+    "static_droplet": static_droplet,
+    "stratified_layer": stratified_layer,
     "taylor_green": taylor_green,
 }
 

@@ -17,7 +17,9 @@ from ..models import (
     Model,
     NewtonianViscosity,
     ParticleShifting,
+    SurfaceTensionCSF,
     TaitEOS,
+    VelocityDamping,
 )
 from ..particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
 
@@ -53,10 +55,31 @@ def phase_index(config: Mapping) -> int:
     return names.index(config["scene"].get("phase", names[0]))
 
 
-def common_models(config: Mapping, walls: bool) -> list[Model]:
-    """EOS always; viscosity when the phase is viscous; body force; walls when present."""
+def phase_named(config: Mapping, key: str, default: int) -> int:
+    """Index of the phase named by scene[key] (default: phases[default]), checked."""
+    names = [ph["name"] for ph in config["phases"]]
+    name = config["scene"].get(key, names[min(default, len(names) - 1)])
+    if name not in names:
+        raise ConfigError(f"scene.{key}: {name!r} is not a defined phase; allowed: {names}")
+    return names.index(name)
+
+
+def has_interface(config: Mapping, present: set[int]) -> bool:
+    """True when some surface-tension pair has both of its phases among `present`."""
+    names = [ph["name"] for ph in config["phases"]]
+    return any(
+        {names.index(a), names.index(b)} <= present
+        for a, b in (pair["phases"] for pair in config["physics"]["surface_tension"])
+    )
+
+
+def common_models(
+    config: Mapping, walls: bool, phases_present: set[int] | None = None
+) -> list[Model]:
+    """EOS always; viscosity when the phase is viscous; body force; walls when present;
+    surface tension when a surface-tension pair has both phases in the scene."""
     physics = config["physics"]
-    models: list[Model] = [TaitEOS()]
+    models: list[Model] = [TaitEOS(physics["pressure_operator"])]
     if any(ph["viscosity"] > 0 for ph in config["phases"]):
         models.append(NewtonianViscosity(physics["viscous_operator"]))
     models.append(BodyForce(tuple(physics["body_force"]), physics["body_force_ramp"]))
@@ -65,6 +88,11 @@ def common_models(config: Mapping, walls: bool) -> list[Model]:
     shifting = physics["shifting"]
     if shifting["enabled"]:
         models.append(ParticleShifting(shifting["coefficient"], shifting["max_shift"]))
+    relaxation = physics["relaxation"]
+    if relaxation["duration"] > 0:
+        models.append(VelocityDamping(relaxation["duration"], relaxation["timescale"]))
+    if phases_present and has_interface(config, phases_present):
+        models.append(SurfaceTensionCSF())
     return models
 
 

@@ -1,0 +1,30 @@
+# Kelvin-Helmholtz shear layer, density ratio 1, one wavelength (1 m) per box width,
+# dU = 1 m/s. sigma = 0.04 N/m is half the cut-off sigma_c = rho dU^2 / (2 k) = 0.0796 N/m:
+# inviscid growth rate s = (k dU / 2) / sqrt(2) = 2.221 1/s. Above the cut-off
+# (coefficient > 0.0796) the mode is stable.
+name: shear_layer
+scene:
+  type: shear_layer
+  particles_across: 64
+  wavelength: 1.0
+  velocity_difference: 1.0
+  amplitude: 0.01
+phases:
+  - name: upper
+    density: 1.0
+    viscosity: 0.0005    # Re = dU lambda / nu = 2000
+    sound_speed: 10.0    # 20 x the largest speed dU/2
+  - name: lower
+    density: 1.0
+    viscosity: 0.0005
+    sound_speed: 10.0
+physics:
+  background_pressure: 10.0
+  surface_tension:
+    - {phases: [upper, lower], coefficient: 0.04}
+time:
+  end: 1.5
+output:
+  directory: results/scenes/shear_layer
+  snapshot_interval: 0.1
+  fields: [position, velocity, pressure, density, kind, phase]

@@ -1,0 +1,92 @@
+"""Planar Kelvin-Helmholtz shear layer in a periodic box of one wavelength.
+
+A band of `layer_phase` (the middle half of the box height, moving at +dU/2) between
+`ambient_phase` (moving at -dU/2), so the periodic box holds two interfaces, one wavelength
+apart (their coupling is e^{-2 pi} = 0.2 %). Each interface gets the divergence-free
+velocity perturbation of a vortex-sheet mode,
+  v' = A dU sin(k x) e^{-k |y - y_i|},  u' = -sign(y - y_i) A dU cos(k x) e^{-k |y - y_i|},
+with the same sign on both (a sinuous mode). Linear inviscid theory with surface tension
+(Chandrasekhar 1961, Sec. 101) gives the growth rate s of the interface and its velocity,
+  s^2 = k^2 rho1 rho2 dU^2 / (rho1 + rho2)^2 - sigma k^3 / (rho1 + rho2),
+unstable below the cut-off sigma_c = rho1 rho2 dU^2 / (k (rho1 + rho2)).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from ..domain import Domain
+from .base import SceneSetup, box_particles, common_models, lattice_volume, phase_named
+
+SCHEMA = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["type", "particles_across"],
+    "properties": {
+        "type": {"const": "shear_layer"},
+        "particles_across": {
+            "type": "integer", "minimum": 8, "maximum": 10000,
+            "description": "particles per wavelength (the box is 1 x 2 wavelengths)",
+        },
+        "wavelength": {
+            "type": "number", "exclusiveMinimum": 0, "default": 1.0,
+            "description": "wavelength of the perturbation = box width [m]",
+        },
+        "velocity_difference": {
+            "type": "number", "exclusiveMinimum": 0, "default": 1.0,
+            "description": "velocity jump dU across each interface [m/s]",
+        },
+        "amplitude": {
+            "type": "number", "exclusiveMinimum": 0, "maximum": 0.1, "default": 0.01,
+            "description": "perturbation velocity amplitude A in units of dU, <= 0.1",
+        },
+        "layer_phase": {"type": "string", "description": "phase of the middle band"},
+        "ambient_phase": {"type": "string", "description": "phase outside the band"},
+    },
+}  # fmt: skip
+
+
+def growth_rate(k: float, rho1: float, rho2: float, du: float, sigma: float) -> float:
+    """Inviscid Kelvin-Helmholtz growth rate s (0 where the mode is stable)."""
+    s2 = (k * du) ** 2 * rho1 * rho2 / (rho1 + rho2) ** 2 - sigma * k**3 / (rho1 + rho2)
+    return math.sqrt(s2) if s2 > 0 else 0.0
+
+
+def build(config: Mapping) -> SceneSetup:
+    sc = config["scene"]
+    lam, n = float(sc["wavelength"]), int(sc["particles_across"])
+    du, amp = float(sc["velocity_difference"]), float(sc["amplitude"])
+    inner = phase_named(config, "layer_phase", 0)
+    outer = phase_named(config, "ambient_phase", 1)
+    dx = lam / n
+    height = 2.0 * lam
+    domain = Domain((0.0, 0.0), (lam, height), (True, True))
+    parts = box_particles(domain, dx, 1.0, outer, {})
+    x, y = parts["x"], parts["y"]
+    interfaces = (0.5 * lam, 1.5 * lam)
+    band = (y > interfaces[0]) & (y < interfaces[1])
+    parts["phase"][band] = inner
+    rho0 = np.array([ph["density"] for ph in config["phases"]])
+    parts["m"] = rho0[parts["phase"]] * lattice_volume(dx)
+    k = 2.0 * math.pi / lam
+    u = np.where(band, 0.5 * du, -0.5 * du)
+    v = np.zeros_like(x)
+    for yi in interfaces:
+        d = y - yi
+        decay = amp * du * np.exp(-k * np.abs(d))
+        v += decay * np.sin(k * x)
+        u -= np.sign(d) * decay * np.cos(k * x)
+    parts["u"], parts["v"] = u, v
+    names = {config["phases"][inner]["name"], config["phases"][outer]["name"]}
+    pairs = config["physics"]["surface_tension"]
+    sigma = next((p["coefficient"] for p in pairs if set(p["phases"]) == names), 0.0)
+    r1, r2 = rho0[inner], rho0[outer]
+    return SceneSetup(
+        parts, domain, dx, common_models(config, walls=False, phases_present={inner, outer}),
+        info={"wavenumber": k, "interfaces": interfaces, "sigma": sigma,
+              "growth_rate": growth_rate(k, r1, r2, du, sigma),
+              "sigma_cutoff": r1 * r2 * du * du / (k * (r1 + r2)), "velocity_difference": du},
+    )  # fmt: skip
