@@ -11,6 +11,13 @@ CASES = {
     "taylor_green": {"scene": {"particles_across": 20}, "time": {"end": 0.04}},
     # walls with a moving lid
     "couette": {"scene": {"particles_across": 10}, "time": {"end": 0.02}},
+    # two phases at density ratio 1000, surface tension, damped start (interface fields
+    # are recomputed, not checkpointed)
+    "static_droplet": {
+        "scene": {"particles_across": 16, "radius": 0.2},
+        "time": {"end": 0.002},
+        "physics": {"relaxation": {"duration": 0.001, "timescale": 0.01}},
+    },
 }
 
 
@@ -22,7 +29,7 @@ def test_restart_is_bit_identical(scene, make_config):
     whole = make_config(scene, "whole", **over, output=output)
     Simulation(whole).run()
 
-    first = make_config(scene, "split", scene=over["scene"], time={"end": end / 2}, output=output)
+    first = make_config(scene, "split", **{**over, "time": {"end": end / 2}}, output=output)
     Simulation(first).run()
     second = make_config(scene, "split", **over, output=output)
     resumed = Simulation(second)

@@ -1,4 +1,5 @@
-"""Benchmark: particle-steps per second of the Taylor-Green scene and memory per particle.
+"""Benchmark: particle-steps per second of the Taylor-Green scene (single phase) and of the
+square droplet (two phases, density ratio 1000, surface tension) and memory per particle.
 
 Each measurement runs in a fresh child process, so that its peak resident memory belongs to
 it alone: memory per particle is the slope of peak memory between a small and the full run
@@ -24,12 +25,14 @@ log = logging.getLogger(__name__)
 
 WARMUP_STEPS = 5  # compiles the kernels and fills the buffers before timing
 SMALL_SIDE = 20  # the small run of the memory slope
+BENCH_SCENES = ("taylor_green", "square_droplet")
+DROPLET_SIZES = (6400, 40000)  # the square droplet sizes of the multiphase benchmark
 
 
-def measure(side: int, steps: int, threads: int) -> dict:
-    """Time `steps` Taylor-Green steps of side x side particles on `threads` threads."""
+def measure(scene: str, side: int, steps: int, threads: int) -> dict:
+    """Time `steps` steps of a scene with side x side particles on `threads` threads."""
     with tempfile.TemporaryDirectory() as tmp:
-        config = load_config(builtin_config("taylor_green"), scene_schemas())
+        config = load_config(builtin_config(scene), scene_schemas())
         config["scene"]["particles_across"] = side
         config["output"] = {"directory": tmp}
         config["run"].update(threads=threads, progress_interval=0.0)
@@ -41,6 +44,7 @@ def measure(side: int, steps: int, threads: int) -> dict:
         wall = time.perf_counter() - t0
         profile = {k: v - profile0[k] for k, v in sim.stepper.profile().items()}
         return {
+            "scene": scene,
             "particles": sim.n_fluid,
             "steps": steps,
             "threads": threads,
@@ -53,27 +57,39 @@ def measure(side: int, steps: int, threads: int) -> dict:
         }
 
 
-def _child(side: int, steps: int, threads: int) -> dict:
-    cmd = [sys.executable, "-m", "jetsph.bench", str(side), str(steps), str(threads)]
+def _child(scene: str, side: int, steps: int, threads: int) -> dict:
+    cmd = [sys.executable, "-m", "jetsph.bench", scene, str(side), str(steps), str(threads)]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
 
 
-def run_benchmarks(particles: int, threads: list[int], steps: int) -> list[dict]:
+def run_benchmarks(
+    particles: int, threads: list[int], steps: int, scenes: tuple[str, ...] = BENCH_SCENES
+) -> list[dict]:
+    """Taylor-Green at `particles`, the square droplet at DROPLET_SIZES, each thread count."""
+    rows = []
+    for scene in scenes:
+        sizes = (particles,) if scene == "taylor_green" else DROPLET_SIZES
+        for n in sizes:
+            rows.extend(_scene_rows(scene, n, threads, steps))
+    return rows
+
+
+def _scene_rows(scene: str, particles: int, threads: list[int], steps: int) -> list[dict]:
     side = max(SMALL_SIDE + 1, round(math.sqrt(particles)))
-    small = _child(SMALL_SIDE, 2, 1)
+    small = _child(scene, SMALL_SIDE, 2, 1)
     rows = []
     for n_threads in threads:
-        r = _child(side, steps, n_threads)
+        r = _child(scene, side, steps, n_threads)
         r["bytes_per_particle"] = (r["peak_rss_bytes"] - small["peak_rss_bytes"]) / (
             r["particles"] - small["particles"]
         )
         rows.append(r)
         shares = ", ".join(f"{k} {100 * v / r['wall_s']:.0f}%" for k, v in r["profile_s"].items())
         log.info(
-            "taylor_green %d particles, %d thread(s): %.3f M particle-steps/s "
+            "%s %d particles, %d thread(s): %.3f M particle-steps/s "
             "(%.2f us per particle-step), peak memory %.0f B/particle (arrays %.0f B); %s",
-            r["particles"], n_threads, r["particle_steps_per_s"] / 1e6,
+            scene, r["particles"], n_threads, r["particle_steps_per_s"] / 1e6,
             1e6 / r["particle_steps_per_s"], r["bytes_per_particle"],
             r["field_bytes_per_particle"], shares,
         )  # fmt: skip
@@ -87,5 +103,5 @@ def run_benchmarks(particles: int, threads: list[int], steps: int) -> list[dict]
 
 
 if __name__ == "__main__":
-    side_, steps_, threads_ = (int(a) for a in sys.argv[1:4])
-    sys.stdout.write(json.dumps(measure(side_, steps_, threads_)) + "\n")
+    side_, steps_, threads_ = (int(a) for a in sys.argv[2:5])
+    sys.stdout.write(json.dumps(measure(sys.argv[1], side_, steps_, threads_)) + "\n")

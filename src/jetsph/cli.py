@@ -81,7 +81,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from .bench import run_benchmarks
 
     threads = [int(t) for t in args.threads.split(",")]
-    run_benchmarks(args.particles, threads, args.steps)
+    if args.scene:
+        run_benchmarks(args.particles, threads, args.steps, tuple(args.scene))
+    else:
+        run_benchmarks(args.particles, threads, args.steps)
     return 0
 
 
@@ -129,6 +132,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--threads", default="1,2", help="comma-separated numba thread counts")
     p.add_argument("--steps", type=positive_int, default=200, help="timed steps per measurement")
+    p.add_argument(
+        "--scene", action="append", choices=("taylor_green", "square_droplet"),
+        help="benchmark only this scene (repeatable; default: taylor_green at --particles and"
+        " square_droplet at 6400 and 40000 particles)",
+    )  # fmt: skip
     p.set_defaults(func=cmd_bench)
     return parser
 

@@ -41,6 +41,14 @@ def check(
     )
     c = phases.sound_speed[ph]
     mach = f"max |u| = {u_max:.3g} m/s against c = {c:.3g} m/s (need c >= 10 max |u|)"
+    ratio = float(phases.rho0.max() / phases.rho0[ph])
+    if ratio > 10.0:  # the light phase of a large density ratio: its known failure modes
+        mach += (
+            f". Phase {phases.names[ph]!r} is {ratio:.3g} times lighter than the heaviest:"
+            " a light layer between a wall and a liquid needs physics.artificial_viscosity"
+            " (about 0.2), and a light phase under gravity is not stable yet"
+            " (docs/numerics.md, 'Liquid and gas')"
+        )
     if code == NOT_FINITE:
         fields = {k: s[k][i] for k in ("x", "y", "u", "v", "ax", "ay", "rho")}
         bad = ", ".join(f"{k} = {val!r}" for k, val in fields.items())

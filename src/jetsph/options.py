@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from .models import (
     AdamiWalls,
+    ArtificialViscosity,
     Model,
     NewtonianViscosity,
     ParticleShifting,
@@ -25,6 +26,7 @@ class Options:
     shifting: bool = False
     surface_tension: bool = False
     pressure_operator: str = "sum"
+    artificial_viscosity: bool = False
 
     @classmethod
     def from_models(cls, models: Iterable[Model]) -> Options:
@@ -38,4 +40,5 @@ class Options:
             shifting=any(isinstance(m, ParticleShifting) for m in models),
             surface_tension=any(isinstance(m, SurfaceTensionCSF) for m in models),
             pressure_operator=eos[0].pressure_operator if eos else "sum",
+            artificial_viscosity=any(isinstance(m, ArtificialViscosity) for m in models),
         )

@@ -22,7 +22,7 @@ from .kernels.forces import make_force_pass
 from .kernels.integration import damp_velocities, kick, kick_drift, shift_particles
 from .kernels.surface_tension import colour_gradient_pass, curvature_pass
 from .kernels.walls import wall_pass
-from .models import BodyForce, Model, ParticleShifting, VelocityDamping
+from .models import ArtificialViscosity, BodyForce, Model, ParticleShifting, VelocityDamping
 from .neighbours import NeighbourSearch
 from .options import Options
 from .parallel import SerialSync
@@ -71,8 +71,9 @@ class Stepper:
         self.search = NeighbourSearch(domain, h, store.n)
         self._force_pass = make_force_pass(
             options.has_walls, options.viscous, options.viscous_operator, options.shifting,
-            options.surface_tension, options.pressure_operator,
+            options.surface_tension, options.pressure_operator, options.artificial_viscosity,
         )  # fmt: skip
+        self.alpha = (_first(models, ArtificialViscosity) or ArtificialViscosity()).alpha
         # The force pass has one signature; absent fields are passed as empty arrays.
         empty = np.zeros(0)
         self._interface = tuple(store.get(f, empty) for f in ("cx", "cy", "nx", "ny", "kappa"))
@@ -129,7 +130,7 @@ class Stepper:
             s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"], s["vol"],
             ns.nbr, ns.nbr_count, self.inv_h, ns.period_x, ns.period_y, gx, gy,
             self.phases.mu, s["ax"], s["ay"], self._shift_gradients, self.phases.partner,
-            self.phases.sigma, *self._interface,
+            self.phases.sigma, *self._interface, self.alpha, self.phases.sound_speed,
         )  # fmt: skip
 
     # -- the step -------------------------------------------------------------------------

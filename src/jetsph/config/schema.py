@@ -117,7 +117,7 @@ RUN_SCHEMA: dict[str, Any] = {
                 },
                 "pressure_operator": {
                     "type": "string",
-                    "enum": ["density_weighted", "sum"],
+                    "enum": ["density_weighted", "sum", "variational"],
                     "default": "sum",
                     "description": "SPH pressure force: 'sum' is the paper's Eq. 8a,"
                     " 'density_weighted' the inter-particle averaged pressure of Hu & Adams"
@@ -155,6 +155,14 @@ RUN_SCHEMA: dict[str, Any] = {
                             },
                         },
                     },
+                },
+                "artificial_viscosity": {
+                    "type": "number",
+                    "minimum": 0,
+                    "maximum": 1,
+                    "default": 0.0,
+                    "description": "Monaghan (1992) artificial viscosity alpha, 0 <= alpha <= 1"
+                    " (not in the paper; 0: off; see docs/numerics.md)",
                 },
                 "relaxation": {
                     "type": "object",

@@ -48,6 +48,7 @@ def make_force_pass(
     shifting: bool = False,
     surface_tension: bool = False,
     pressure_operator: str = "sum",
+    artificial_viscosity: bool = False,
 ):
     """Compile the force pass for one set of flags (cached per process).
 
@@ -59,15 +60,17 @@ def make_force_pass(
     K = VISCOUS_K_2D
     monaghan = viscous_operator == "monaghan"
     weighted_pressure = pressure_operator == "density_weighted"
+    variational = pressure_operator == "variational"
 
     @njit(parallel=True, fastmath=set(FASTMATH))
     def force_pass(
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
-        gx, gy, mu, ax, ay, gc, partner, sigma, cgx, cgy, nx, ny, kappa,
+        gx, gy, mu, ax, ay, gc, partner, sigma, cgx, cgy, nx, ny, kappa, alpha, sound_speed,
     ):  # fmt: skip
         """Acceleration of every fluid particle; mu is the dynamic viscosity per phase,
         partner and sigma the surface-tension partner phase and coefficient per phase."""
         eta2 = (ETA_OVER_H / inv_h) ** 2
+        eps2 = 0.01 / (inv_h * inv_h)
         inv_h2 = inv_h * inv_h
         inv_w_dx = 1.0 / w_value(1.0, inv_h2)  # h = dx
         for i in prange(x.shape[0]):
@@ -101,8 +104,20 @@ def make_force_pass(
                     va = vol[i]
                     rhob = rho[k]
                     s = -(va * va + vb * vb) / va * (rhob * pa + rhoa * p[k]) / (rhoa + rhob) * F
+                elif variational:
+                    va = vol[i]
+                    s = -(pa * va * va + p[k] * vb * vb) / va * F
                 else:
                     s = -vb * (pa + p[k]) * F
+                if artificial_viscosity:
+                    du_dot_dr = (u[i] - u[k]) * dx + (v[i] - v[k]) * dy
+                    if du_dot_dr < 0.0:  # approaching pairs only (Monaghan 1992)
+                        rhob = rho[k]
+                        c_ab = 0.5 * (sound_speed[phase[i]] + sound_speed[phase[k]])
+                        s += (
+                            alpha * c_ab / inv_h * du_dot_dr / (r2 + eps2)
+                            * 2.0 * rhoa * rhob / (rhoa + rhob) * vb * F
+                        )  # fmt: skip
                 # Free-slip walls exert no shear (Adami et al. 2012).
                 if viscous and (not has_walls or kind[k] != WALL_FREE_SLIP):
                     rhob = rho[k]

@@ -124,3 +124,16 @@ class VelocityDamping(Model):
     stage: ClassVar[str] = "update"
     duration: float = 0.0
     timescale: float = 0.01
+
+
+@dataclass(frozen=True)
+class ArtificialViscosity(Model):
+    """Artificial viscosity of Monaghan (1992) on approaching pairs, not in the paper:
+      f_a += sum_b V_b 2 rho_a rho_b / (rho_a + rho_b) alpha h c_ab
+             (u_ab . r_ab) / (r_ab^2 + 0.01 h^2) grad W_ab    where u_ab . r_ab < 0,
+    c_ab the mean of the phases' sound speeds; the density factor is the harmonic mean of
+    Eq. 10, so a liquid/gas pair is damped at the gas's density. An option against the
+    acoustic instability of a gas layer between a wall and a liquid (docs/numerics.md)."""
+
+    stage: ClassVar[str] = "forces"
+    alpha: float = 0.0

@@ -13,6 +13,7 @@ from ..domain import Domain
 from ..kernels.quintic import SUPPORT_RADIUS, w_value
 from ..models import (
     AdamiWalls,
+    ArtificialViscosity,
     BodyForce,
     Model,
     NewtonianViscosity,
@@ -88,6 +89,8 @@ def common_models(
     shifting = physics["shifting"]
     if shifting["enabled"]:
         models.append(ParticleShifting(shifting["coefficient"], shifting["max_shift"]))
+    if physics["artificial_viscosity"] > 0:
+        models.append(ArtificialViscosity(physics["artificial_viscosity"]))
     relaxation = physics["relaxation"]
     if relaxation["duration"] > 0:
         models.append(VelocityDamping(relaxation["duration"], relaxation["timescale"]))

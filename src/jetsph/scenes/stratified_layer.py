@@ -3,7 +3,8 @@ and the top), under gravity: the state at rest is hydrostatic in each phase,
   p(y) = p_back + rho_g |g| (H - y)                                  above the interface,
   p(y) = p_back + rho_g |g| (H - y_i) + rho_l |g| (y_i - y)            below it,
 and is set in the masses through Eq. 9, so the check is that it stays at rest: no particle
-crosses the interface y = y_i and the kinetic energy stays bounded.
+crosses the interface y = y_i and the kinetic energy stays bounded. An optional random
+velocity (fixed seed) checks that a disturbance decays instead of growing.
 """
 
 from __future__ import annotations
@@ -45,6 +46,10 @@ SCHEMA = {
             "description": "interface height y_i / H, 0 < fraction < 1",
         },
         "walls": {**WALL_SCHEMA, "default": "no-slip"},
+        "perturbation": {
+            "type": "number", "minimum": 0, "default": 0.0,
+            "description": "rms of a random initial velocity of the fluid [m/s] (seed 1)",
+        },
         "lower_phase": {"type": "string", "description": "phase below the interface"},
         "upper_phase": {"type": "string", "description": "phase above the interface"},
     },
@@ -81,6 +86,11 @@ def build(config: Mapping) -> SceneSetup:
         parts["m"][mask] = vol * np.array(
             [tait_density(q, c["density"], c["sound_speed"], c["gamma"], p_back) for q in p[mask]]
         )
+    fluid = parts["kind"] == 0
+    rng = np.random.default_rng(1)
+    amp = float(sc["perturbation"]) / np.sqrt(2.0)
+    parts["u"] = np.where(fluid, amp * rng.standard_normal(len(y)), 0.0)
+    parts["v"] = np.where(fluid, amp * rng.standard_normal(len(y)), 0.0)
     return SceneSetup(
         parts, domain, dx,
         common_models(config, walls=True, phases_present={lower, upper}),

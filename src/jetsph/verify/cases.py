@@ -17,6 +17,7 @@ from ..config import load_config
 from ..driver import Simulation
 from ..kernels.interpolation import interpolate_at_particles
 from ..scenes import builtin_config, scene_schemas
+from . import multiphase as mp
 from .exact import relative_l2
 
 MORRIS_TIMES = (0.0225, 0.1125, 0.225)  # Morris, Fox & Zhu (1997), Fig. 3 and 4
@@ -146,5 +147,21 @@ CASES = {
              0.05, 25, (25, 50, 100), (25,), taylor_green),
         Case("hydrostatic", "relative error of p(0) - p(H) against rho g H after settling",
              0.02, 10, (10, 20, 40), (10, 20), hydrostatic),
+        # Droplets: resolution = particles across the box; R = resolution / 4 dx.
+        Case("laplace_ratio1", "relative error of the Laplace pressure sigma/R, density ratio 1",
+             0.05, 80, (40, 80), (40,), mp.static_droplet(1, case_config)),
+        Case("laplace_ratio1000", "relative error of the Laplace pressure sigma/R, ratio 1000",
+             0.10, 80, (40, 80), (40,), mp.static_droplet(1000, case_config)),
+        Case("square_droplet_ratio1", "radius spread / R of the relaxed square droplet, ratio 1",
+             0.05, 40, (40, 80), (40,), mp.square_droplet(1, case_config)),
+        Case("square_droplet_ratio1000", "radius spread / R of the relaxed square droplet, 1000",
+             0.05, 40, (40,), (), mp.square_droplet(1000, case_config)),
+        # Shear layer: resolution = particles per wavelength.
+        Case("kelvin_helmholtz", "relative error of the KH growth rate, sigma = sigma_c / 2",
+             0.15, 64, (32, 64, 128), (64,), mp.kelvin_helmholtz(0.5, 0.01, case_config)),
+        Case("kelvin_helmholtz_stable", "growth of the KH mode amplitude, sigma = 2 sigma_c",
+             0.5, 32, (32, 64), (32,), mp.kelvin_helmholtz(2.0, 0.05, case_config)),
+        Case("layer_at_rest", "largest crossing of the interface in dx over 20 000 steps",
+             0.0, 40, (40,), (), mp.stratified_layer(mp.LAYER_STEPS, case_config)),
     )
 }  # fmt: skip

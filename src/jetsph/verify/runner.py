@@ -71,12 +71,12 @@ def run_verification(
 
 def summary(rows: list[dict]) -> str:
     """One line per run: case, resolution, error, observed order, verdict, wall time."""
-    lines = [f"{'case':14s} {'n':>5s} {'error':>10s} {'order':>6s} {'verdict':>11s} {'wall s':>7s}"]
+    lines = [f"{'case':26s} {'n':>5s} {'error':>10s} {'order':>6s} {'verdict':>11s} {'wall s':>7s}"]
     for r in rows:
         order = f"{r['observed_order']:.2f}" if r["observed_order"] != "" else ""
         verdict = {True: "pass", False: "FAIL", "": "not claimed"}[r["passed"]]
         lines.append(
-            f"{r['case']:14s} {r['resolution']:5d} {r['error']:10.3e} {order:>6s} "
+            f"{r['case']:26s} {r['resolution']:5d} {r['error']:10.3e} {order:>6s} "
             f"{verdict:>11s} {r['wall_time_s']:7.1f}"
         )
     return "\n".join(lines)

@@ -12,11 +12,11 @@ scene:
 phases:
   - name: upper
     density: 1.0
-    viscosity: 0.0005    # Re = dU lambda / nu = 2000
+    viscosity: 0.0001    # Re = dU lambda / nu = 10000
     sound_speed: 10.0    # 20 x the largest speed dU/2
   - name: lower
     density: 1.0
-    viscosity: 0.0005
+    viscosity: 0.0001
     sound_speed: 10.0
 physics:
   background_pressure: 10.0

@@ -1,6 +1,10 @@
-# Liquid (1000 kg/m^3) under gas (1 kg/m^3) at rest in a 1 m tank under gravity, density
-# ratio 1000. The hydrostatic pressure of the liquid, rho_l g H / 2 = 500 Pa, is 1 % of
-# the shared Tait stiffness rho0 c^2 / gamma = 5e4 Pa (see docs/numerics.md).
+# Liquid (1000 kg/m^3) under gas (1 kg/m^3) at rest in a 1 m tank with walls at the bottom
+# and the top, density ratio 1000, surface tension on, started with a random velocity of
+# 1 mm/s rms. Both phases share the Tait stiffness rho0 c^2 / gamma = 5e4 Pa.
+# Without gravity: under gravity the layer is not yet stable at this ratio (see
+# docs/numerics.md, "Liquid and gas"); body_force: [0, -1] runs that case.
+# The artificial viscosity (alpha = 0.2) damps the acoustic instability of a gas layer
+# between a wall and a liquid that grows from round-off without it (docs/numerics.md).
 name: stratified_layer
 scene:
   type: stratified_layer
@@ -9,6 +13,7 @@ scene:
   aspect: 1.0
   liquid_fraction: 0.5
   walls: no-slip
+  perturbation: 0.001
 phases:
   - name: liquid
     density: 1000.0
@@ -19,8 +24,9 @@ phases:
     viscosity: 0.01
     sound_speed: 591.6
 physics:
-  background_pressure: 1000.0
-  body_force: [0.0, -1.0]
+  background_pressure: 100.0
+  artificial_viscosity: 0.2
+  body_force: [0.0, 0.0]
   surface_tension:
     - {phases: [liquid, gas], coefficient: 1.0}
 time:

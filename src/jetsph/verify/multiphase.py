@@ -1,0 +1,214 @@
+"""Verification cases of the multiphase core: Laplace pressure of a static droplet, the
+square droplet relaxing to a circle, Kelvin-Helmholtz growth with surface tension, and a
+liquid/gas layer at rest, each at density ratio 1 or 1000 (the second phase's density)."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from ..driver import Simulation
+from .shape import radius_spread
+
+# Density ratio 1: the ambient phase gets the droplet's density, sound speed and viscosity.
+SAME_AS_DROPLET = ("density", "sound_speed", "viscosity")
+RELAX_TIME = 0.5  # s of damped start for the static droplet (5 damping times, see docs)
+RELAX_TIMESCALE = 0.05  # s, about the period / 2 pi of the droplet's acoustic breathing
+LAPLACE_WINDOW = 0.5  # s over which the pressure jump is averaged after the damped start
+SAMPLES = 25
+# Relaxation time of the square droplet (spread below 1 %, measured at 40 across): at ratio 1
+# the ambient phase is as heavy and as viscous as the droplet, which slows it down.
+SQUARE_END = {1: 10.0, 1000: 4.0}
+
+
+def _ratio(config: dict, ratio: int) -> dict:
+    if ratio == 1:
+        config["phases"][1].update({k: config["phases"][0][k] for k in SAME_AS_DROPLET})
+    return config
+
+
+def _timed_samples(sim: Simulation, times, measure: Callable[[], dict]) -> tuple[list, float]:
+    t0 = time.perf_counter()
+    out = []
+    for t in times:
+        sim.advance_to(t)
+        out.append(measure())
+    return out, time.perf_counter() - t0
+
+
+def static_droplet(ratio: int, case_config) -> Callable[[int, Path], dict]:
+    """dp = sigma / R: the mean over the window of p inside (r < R - 3 dx) minus p outside
+    (r > R + 3 dx), after a damped start; the spurious velocity as the capillary number
+    Ca = mu_l max|u| / sigma (largest over the window)."""
+
+    def run(resolution: int, directory: Path) -> dict:
+        config = _ratio(case_config("static_droplet", resolution, directory), ratio)
+        config["physics"]["relaxation"] = {"duration": RELAX_TIME, "timescale": RELAX_TIMESCALE}
+        config["time"]["end"] = RELAX_TIME + LAPLACE_WINDOW
+        sim = Simulation(config)
+        info, dx, s = sim.setup.info, sim.setup.dx, sim.store
+        (cx, cy), radius = info["centre"], info["radius"]
+        mu = config["phases"][info["droplet_phase"]]["viscosity"]
+
+        def measure() -> dict:
+            r = np.hypot(s["x"] - cx, s["y"] - cy)
+            dp = s["p"][r < radius - 3 * dx].mean() - s["p"][r > radius + 3 * dx].mean()
+            return {"dp": dp, "u_max": float(np.hypot(s["u"], s["v"]).max())}
+
+        times = RELAX_TIME + LAPLACE_WINDOW * np.arange(0, SAMPLES + 1) / SAMPLES
+        samples, wall = _timed_samples(sim, times, measure)
+        dp = float(np.mean([m["dp"] for m in samples]))
+        u_max = max(m["u_max"] for m in samples)
+        return {
+            "particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall,
+            "error": abs(dp / info["laplace_pressure"] - 1.0), "delta_p_pa": dp,
+            "delta_p_exact_pa": info["laplace_pressure"], "radius_over_dx": radius / dx,
+            "capillary_number": mu * u_max / info["sigma"],
+        }  # fmt: skip
+
+    return run
+
+
+def square_droplet(ratio: int, case_config) -> Callable[[int, Path], dict]:
+    """Radius spread (max - min of the outline r(theta)) / R at the end, R = side/sqrt(pi);
+    also the spread at the start and the final equivalent radius against R."""
+
+    def run(resolution: int, directory: Path) -> dict:
+        config = _ratio(case_config("square_droplet", resolution, directory), ratio)
+        config["time"]["end"] = SQUARE_END[ratio]
+        sim = Simulation(config)
+        info, s = sim.setup.info, sim.store
+        drop = s["phase"] == info["droplet_phase"]
+
+        def measure() -> dict:
+            d = s["phase"] == info["droplet_phase"]
+            return {"spread": radius_spread(s["x"][d], s["y"][d], s["vol"][d])}
+
+        sim.initialise()
+        start = radius_spread(s["x"][drop], s["y"][drop], s["vol"][drop])
+        (end,), wall = _timed_samples(sim, [config["time"]["end"]], measure)
+        area = float(np.sum(s["vol"][s["phase"] == info["droplet_phase"]]))
+        return {
+            "particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall,
+            "error": end["spread"], "initial_spread": start,
+            "radius_ratio": math.sqrt(area / math.pi) / info["radius"],
+        }  # fmt: skip
+
+    return run
+
+
+def fit_cosh_growth(t: np.ndarray, amp: np.ndarray, s_max: float) -> float:
+    """Least-squares fit of log amp = log a + log cosh(s t) over s in [0, s_max]: the
+    velocity mode of an interface started from rest with a velocity perturbation grows as
+    cosh(s t) in linear theory, so its log slope s tanh(s t) is below s early on."""
+    log_amp = np.log(amp)
+
+    def residual(s: float) -> float:
+        model = np.log(np.cosh(s * t))
+        shift = np.mean(log_amp - model)
+        return float(np.sum((log_amp - model - shift) ** 2))
+
+    grid = np.linspace(0.0, s_max, 401)
+    best = grid[int(np.argmin([residual(s) for s in grid]))]
+    lo, hi = max(0.0, best - s_max / 400), best + s_max / 400
+    for _ in range(40):  # golden section on the bracket around the grid minimum
+        a, b = lo + 0.382 * (hi - lo), lo + 0.618 * (hi - lo)
+        lo, hi = (lo, b) if residual(a) < residual(b) else (a, hi)
+    return 0.5 * (lo + hi)
+
+
+def _mode_amplitude(sim: Simulation) -> float:
+    """|v_k| averaged over the two interfaces (particles within half a wavelength)."""
+    s, info = sim.store, sim.setup.info
+    k = info["wavenumber"]
+    amps = []
+    for yi in info["interfaces"]:
+        m = np.abs(s["y"] - yi) < 0.5 * 2.0 * math.pi / k
+        vol = s["vol"][m]
+        amps.append(abs(np.sum(vol * s["v"][m] * np.exp(-1j * k * s["x"][m]))) / np.sum(vol))
+    return float(np.mean(amps))
+
+
+KH_FIT_EFOLDS = 1.5  # the linear window: t <= 1.5 / s (before the growth saturates)
+KH_STABLE_TIME = 2.0  # s that the stable case is followed
+
+
+def kelvin_helmholtz(
+    sigma_over_cutoff: float, amplitude: float, case_config
+) -> Callable[[int, Path], dict]:
+    """Growth rate of the interface velocity mode fitted in the linear window against
+    the inviscid theory; above the cut-off (s = 0) the error is the growth of the largest
+    amplitude over the initial one, (max |v_k| / |v_k(0)|) - 1, which a growing mode at
+    the rate without surface tension would make e^(k dU t / 2) - 1 = 530 in 2 s. The
+    stable case starts with a larger perturbation (amplitude, in dU) so that its mode
+    stands above the particle noise of the sheared interface (about 0.2 % of dU)."""
+
+    def run(resolution: int, directory: Path) -> dict:
+        config = case_config("shear_layer", resolution, directory, amplitude=amplitude)
+        sim0 = Simulation(config)
+        cutoff = sim0.setup.info["sigma_cutoff"]
+        pair = config["physics"]["surface_tension"][0]
+        pair["coefficient"] = sigma_over_cutoff * cutoff
+        sim = Simulation(config)
+        info = sim.setup.info
+        s_exact = info["growth_rate"]
+        end = KH_FIT_EFOLDS / s_exact if s_exact > 0 else KH_STABLE_TIME
+        times = np.linspace(0.0, end, 31)
+        sim.initialise()
+        amp0 = _mode_amplitude(sim)
+        amps, wall = _timed_samples(sim, times[1:], lambda: _mode_amplitude(sim))
+        amps = np.array([amp0, *amps])
+        out = {"particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall,
+               "sigma": pair["coefficient"], "growth_rate_exact": s_exact}  # fmt: skip
+        if s_exact > 0:
+            fit = fit_cosh_growth(times, amps, 4.0 * s_exact)
+            out.update(growth_rate=fit, error=abs(fit / s_exact - 1.0))
+        else:
+            out.update(error=float(amps.max() / amps[0] - 1.0))
+        return out
+
+    return run
+
+
+LAYER_STEPS = 20000
+
+
+def stratified_layer(steps: int, case_config) -> Callable[[int, Path], dict]:
+    """A liquid layer under gas at rest for `steps` steps: the error is the largest
+    distance any particle got to the other side of the interface, in dx (0 when none
+    crossed); also the largest speed and the growth of the kinetic energy, its largest
+    value in the second half of the run over its initial value (the scene's random start)."""
+
+    def run(resolution: int, directory: Path) -> dict:
+        config = case_config("stratified_layer", resolution, directory)
+        config["time"]["end"] = 1.0e9
+        sim = Simulation(config)
+        info, s, dx = sim.setup.info, sim.store, sim.setup.dx
+        yi = info["interface"]
+        crossed, u_max, energies = 0.0, 0.0, []
+        t0 = time.perf_counter()
+        sim.initialise()
+        f = s["kind"] == 0
+        energies.append(0.5 * float(np.sum(s["m"][f] * (s["u"][f] ** 2 + s["v"][f] ** 2))))
+        for _ in range(20):
+            sim.advance_to(math.inf, max_steps=steps // 20)
+            f = s["kind"] == 0
+            low = (s["phase"] == info["lower_phase"]) & f
+            up = (s["phase"] == info["upper_phase"]) & f
+            crossed = max(crossed, (s["y"][low].max() - yi) / dx, (yi - s["y"][up].min()) / dx)
+            speed = np.hypot(s["u"][f], s["v"][f])
+            u_max = max(u_max, float(speed.max()))
+            energies.append(0.5 * float(np.sum(s["m"][f] * speed**2)))
+        wall = time.perf_counter() - t0
+        half = len(energies) // 2
+        return {
+            "particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall,
+            "error": max(0.0, crossed), "largest_speed_m_s": u_max,
+            "kinetic_energy_growth": max(energies[half:]) / energies[0],
+        }  # fmt: skip
+
+    return run
