@@ -74,6 +74,13 @@ def has_interface(config: Mapping, present: set[int]) -> bool:
     )
 
 
+def surface_tension_coefficient(config: Mapping, a: int, b: int) -> float:
+    """sigma of the surface-tension pair of phases a and b (0 when they have none)."""
+    names = {config["phases"][a]["name"], config["phases"][b]["name"]}
+    pairs = config["physics"]["surface_tension"]
+    return next((p["coefficient"] for p in pairs if set(p["phases"]) == names), 0.0)
+
+
 def common_models(
     config: Mapping, walls: bool, phases_present: set[int] | None = None
 ) -> list[Model]:

@@ -23,7 +23,14 @@ import numpy as np
 from ..config import ConfigError
 from ..domain import Domain
 from ..kernels.eos import tait_density
-from .base import SceneSetup, box_particles, common_models, lattice_volume, phase_named
+from .base import (
+    SceneSetup,
+    box_particles,
+    common_models,
+    lattice_volume,
+    phase_named,
+    surface_tension_coefficient,
+)
 
 _COMMON = {
     "particles_across": {
@@ -106,14 +113,7 @@ class DropletScene:
         parts["phase"][drop] = inside
         rho0 = np.array([ph["density"] for ph in config["phases"]])
         parts["m"] = rho0[parts["phase"]] * lattice_volume(dx)
-        sigma = next(
-            (
-                pair["coefficient"]
-                for pair in config["physics"]["surface_tension"]
-                if {config["phases"][i]["name"] for i in (inside, outside)} == set(pair["phases"])
-            ),
-            0.0,
-        )
+        sigma = surface_tension_coefficient(config, inside, outside)
         if sc.get("initial_pressure") == "laplace":
             ph = config["phases"][inside]
             p_back = config["physics"]["background_pressure"]

@@ -19,7 +19,14 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..domain import Domain
-from .base import SceneSetup, box_particles, common_models, lattice_volume, phase_named
+from .base import (
+    SceneSetup,
+    box_particles,
+    common_models,
+    lattice_volume,
+    phase_named,
+    surface_tension_coefficient,
+)
 
 SCHEMA = {
     "type": "object",
@@ -80,9 +87,7 @@ def build(config: Mapping) -> SceneSetup:
         v += decay * np.sin(k * x)
         u -= np.sign(d) * decay * np.cos(k * x)
     parts["u"], parts["v"] = u, v
-    names = {config["phases"][inner]["name"], config["phases"][outer]["name"]}
-    pairs = config["physics"]["surface_tension"]
-    sigma = next((p["coefficient"] for p in pairs if set(p["phases"]) == names), 0.0)
+    sigma = surface_tension_coefficient(config, inner, outer)
     r1, r2 = rho0[inner], rho0[outer]
     return SceneSetup(
         parts, domain, dx, common_models(config, walls=False, phases_present={inner, outer}),

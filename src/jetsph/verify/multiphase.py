@@ -18,7 +18,10 @@ from .shape import radius_spread
 SAME_AS_DROPLET = ("density", "sound_speed", "viscosity")
 RELAX_TIME = 0.5  # s of damped start for the static droplet (5 damping times, see docs)
 RELAX_TIMESCALE = 0.05  # s, about the period / 2 pi of the droplet's acoustic breathing
-LAPLACE_WINDOW = 0.5  # s over which the pressure jump is averaged after the damped start
+# s over which the pressure jump is averaged after the damped start: the droplet keeps a
+# slow shape oscillation of a few percent in dp (period of seconds); at ratio 1 steps are
+# cheap (the time step is the liquid's), so its window is longer.
+LAPLACE_WINDOW = {1: 2.0, 1000: 0.5}
 SAMPLES = 25
 # Relaxation time of the square droplet (spread below 1 %, measured at 40 across): at ratio 1
 # the ambient phase is as heavy and as viscous as the droplet, which slows it down.
@@ -48,7 +51,8 @@ def static_droplet(ratio: int, case_config) -> Callable[[int, Path], dict]:
     def run(resolution: int, directory: Path) -> dict:
         config = _ratio(case_config("static_droplet", resolution, directory), ratio)
         config["physics"]["relaxation"] = {"duration": RELAX_TIME, "timescale": RELAX_TIMESCALE}
-        config["time"]["end"] = RELAX_TIME + LAPLACE_WINDOW
+        window = LAPLACE_WINDOW[ratio]
+        config["time"]["end"] = RELAX_TIME + window
         sim = Simulation(config)
         info, dx, s = sim.setup.info, sim.setup.dx, sim.store
         (cx, cy), radius = info["centre"], info["radius"]
@@ -59,7 +63,7 @@ def static_droplet(ratio: int, case_config) -> Callable[[int, Path], dict]:
             dp = s["p"][r < radius - 3 * dx].mean() - s["p"][r > radius + 3 * dx].mean()
             return {"dp": dp, "u_max": float(np.hypot(s["u"], s["v"]).max())}
 
-        times = RELAX_TIME + LAPLACE_WINDOW * np.arange(0, SAMPLES + 1) / SAMPLES
+        times = RELAX_TIME + window * np.arange(0, SAMPLES + 1) / SAMPLES
         samples, wall = _timed_samples(sim, times, measure)
         dp = float(np.mean([m["dp"] for m in samples]))
         u_max = max(m["u_max"] for m in samples)
@@ -82,14 +86,13 @@ def square_droplet(ratio: int, case_config) -> Callable[[int, Path], dict]:
         config["time"]["end"] = SQUARE_END[ratio]
         sim = Simulation(config)
         info, s = sim.setup.info, sim.store
-        drop = s["phase"] == info["droplet_phase"]
 
         def measure() -> dict:
             d = s["phase"] == info["droplet_phase"]
             return {"spread": radius_spread(s["x"][d], s["y"][d], s["vol"][d])}
 
-        sim.initialise()
-        start = radius_spread(s["x"][drop], s["y"][drop], s["vol"][drop])
+        sim.initialise()  # volumes of the start (the store is now sorted by cell)
+        start = measure()["spread"]
         (end,), wall = _timed_samples(sim, [config["time"]["end"]], measure)
         area = float(np.sum(s["vol"][s["phase"] == info["droplet_phase"]]))
         return {

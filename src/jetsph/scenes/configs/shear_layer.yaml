@@ -2,6 +2,9 @@
 # dU = 1 m/s. sigma = 0.04 N/m is half the cut-off sigma_c = rho dU^2 / (2 k) = 0.0796 N/m:
 # inviscid growth rate s = (k dU / 2) / sqrt(2) = 2.221 1/s. Above the cut-off
 # (coefficient > 0.0796) the mode is stable.
+# Density ratio 1000: give `lower` density 1000 (sound speed 10) and `upper` sound speed
+# 316.2, so that rho0 c^2 / gamma stays common (docs/numerics.md); the growth rate is then
+# k dU sqrt(1000) / 1001 = 0.2 1/s without surface tension (not verified yet).
 name: shear_layer
 scene:
   type: shear_layer

@@ -6,7 +6,7 @@
 name: square_droplet
 scene:
   type: square_droplet
-  particles_across: 80
+  particles_across: 40   # R = side / sqrt(pi) = 11 dx
   length: 1.0        # m
   side: 0.5         # m
 phases:

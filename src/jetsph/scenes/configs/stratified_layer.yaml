@@ -30,8 +30,8 @@ physics:
   surface_tension:
     - {phases: [liquid, gas], coefficient: 1.0}
 time:
-  end: 1.0
+  end: 0.2            # s: about 19 000 steps at 40 across
 output:
   directory: results/scenes/stratified_layer
-  snapshot_interval: 0.1
+  snapshot_interval: 0.02
   fields: [position, velocity, pressure, density, kind, phase]
