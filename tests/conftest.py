@@ -17,7 +17,7 @@ def scene_config(scene_type: str, directory, /, **overrides) -> dict:
     config["output"]["directory"] = str(directory)
     config["run"]["progress_interval"] = 0.0
     for block, values in overrides.items():
-        config[block].update(values)
+        config.setdefault(block, {}).update(values)
     return validate_config(config, scene_schemas())
 
 

@@ -29,9 +29,11 @@ from .io import (
     remove_checkpoints_after,
     save_checkpoint,
 )
+from .io.probes import PROBE_FILE
 from .kernels.integration import max_speed_and_acceleration
 from .particles import CORE_FIELDS, FLUID, ParticleStore
 from .phases import PhaseTable
+from .probes import ProbeSampler
 from .scenes import SCENES
 from .step import Stepper
 
@@ -107,6 +109,13 @@ class Simulation:
         self.checkpoint_event = _Event(
             out.get("checkpoint_interval", config["time"]["end"] / DEFAULT_CHECKPOINTS)
         )
+        self.probes: ProbeSampler | None = None
+        if "probes" in config:
+            self.probes = ProbeSampler(
+                config["probes"], self.store, self.stepper.search, self.setup.domain,
+                self.phases, self.directory,
+            )  # fmt: skip
+        self.probe_event = _Event(self.probes.interval if self.probes else None)
         self._writer: SnapshotWriter | None = None
         self._checkpoint_step = -1
         self.n_fluid = int(np.count_nonzero(self.store["kind"] == FLUID))
@@ -147,6 +156,9 @@ class Simulation:
         self.t, self.step = ck.time, ck.step
         self.snapshot_event.k = int(ck.scalars["next_snapshot"])
         self.checkpoint_event.k = int(ck.scalars["next_checkpoint"])
+        if self.probes is not None:
+            self.probe_event.k = int(ck.scalars.get("next_probe", 1))
+            self.probes.recorder.resume(ck.time)
         # The store is sorted already (re-sorting is the identity), so refreshing the derived
         # fields without the force stage leaves the restart state bit-identical.
         for stage in self.stepper.stages[:-1]:
@@ -177,13 +189,20 @@ class Simulation:
 
     def write_checkpoint(self) -> Path:
         s = self.store
+        self.write_probes()
         self._checkpoint_step = self.step
         return save_checkpoint(
             self.directory, self.step, self.t,
             {k: s[k] for k in s.state_fields},
-            {"next_snapshot": self.snapshot_event.k, "next_checkpoint": self.checkpoint_event.k},
+            {"next_snapshot": self.snapshot_event.k, "next_checkpoint": self.checkpoint_event.k,
+             "next_probe": self.probe_event.k},
             yaml.safe_dump(dict(self.config), sort_keys=True),
         )  # fmt: skip
+
+    def write_probes(self) -> None:
+        """Rewrite probes.h5 with every sample so far (it always matches a checkpoint)."""
+        if self.probes is not None:
+            self.probes.recorder.write()
 
     # -- the loop -------------------------------------------------------------------------
     def check_health(self) -> None:
@@ -203,7 +222,9 @@ class Simulation:
                 s["kind"], s["u"], s["v"], s["ax"], s["ay"]
             )
             dt = self.control.dt(self.u_max, a_max)
-            target = min(t_stop, self.snapshot_event.time, self.checkpoint_event.time)
+            target = min(
+                t_stop, self.snapshot_event.time, self.checkpoint_event.time, self.probe_event.time
+            )
             land = self.t + dt >= target
             if land:
                 dt = target - self.t
@@ -212,6 +233,9 @@ class Simulation:
             self.step += 1
             if land or self.step % self.check_interval == 0:
                 self._checked_or_fail()
+            if self.probe_event.due(self.t):
+                self.probe_event.k += 1
+                self.probes.sample(self.t)
             if self.snapshot_event.due(self.t):
                 self.snapshot_event.k += 1
                 self.write_snapshot()
@@ -231,6 +255,7 @@ class Simulation:
             if self.config["output"].get("directory"):
                 self.directory.mkdir(parents=True, exist_ok=True)
                 atomic_write_text(self.directory / "failure.txt", str(failure) + "\n")
+                self.write_probes()
                 SnapshotWriter(self.directory, prefix="failure").write(
                     self.step, self.t, self.snapshot_fields(list(OUTPUT_FIELDS))
                 )
@@ -253,9 +278,10 @@ class Simulation:
             return
         self.writer.truncate_after(-1)
         stale = remove_checkpoints_after(self.directory, -1)
-        for path in self.directory.glob("failure*"):  # .txt, .xdmf and the failing state
-            path.unlink(missing_ok=True)
-            stale += 1
+        for path in [*self.directory.glob("failure*"), self.directory / PROBE_FILE]:
+            if path.exists():  # failure .txt, .xdmf and state; the probe signals
+                path.unlink()
+                stale += 1
         if stale:
             log.warning("removed %d outputs of an earlier run in %s", stale, self.directory)
 
@@ -271,6 +297,8 @@ class Simulation:
         if self.step == 0:
             self._clear_previous_outputs()
             self.initialise()
+            if self.probes is not None:
+                self.probes.sample(self.t)
             self._checked_or_fail()
             if self.snapshot_event.interval is not None:
                 self.write_snapshot()

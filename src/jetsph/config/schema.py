@@ -61,6 +61,14 @@ _PHASE: dict[str, Any] = {
     },
 }
 
+_POINT: dict[str, Any] = {
+    "type": "array",
+    "minItems": 2,
+    "maxItems": 2,
+    "items": {"type": "number"},
+    "description": "[x, y] in m",
+}
+
 RUN_SCHEMA: dict[str, Any] = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
     "title": "jetsph run config",
@@ -295,6 +303,60 @@ RUN_SCHEMA: dict[str, Any] = {
                     "items": {"type": "string", "enum": OUTPUT_FIELDS},
                     "default": ["position", "velocity", "pressure", "density", "kind"],
                     "description": "particle fields written to snapshots, each at most once",
+                },
+            },
+        },
+        "probes": {
+            "type": "object",
+            "additionalProperties": False,
+            "required": ["interval", "phase"],
+            "description": "fixed points where the presence of a phase and fields are sampled"
+            " at a fixed rate into probes.h5 (absent: no probes)",
+            "properties": {
+                "interval": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "description": "simulated time in s between samples, > 0",
+                },
+                "phase": {"type": "string", "description": "the phase whose presence is sampled"},
+                "points": {
+                    "type": "array",
+                    "items": _POINT,
+                    "default": [],
+                    "description": "probe positions [[x, y], ...] in m",
+                },
+                "lines": {
+                    "type": "array",
+                    "default": [],
+                    "description": "rows of equally spaced probes, after the points",
+                    "items": {
+                        "type": "object",
+                        "additionalProperties": False,
+                        "required": ["start", "step", "count"],
+                        "properties": {
+                            "start": _POINT,
+                            "step": _POINT,
+                            "count": {
+                                "type": "integer",
+                                "minimum": 1,
+                                "maximum": 10000,
+                                "description": "number of probes in the row, 1 to 10000",
+                            },
+                        },
+                    },
+                },
+                "names": {
+                    "type": "array",
+                    "items": {"type": "string", "pattern": "^[A-Za-z0-9_.-]+$"},
+                    "uniqueItems": True,
+                    "description": "one name per probe (default P0, P1, ...)",
+                },
+                "fields": {
+                    "type": "array",
+                    "uniqueItems": True,
+                    "items": {"type": "string", "enum": ["u", "v", "p", "rho"]},
+                    "default": [],
+                    "description": "particle fields sampled besides the phase (Eq. 4)",
                 },
             },
         },

@@ -376,6 +376,33 @@ def _cross_field_issues(config: dict) -> list[_Issue]:
             )
         )
     issues.extend(_surface_tension_issues(config["physics"]["surface_tension"], names))
+    issues.extend(_probe_issues(config.get("probes"), names))
+    return issues
+
+
+def _probe_issues(block: dict | None, names: list[str]) -> list[_Issue]:
+    """The signal phase is defined; names, when given, are one per probe."""
+    if block is None:
+        return []
+    issues = []
+    if block["phase"] not in names:
+        issues.append(
+            _Issue(
+                ("probes", "phase"),
+                f"{_show(block['phase'])} is not a defined phase; allowed: {', '.join(names)}",
+            )
+        )
+    count = len(block["points"]) + sum(line["count"] for line in block["lines"])
+    if count == 0:
+        issues.append(_Issue(("probes",), "no probe: give points or lines"))
+    if "names" in block and len(block["names"]) != count:
+        issues.append(
+            _Issue(
+                ("probes", "names"),
+                f"{len(block['names'])} names for {count} probes; allowed: one per probe"
+                " (points first, then lines)",
+            )
+        )
     return issues
 
 

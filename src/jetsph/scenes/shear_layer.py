@@ -5,8 +5,9 @@ A band of `layer_phase` (the middle half of the box height, moving at +dU/2) bet
 apart (their coupling is e^{-2 pi} = 0.2 %). Each interface gets the divergence-free
 velocity perturbation of a vortex-sheet mode,
   v' = A dU sin(k x) e^{-k |y - y_i|},  u' = -sign(y - y_i) A dU cos(k x) e^{-k |y - y_i|},
-with the same sign on both (a sinuous mode). Linear inviscid theory with surface tension
-(Chandrasekhar 1961, Sec. 101) gives the growth rate s of the interface and its velocity,
+with the same sign on both (a sinuous mode), and optionally a displacement of the interfaces
+and a uniform velocity that advects the whole pattern (a known answer for probes). Linear
+inviscid theory with surface tension (Chandrasekhar 1961, Sec. 101) gives the growth rate s of the interface and its velocity,
   s^2 = k^2 rho1 rho2 dU^2 / (rho1 + rho2)^2 - sigma k^3 / (rho1 + rho2),
 unstable below the cut-off sigma_c = rho1 rho2 dU^2 / (k (rho1 + rho2)).
 """
@@ -43,12 +44,21 @@ SCHEMA = {
             "description": "wavelength of the perturbation = box width [m]",
         },
         "velocity_difference": {
-            "type": "number", "exclusiveMinimum": 0, "default": 1.0,
-            "description": "velocity jump dU across each interface [m/s]",
+            "type": "number", "minimum": 0, "default": 1.0,
+            "description": "velocity jump dU across each interface [m/s], >= 0",
         },
         "amplitude": {
-            "type": "number", "exclusiveMinimum": 0, "maximum": 0.1, "default": 0.01,
-            "description": "perturbation velocity amplitude A in units of dU, <= 0.1",
+            "type": "number", "minimum": 0, "maximum": 0.1, "default": 0.01,
+            "description": "perturbation velocity amplitude A in units of dU, 0 <= A <= 0.1",
+        },
+        "displacement": {
+            "type": "number", "minimum": 0, "maximum": 0.1, "default": 0.0,
+            "description": "interface displacement a sin(k x) in wavelengths, <= 0.1 (the"
+            " particles are moved by the divergence-free field of the mode, phases kept)",
+        },
+        "mean_velocity": {
+            "type": "number", "default": 0.0,
+            "description": "uniform velocity added along x [m/s]: the pattern is advected",
         },
         "layer_phase": {"type": "string", "description": "phase of the middle band"},
         "ambient_phase": {"type": "string", "description": "phase outside the band"},
@@ -58,8 +68,9 @@ SCHEMA = {
 
 def growth_rate(k: float, rho1: float, rho2: float, du: float, sigma: float) -> float:
     """Inviscid Kelvin-Helmholtz growth rate s (0 where the mode is stable)."""
-    s2 = (k * du) ** 2 * rho1 * rho2 / (rho1 + rho2) ** 2 - sigma * k**3 / (rho1 + rho2)
-    return math.sqrt(s2) if s2 > 0 else 0.0
+    with np.errstate(over="ignore", invalid="ignore"):  # absurd sizes give inf, not NaN
+        s2 = (k * du) ** 2 * rho1 * rho2 / (rho1 + rho2) ** 2 - sigma * k**3 / (rho1 + rho2)
+    return math.sqrt(s2) if np.isfinite(s2) and s2 > 0 else 0.0
 
 
 def build(config: Mapping) -> SceneSetup:
@@ -86,12 +97,21 @@ def build(config: Mapping) -> SceneSetup:
         decay = amp * du * np.exp(-k * np.abs(d))
         v += decay * np.sin(k * x)
         u -= np.sign(d) * decay * np.cos(k * x)
-    parts["u"], parts["v"] = u, v
+    a = float(sc["displacement"]) * lam
+    if a > 0:  # the divergence-free displacement of the same vortex-sheet mode
+        decay = [a * np.exp(-k * np.abs(y - yi)) for yi in interfaces]
+        sx = sum(
+            -np.sign(y - yi) * d * np.cos(k * x) for yi, d in zip(interfaces, decay, strict=True)
+        )
+        sy = sum(d * np.sin(k * x) for d in decay)
+        parts["x"], parts["y"] = (x + sx) % lam, (y + sy) % height
+    parts["u"], parts["v"] = u + float(sc["mean_velocity"]), v
     sigma = surface_tension_coefficient(config, inner, outer)
     r1, r2 = rho0[inner], rho0[outer]
     return SceneSetup(
         parts, domain, dx, common_models(config, walls=False, phases_present={inner, outer}),
         info={"wavenumber": k, "interfaces": interfaces, "sigma": sigma,
+              "mean_velocity": float(sc["mean_velocity"]),
               "growth_rate": growth_rate(k, r1, r2, du, sigma),
               "sigma_cutoff": r1 * r2 * du * du / (k * (r1 + r2)), "velocity_difference": du},
     )  # fmt: skip
