@@ -1,4 +1,4 @@
-"""Command line: jetsph run | validate | verify | bench | scenes.
+"""Command line: jetsph run | validate | verify | bench | scenes | analyse.
 
 Exit codes: 0 success, 2 bad input (config, arguments, checkpoint), 3 the run went unstable.
 """
@@ -138,6 +138,10 @@ def build_parser() -> argparse.ArgumentParser:
         " square_droplet at 6400 and 40000 particles)",
     )  # fmt: skip
     p.set_defaults(func=cmd_bench)
+
+    from .analysis.cli import add_parsers
+
+    add_parsers(sub)
     return parser
 
 

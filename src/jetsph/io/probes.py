@@ -10,7 +10,7 @@ every checkpoint and at the end, so it always matches a restartable state.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import h5py
@@ -19,6 +19,7 @@ import numpy as np
 from .atomic import atomic_path
 
 PROBE_FILE = "probes.h5"
+GROUP = "probes"
 
 
 class ProbeRecorder:
@@ -54,7 +55,7 @@ class ProbeRecorder:
         if not self.path.is_file():
             return
         with h5py.File(self.path, "r") as f:
-            g = f["probes"]
+            g = f[GROUP]
             keep = g["time"][...] <= t * (1.0 + 1e-12)
             frac = g["liquid_fraction"][...][keep]
             fields = [g["fields"][name][...][keep] for name in self.fields]
@@ -64,19 +65,37 @@ class ProbeRecorder:
 
     def write(self) -> Path:
         n, p = len(self.time), len(self.names)
-        frac = np.array(self.fraction).reshape(n, p)
+        frac = np.clip(np.array(self.fraction).reshape(n, p), 0.0, 1.0)
+        values = np.array(self.values).reshape(n, len(self.fields), p)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        with atomic_path(self.path) as tmp, h5py.File(tmp, "w") as f:
-            g = f.create_group("probes")
-            g["time"] = np.array(self.time, dtype=np.float64)
-            g["position"] = self.position
-            g["liquid_fraction"] = frac
-            g["liquid"] = (frac > 0.5).astype(np.float64)
-            fg = g.create_group("fields")
-            values = np.array(self.values).reshape(n, len(self.fields), p)
-            for j, name in enumerate(self.fields):
-                fg[name] = values[:, j, :]
-            g.attrs["names"] = np.array(self.names, dtype=h5py.string_dtype())
-            g.attrs["sample_interval"] = self.sample_interval
-            g.attrs["phase"] = self.phase
-        return self.path
+        return write_probe_file(
+            self.path, np.array(self.time), self.position, (frac > 0.5).astype(np.float64),
+            frac, self.names, self.sample_interval, self.phase,
+            {name: values[:, j, :] for j, name in enumerate(self.fields)},
+        )  # fmt: skip
+
+
+def write_probe_file(
+    path: str | os.PathLike[str],
+    time: np.ndarray,
+    position: np.ndarray,
+    liquid: np.ndarray,
+    liquid_fraction: np.ndarray,
+    names: Sequence[str],
+    sample_interval: float,
+    phase: str,
+    fields: Mapping[str, np.ndarray],
+) -> Path:
+    """Write the probe file layout of this module atomically (no checks: see
+    jetsph.analysis.load_probes for those)."""
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
+        g = f.create_group(GROUP)
+        g.attrs["names"] = np.array(list(names), dtype=h5py.string_dtype())
+        g.attrs["sample_interval"] = float(sample_interval)
+        g.attrs["phase"] = phase
+        for key, data in (("time", time), ("position", position), ("liquid", liquid),
+                          ("liquid_fraction", liquid_fraction)):  # fmt: skip
+            g.create_dataset(key, data=np.asarray(data, dtype=np.float64))
+        for name, values in fields.items():
+            g.create_dataset(f"fields/{name}", data=np.asarray(values, dtype=np.float64))
+    return Path(path)

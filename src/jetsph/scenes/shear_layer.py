@@ -7,7 +7,8 @@ velocity perturbation of a vortex-sheet mode,
   v' = A dU sin(k x) e^{-k |y - y_i|},  u' = -sign(y - y_i) A dU cos(k x) e^{-k |y - y_i|},
 with the same sign on both (a sinuous mode), and optionally a displacement of the interfaces
 and a uniform velocity that advects the whole pattern (a known answer for probes). Linear
-inviscid theory with surface tension (Chandrasekhar 1961, Sec. 101) gives the growth rate s of the interface and its velocity,
+inviscid theory with surface tension (Chandrasekhar 1961, Sec. 101) gives the growth rate s
+of the interface and its velocity,
   s^2 = k^2 rho1 rho2 dU^2 / (rho1 + rho2)^2 - sigma k^3 / (rho1 + rho2),
 unstable below the cut-off sigma_c = rho1 rho2 dU^2 / (k (rho1 + rho2)).
 """

@@ -19,6 +19,7 @@ from ..kernels.interpolation import interpolate_at_particles
 from ..scenes import builtin_config, scene_schemas
 from . import multiphase as mp
 from .exact import relative_l2
+from .probe_advection import probe_advection
 
 MORRIS_TIMES = (0.0225, 0.1125, 0.225)  # Morris, Fox & Zhu (1997), Fig. 3 and 4
 STEADY_TIME = 1.0  # L^2/nu = 1 s: the slowest mode has decayed to e^{-pi^2} = 5e-5
@@ -163,5 +164,8 @@ CASES = {
              0.5, 32, (32, 64), (32,), mp.kelvin_helmholtz(2.0, 0.05, case_config)),
         Case("layer_at_rest", "largest crossing of the interface in dx over 20 000 steps",
              0.0, 40, (40,), (), mp.stratified_layer(mp.LAYER_STEPS, case_config)),
+        # Probes: an interface pattern advected at 1 m/s past a row of probes.
+        Case("probe_advection", "error of the frequency and velocity found from probe signals",
+             0.02, 32, (32, 64), (32,), probe_advection(case_config)),
     )
 }  # fmt: skip
