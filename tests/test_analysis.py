@@ -391,3 +391,27 @@ def test_cli_bad_input_returns_2_with_one_line(tmp_path, capsys, args, message):
     err = capsys.readouterr().err
     print(f"\n{err.strip()}")
     assert message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_cli_convergence_compares_two_resolutions(tmp_path, capsys):
+    """f0 per pair and each profile of two analysis directories, e.g. of the paper's case E
+    at 20 and 10 um (CSD peaks 1252 and 1307 Hz: 4.4 %)."""
+    for name, f0, slope in (("coarse", 1252.0, 2.0), ("fine", 1307.0, 2.1)):
+        d = tmp_path / name
+        d.mkdir()
+        pd.DataFrame({"pair": ["P0:P5"], "f0": [f0]}).to_csv(d / "spectra.csv", index=False)
+        x = np.linspace(0.0, 1.0, 11)
+        pd.DataFrame({"x": x, "mean": slope * x, "count": 5}).to_csv(
+            d / "profile_viscosity.csv", index=False
+        )
+    out = tmp_path / "convergence.csv"
+    args = ["-q", "analyse", "convergence", str(tmp_path / "fine"), str(tmp_path / "coarse")]
+    assert main([*args, "--out", str(out)]) == 0
+    table = pd.read_csv(out, index_col="quantity")
+    print(f"\n{table}")
+    assert table.loc["f0 P0:P5", "relative_difference"] == pytest.approx(1252 / 1307 - 1)
+    assert table.loc["profile_viscosity", "relative_difference"] == pytest.approx(0.1 / 2.1)
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert main(["-q", "analyse", "convergence", str(empty), str(empty), "--out", str(out)]) == 2
+    assert "nothing to compare" in capsys.readouterr().err

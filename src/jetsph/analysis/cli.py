@@ -1,4 +1,5 @@
-"""``jetsph analyse ...``: spectra, delays, table3, profile, cross-curve and snapshot.
+"""``jetsph analyse ...``: spectra, delays, table3, profile, convergence, cross-curve and
+snapshot.
 
 Every subcommand returns an exit code: 0 on success, 2 on bad input (a missing or invalid
 file, an unknown probe or field, a malformed argument), with a one-line error naming it.
@@ -197,6 +198,41 @@ def cmd_profile(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_convergence(args: argparse.Namespace) -> int:
+    """Compare the outputs of `analyse spectra` / `analyse profile` of two resolutions."""
+    import pandas as pd
+
+    from .convergence import compare_frequencies, compare_profiles
+    from .tables import write_csv
+
+    ref, other = Path(args.reference), Path(args.other)
+    rows = []
+    if (ref / "spectra.csv").is_file() and (other / "spectra.csv").is_file():
+        a, b = (pd.read_csv(d / "spectra.csv").set_index("pair") for d in (ref, other))
+        for pair in a.index.intersection(b.index):
+            f_ref, f_other = a.loc[pair, "f0"], b.loc[pair, "f0"]
+            if pd.notna(f_ref) and pd.notna(f_other):
+                diff = compare_frequencies(float(f_ref), float(f_other))
+                rows.append({"quantity": f"f0 {pair}", "reference": f_ref, "other": f_other,
+                             "relative_difference": diff})  # fmt: skip
+    for path in sorted(ref.glob("profile_*.csv")):
+        twin = other / path.name
+        if twin.is_file():
+            a, b = pd.read_csv(path), pd.read_csv(twin)
+            diff = compare_profiles(a["x"], a["mean"], b["x"], b["mean"])
+            rows.append({"quantity": path.stem, "reference": "", "other": "",
+                         "relative_difference": diff})  # fmt: skip
+    if not rows:
+        raise ValueError(
+            f"nothing to compare: no spectra.csv or profile_*.csv in both {ref} and {other}"
+        )
+    table = pd.DataFrame(rows).set_index("quantity")
+    log.info("convergence %s -> %s:\n%s", ref, other, table.to_string())
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    write_csv(table, args.out)
+    return 0
+
+
 def cmd_cross_curve(args: argparse.Namespace) -> int:
     from ..plotting import cross_curve_figure
 
@@ -248,6 +284,12 @@ def add_parsers(subparsers: argparse._SubParsersAction) -> None:
         "--dimotakis", type=float, nargs=4, metavar=("RHO_L", "U_L", "RHO_G", "U_G"),
         help="add the Dimotakis velocity (Eq. 17) of these densities and velocities",
     )  # fmt: skip
+
+    p = sub.add_parser("convergence", help="two resolutions: f0 and profile differences -> a CSV")
+    p.add_argument("reference", help="analysis directory of the reference (finer) run")
+    p.add_argument("other", help="analysis directory of the other run")
+    p.add_argument("--out", required=True, help="CSV file")
+    p.set_defaults(func=_guarded(cmd_convergence))
 
     p = sub.add_parser("table3", help="Table 3: simulated, corrected, experiment, deviations")
     p.add_argument("--simulated", required=True, help="e.g. A=251,B=755")
