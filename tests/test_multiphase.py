@@ -13,10 +13,11 @@ from jetsph.verify.multiphase import stratified_layer
 
 
 def test_layer_at_rest_stays_at_rest(tmp_path):
-    """2 000 steps at 20 particles over the height (the verification suite runs 20 000 at
-    40): no particle crosses the interface and the random start decays."""
-    row = stratified_layer(2000, case_config)(20, tmp_path)
-    print(f"\nlayer at rest, 20 across, 2000 steps: {row}")
+    """20 000 steps under gravity at 20 particles over the height (the verification suite
+    runs 40): no particle crosses the interface; after the hydrostatic start's transient the
+    kinetic energy falls below that of the random start."""
+    row = stratified_layer(20000, case_config)(20, tmp_path)
+    print(f"\nlayer at rest, 20 across, 20 000 steps: {row}")
     assert row["error"] == 0.0
     assert row["kinetic_energy_growth"] < 1.0
 

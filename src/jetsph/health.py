@@ -46,8 +46,7 @@ def check(
         mach += (
             f". Phase {phases.names[ph]!r} is {ratio:.3g} times lighter than the heaviest:"
             " a light layer between a wall and a liquid needs physics.artificial_viscosity"
-            " (about 0.2), and a light phase under gravity is not stable yet"
-            " (docs/numerics.md, 'Liquid and gas')"
+            " (about 0.2; docs/numerics.md, 'Liquid and gas')"
         )
     if code == NOT_FINITE:
         fields = {k: s[k][i] for k in ("x", "y", "u", "v", "ax", "ay", "rho")}

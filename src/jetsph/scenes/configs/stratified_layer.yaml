@@ -1,8 +1,7 @@
 # Liquid (1000 kg/m^3) under gas (1 kg/m^3) at rest in a 1 m tank with walls at the bottom
-# and the top, density ratio 1000, surface tension on, started with a random velocity of
-# 1 mm/s rms. Both phases share the Tait stiffness rho0 c^2 / gamma = 5e4 Pa.
-# Without gravity: under gravity the layer is not yet stable at this ratio (see
-# docs/numerics.md, "Liquid and gas"); body_force: [0, -1] runs that case.
+# and the top, under gravity, density ratio 1000, surface tension on, started hydrostatic
+# with a random velocity of 1 mm/s rms. Both phases share the Tait stiffness
+# rho0 c^2 / gamma = 5e4 Pa = 100 x the liquid's hydrostatic pressure.
 # The artificial viscosity (alpha = 0.2) damps the acoustic instability of a gas layer
 # between a wall and a liquid that grows from round-off without it (docs/numerics.md).
 name: stratified_layer
@@ -26,7 +25,7 @@ phases:
 physics:
   background_pressure: 100.0
   artificial_viscosity: 0.2
-  body_force: [0.0, 0.0]
+  body_force: [0.0, -1.0]   # m/s^2: the liquid's hydrostatic pressure rho_l g H / 2 = 500 Pa
   surface_tension:
     - {phases: [liquid, gas], coefficient: 1.0}
 time:
