@@ -125,7 +125,7 @@ RUN_SCHEMA: dict[str, Any] = {
                 },
                 "pressure_operator": {
                     "type": "string",
-                    "enum": ["density_weighted", "sum", "variational"],
+                    "enum": ["density_weighted", "sum"],
                     "default": "sum",
                     "description": "SPH pressure force: 'sum' is the paper's Eq. 8a,"
                     " 'density_weighted' the inter-particle averaged pressure of Hu & Adams"

@@ -60,7 +60,6 @@ def make_force_pass(
     K = VISCOUS_K_2D
     monaghan = viscous_operator == "monaghan"
     weighted_pressure = pressure_operator == "density_weighted"
-    variational = pressure_operator == "variational"
 
     @njit(parallel=True, fastmath=set(FASTMATH))
     def force_pass(
@@ -104,9 +103,6 @@ def make_force_pass(
                     va = vol[i]
                     rhob = rho[k]
                     s = -(va * va + vb * vb) / va * (rhob * pa + rhoa * p[k]) / (rhoa + rhob) * F
-                elif variational:
-                    va = vol[i]
-                    s = -(pa * va * va + p[k] * vb * vb) / va * F
                 else:
                     s = -vb * (pa + p[k]) * F
                 if artificial_viscosity:
