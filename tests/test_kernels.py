@@ -347,3 +347,22 @@ def test_f_is_finite_for_coincident_particles():
     print(f"\nF(0) = {f0:.6e}, limit {limit:.6e}")
     assert math.isfinite(f0) and abs(f0 / limit - 1.0) < 2e-8
     assert abs(f_value(1e-6 * h, 1.0 / h) / limit - 1.0) < 2e-8
+
+
+def test_kernel_cache_is_keyed_on_all_kernel_sources(tmp_path):
+    """A change to any kernel source (e.g. one that others inline) moves the numba cache to
+    a fresh directory, so no kernel is served stale from disk."""
+    import shutil
+
+    import numba
+
+    from jetsph import kernels
+
+    assert numba.config.CACHE_DIR.endswith(kernels.sources_digest())
+    copy = tmp_path / "jetsph" / "kernels"
+    shutil.copytree(kernels.KERNEL_DIR, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy(kernels.KERNEL_DIR.parent / "particles.py", copy.parent)
+    assert kernels.sources_digest(copy) == kernels.sources_digest()
+    quintic = copy / "quintic.py"
+    quintic.write_text(quintic.read_text() + "\n# changed\n")
+    assert kernels.sources_digest(copy) != kernels.sources_digest()
