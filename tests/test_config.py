@@ -110,6 +110,7 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
     assert config["output"]["fields"] == ["position", "velocity", "pressure", "density", "kind"]
     assert config["run"] == {
         "threads": 1,
+        "decomposition": {"method": "rcb", "rebalance_interval": 100, "imbalance": 0.05},
         "progress_interval": 2.0,
         "max_density_deviation": 0.2,
         "check_interval": 1,
@@ -174,7 +175,7 @@ def test_booleans_and_integral_floats_are_not_numbers_or_integers():
         "time.cfl: expected a number (acoustic CFL factor, 0 < cfl <= 1), got True"
     )
     assert errors_of(with_change(("run",), {"threads": 2.0})).startswith(
-        "run.threads: expected an integer"
+        "run.threads: 2.0 is not allowed; allowed: numba threads per rank: 1 <= threads <= 256,"
     )
 
 

@@ -31,7 +31,9 @@ from .io import (
 )
 from .io.probes import PROBE_FILE
 from .kernels.integration import max_speed_and_acceleration
-from .particles import CORE_FIELDS, FLUID, ParticleStore
+from .kernels.quintic import SUPPORT_RADIUS
+from .parallel import make_sync, threads_per_rank
+from .particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
 from .phases import PhaseTable
 from .probes import ProbeSampler
 from .scenes import SCENES
@@ -54,6 +56,8 @@ OUTPUT_FIELDS = {
 DEFAULT_CHECKPOINTS = 10
 # Config blocks a restart must share with the checkpoint (the rest may change, e.g. time.end).
 RESTART_INVARIANT = ("scene", "phases", "physics")
+# The rank that owns a particle: only MPI runs have it, and it is never written out.
+OWNER = FieldSpec("owner", "int32", state=True, doc="rank that owns the particle (MPI runs)")
 
 
 class _Event:
@@ -72,23 +76,33 @@ class _Event:
 
 
 class Simulation:
-    """One run of one scene. Use `run()` for a whole run, `advance_to(t)` to drive it."""
+    """One run of one scene. Use `run()` for a whole run, `advance_to(t)` to drive it.
+
+    Under MPI every rank builds the same scene and keeps the particles of its box; outputs
+    are gathered to rank 0 in global-id order, so that they do not depend on the ranks.
+    """
 
     def __init__(self, config: Mapping, scene_setup=None):
         self.config = config
         scene = SCENES[config["scene"]["type"]]
         self.setup = scene_setup or scene.build(config)
         models = self.setup.models
-        specs = list(CORE_FIELDS)
+        run = config["run"]
+        self.sync = make_sync(
+            self.setup.domain, SUPPORT_RADIUS * self.setup.dx, run["decomposition"]
+        )
+        specs = list(CORE_FIELDS) + ([OWNER] if self.sync.size > 1 else [])
         for model in models:
             specs.extend(model.fields())
-        n = len(self.setup.particles["x"])
-        self.store = ParticleStore(n, specs)
-        self.store.load(self.setup.particles)
+        particles = dict(self.setup.particles)
+        particles.setdefault("gid", np.arange(len(particles["x"]), dtype=np.int64))
+        particles = self.sync.distribute(particles)
+        self.store = ParticleStore(len(particles["x"]), specs)
+        self.store.load(particles)
         self.phases = PhaseTable.from_config(config["phases"], config["physics"]["surface_tension"])
         self.stepper = Stepper(
             self.store, self.setup.domain, self.setup.dx, self.phases, models,
-            config["physics"]["background_pressure"],
+            config["physics"]["background_pressure"], self.sync,
         )  # fmt: skip
         self.options = self.stepper.options
         tc = config["time"]
@@ -98,7 +112,6 @@ class Simulation:
             capillary_factor=tc["capillary_factor"],
             capillary_pairs=tuple(self.phases.capillary_pairs()), fixed_dt=tc.get("dt"),
         )  # fmt: skip
-        run = config["run"]
         self.max_dev = run["max_density_deviation"]
         self.check_interval = run["check_interval"]
         self.progress_interval = run["progress_interval"]
@@ -113,23 +126,19 @@ class Simulation:
         if "probes" in config:
             self.probes = ProbeSampler(
                 config["probes"], self.store, self.stepper.search, self.setup.domain,
-                self.phases, self.directory,
+                self.phases, self.directory, self.sync,
             )  # fmt: skip
         self.probe_event = _Event(self.probes.interval if self.probes else None)
         self._writer: SnapshotWriter | None = None
         self._checkpoint_step = -1
-        self.n_fluid = int(np.count_nonzero(self.store["kind"] == FLUID))
+        self.n_fluid = self.sync.sum(int(np.count_nonzero(self.store["kind"] == FLUID)))
+        self.n_total = self.sync.sum(self.store.n)
         self.t = 0.0
         self.step = 0
         self.u_max = 0.0
         self._ready = False
-        threads = min(run["threads"], numba.config.NUMBA_NUM_THREADS)
-        if threads < run["threads"]:
-            log.warning(
-                "run.threads = %d, but numba has %d threads (NUMBA_NUM_THREADS): using %d",
-                run["threads"], numba.config.NUMBA_NUM_THREADS, threads,
-            )  # fmt: skip
-        numba.set_num_threads(threads)
+        self._snapshot_step = -1
+        numba.set_num_threads(threads_per_rank(run["threads"], numba.config.NUMBA_NUM_THREADS))
 
     # -- state ----------------------------------------------------------------------------
     @property
@@ -152,19 +161,23 @@ class Simulation:
                     f"{block}: differs from the checkpoint {path}; a restart may only change"
                     f" the time, output and run blocks"
                 )
-        self.store.load({k: ck.arrays[k] for k in self.store.state_fields})
+        arrays = self.sync.distribute({k: ck.arrays[k] for k in ck.arrays if k in self.store})
+        self.store.resize(len(arrays["x"]))
+        self.store.load(arrays)
         self.t, self.step = ck.time, ck.step
         self.snapshot_event.k = int(ck.scalars["next_snapshot"])
         self.checkpoint_event.k = int(ck.scalars["next_checkpoint"])
         if self.probes is not None:
             self.probe_event.k = int(ck.scalars.get("next_probe", 1))
             self.probes.recorder.resume(ck.time)
-        # The store is sorted already (re-sorting is the identity), so refreshing the derived
-        # fields without the force stage leaves the restart state bit-identical.
-        for stage in self.stepper.stages[:-1]:
-            stage.run(self.t)
+        # Sorting is by (cell, global id), a function of the positions alone, so refreshing
+        # the derived fields without the force stage leaves the restart state bit-identical.
+        self.stepper.evaluate(self.t, forces=False)
         self._ready = True
-        self.writer.truncate_after(self.step)
+        if self.sync.is_root:
+            self.writer.truncate_after(self.step)
+        written = self.sync.is_root and self.step in self.writer.steps
+        self._snapshot_step = self.step if self.sync.bcast(written) else -1
         log.info("restarted from %s at step %d, t = %.6g s", path, self.step, self.t)
 
     # -- outputs --------------------------------------------------------------------------
@@ -174,26 +187,39 @@ class Simulation:
             self._writer = SnapshotWriter(self.directory)
         return self._writer
 
-    def snapshot_fields(self, names=None) -> dict[str, np.ndarray]:
-        s = self.store
+    def snapshot_fields(self, names=None) -> dict[str, np.ndarray] | None:
+        """The output fields of all particles in global-id order (on rank 0; None elsewhere).
+
+        A collective under MPI: every rank must call it."""
+        names = list(names or self.config["output"]["fields"])
+        columns = {c for name in {*names, "position"} for c in OUTPUT_FIELDS[name]}
+        s = self.sync.gather(self.store, sorted(columns))
+        if s is None:
+            return None
         out = {}
-        for name in names or self.config["output"]["fields"]:
+        for name in names:
             cols = OUTPUT_FIELDS[name]
             out[name] = np.column_stack([s[c] for c in cols]) if len(cols) == 2 else s[cols[0]]
         out.setdefault("position", np.column_stack([s["x"], s["y"]]))
         return out
 
-    def write_snapshot(self) -> Path:
+    def write_snapshot(self) -> Path | None:
         attrs = {"scene": self.config["scene"]["type"], "name": self.config["name"]}
-        return self.writer.write(self.step, self.t, self.snapshot_fields(), attrs)
+        fields = self.snapshot_fields()
+        self._snapshot_step = self.step
+        if fields is None:
+            return None
+        return self.writer.write(self.step, self.t, fields, attrs)
 
-    def write_checkpoint(self) -> Path:
+    def write_checkpoint(self) -> Path | None:
         s = self.store
         self.write_probes()
         self._checkpoint_step = self.step
+        arrays = self.sync.gather(s, [k for k in s.state_fields if k not in ("owner", "gid")])
+        if arrays is None:
+            return None
         return save_checkpoint(
-            self.directory, self.step, self.t,
-            {k: s[k] for k in s.state_fields},
+            self.directory, self.step, self.t, arrays,
             {"next_snapshot": self.snapshot_event.k, "next_checkpoint": self.checkpoint_event.k,
              "next_probe": self.probe_event.k},
             yaml.safe_dump(dict(self.config), sort_keys=True),
@@ -201,15 +227,27 @@ class Simulation:
 
     def write_probes(self) -> None:
         """Rewrite probes.h5 with every sample so far (it always matches a checkpoint)."""
-        if self.probes is not None:
+        if self.probes is not None and self.sync.is_root:
             self.probes.recorder.write()
 
     # -- the loop -------------------------------------------------------------------------
     def check_health(self) -> None:
+        """Raise SimulationError on every rank if the particles of any rank are unhealthy
+        (the diagnosis of the lowest such rank)."""
         d = self.setup.domain
         lo = tuple(-math.inf if d.periodic[a] else d.lo[a] for a in range(2))
         hi = tuple(math.inf if d.periodic[a] else d.hi[a] for a in range(2))
-        health.check(self.store, self.phases, self.max_dev, (lo, hi), self.step, self.t, self.u_max)
+        self.sync.check_count(self.store)
+        try:
+            health.check(
+                self.store, self.phases, self.max_dev, (lo, hi), self.step, self.t, self.u_max
+            )
+            failure = None
+        except health.SimulationError as exc:
+            failure = exc
+        failure = self.sync.first_failure(failure)
+        if failure is not None:
+            raise failure
 
     def advance_to(self, t_stop: float, max_steps: int | None = None) -> None:
         """Step until t == t_stop exactly (or max_steps steps), writing due outputs."""
@@ -218,8 +256,8 @@ class Simulation:
         wall0 = last = time.perf_counter()
         step0, t0 = self.step, self.t
         while self.t < t_stop and (max_steps is None or self.step - step0 < max_steps):
-            self.u_max, a_max = max_speed_and_acceleration(
-                s["kind"], s["u"], s["v"], s["ax"], s["ay"]
+            self.u_max, a_max = self.sync.max(
+                *max_speed_and_acceleration(s["kind"], s["u"], s["v"], s["ax"], s["ay"])
             )
             dt = self.control.dt(self.u_max, a_max)
             target = min(
@@ -251,14 +289,16 @@ class Simulation:
         try:
             self.check_health()
         except health.SimulationError as failure:
-            log.error("run stopped: %s", failure)
             if self.config["output"].get("directory"):
-                self.directory.mkdir(parents=True, exist_ok=True)
-                atomic_write_text(self.directory / "failure.txt", str(failure) + "\n")
-                self.write_probes()
-                SnapshotWriter(self.directory, prefix="failure").write(
-                    self.step, self.t, self.snapshot_fields(list(OUTPUT_FIELDS))
-                )
+                fields = self.snapshot_fields(list(OUTPUT_FIELDS))
+                if self.sync.is_root:
+                    log.error("run stopped: %s", failure)
+                    self.directory.mkdir(parents=True, exist_ok=True)
+                    atomic_write_text(self.directory / "failure.txt", str(failure) + "\n")
+                    self.write_probes()
+                    SnapshotWriter(self.directory, prefix="failure").write(
+                        self.step, self.t, fields
+                    )
             raise
 
     def _progress(self, wall: float, steps: int, t0: float, t_stop: float, dt: float) -> None:
@@ -287,7 +327,9 @@ class Simulation:
 
     def run(self, restart: bool = False) -> None:
         """The whole run: from t = 0 (or the latest checkpoint) to time.end."""
-        self.directory.mkdir(parents=True, exist_ok=True)  # fail on a bad path before compute
+        if self.sync.is_root:
+            self.directory.mkdir(parents=True, exist_ok=True)  # a bad path fails before compute
+        self.sync.barrier()
         if restart:
             path = latest_checkpoint(self.directory)
             if path is None:
@@ -295,7 +337,8 @@ class Simulation:
             else:
                 self.restore(path)
         if self.step == 0:
-            self._clear_previous_outputs()
+            if self.sync.is_root:
+                self._clear_previous_outputs()
             self.initialise()
             if self.probes is not None:
                 self.probes.sample(self.t)
@@ -306,7 +349,7 @@ class Simulation:
         step0 = self.step
         self.advance_to(self.config["time"]["end"], self.config["time"].get("max_steps"))
         wall = time.perf_counter() - wall0
-        if self.step not in self.writer.steps:
+        if self._snapshot_step != self.step:
             self.write_snapshot()
         if self._checkpoint_step != self.step:
             self.write_checkpoint()

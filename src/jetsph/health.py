@@ -35,8 +35,9 @@ def check(
     if code == HEALTHY:
         return
     ph = int(s["phase"][i])
+    kind = KIND_NAMES[int(s["kind"][i])]
     where = (
-        f"step {step}, t = {t:.6g} s: particle {i} ({KIND_NAMES[int(s['kind'][i])]}, phase "
+        f"step {step}, t = {t:.6g} s: particle {int(s['gid'][i])} ({kind}, phase "
         f"{phases.names[ph]!r}) at ({s['x'][i]:.6g}, {s['y'][i]:.6g}) m"
     )
     c = phases.sound_speed[ph]

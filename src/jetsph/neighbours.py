@@ -1,4 +1,6 @@
-"""Neighbour search: bin into cells, sort the store by cell, build fixed-stride lists."""
+"""Neighbour search: bin into cells, sort the store by (cell, global id), build fixed-stride
+lists. The sort key makes every neighbour sum's order independent of how the particles came
+to be where they are (restarts, MPI ranks): the basis of the bitwise rank-count agreement."""
 
 from __future__ import annotations
 
@@ -7,7 +9,12 @@ import logging
 import numpy as np
 
 from .domain import CellGrid, Domain
-from .kernels.cells import bin_particles, build_neighbour_lists, counting_sort
+from .kernels.cells import (
+    bin_particles,
+    build_neighbour_lists,
+    counting_sort,
+    order_cells_by_key,
+)
 from .kernels.quintic import SUPPORT_RADIUS
 from .particles import ParticleStore
 
@@ -29,35 +36,63 @@ class NeighbourSearch:
         self.grid = CellGrid.for_domain(domain, self.support)
         self.period_x = domain.period(0)
         self.period_y = domain.period(1)
-        self.cell_of = np.empty(n, dtype=np.int32)
-        self.order = np.empty(n, dtype=np.int64)
         self.cell_start = np.empty(self.grid.ncell + 1, dtype=np.int64)
         self._fill = np.empty(self.grid.ncell, dtype=np.int64)
-        self.nbr = np.empty((n, capacity), dtype=np.int32)
-        self.nbr_count = np.empty(n, dtype=np.int32)
+        self._capacity = capacity
+        self._allocate(n)
+
+    def _allocate(self, n: int) -> None:
+        self._cell_of = np.empty(n, dtype=np.int32)
+        self._order = np.empty(n, dtype=np.int64)
+        self._nbr = np.empty((n, self._capacity), dtype=np.int32)
+        self._nbr_count = np.empty(n, dtype=np.int32)
+        self.n = 0
+
+    # Views of the first n particles (the store's count at the last update).
+    @property
+    def cell_of(self) -> np.ndarray:
+        return self._cell_of[: self.n]
+
+    @property
+    def order(self) -> np.ndarray:
+        """The last sort's permutation: slot k received what particle order[k] held."""
+        return self._order[: self.n]
+
+    @property
+    def nbr(self) -> np.ndarray:
+        return self._nbr[: self.n]
+
+    @property
+    def nbr_count(self) -> np.ndarray:
+        return self._nbr_count[: self.n]
 
     def update(self, store: ParticleStore) -> None:
         """Bin the particles, reorder the store's state fields by cell, rebuild the lists."""
+        if store.n > self._cell_of.shape[0]:
+            self._allocate(store.capacity)
+        self.n = store.n
         g = self.grid
         x, y = store["x"], store["y"]
+        order = self._order[: self.n]
         bin_particles(
             x, y, g.origin[0], g.origin[1],
             1.0 / g.cell[0], 1.0 / g.cell[1], g.shape[0], g.shape[1], self.cell_of,
         )  # fmt: skip
-        counting_sort(self.cell_of, self.cell_start, self._fill, self.order)
-        store.permute(self.order)
+        counting_sort(self.cell_of, self.cell_start, self._fill, order)
+        order_cells_by_key(order, self.cell_start, store["gid"])
+        store.permute(order)
         while True:
             most = build_neighbour_lists(
                 x, y, self.cell_of, self.cell_start, g.shape[0], g.shape[1],
                 self.period_x, self.period_y, self.support, self.nbr, self.nbr_count,
             )  # fmt: skip
             # The last slot is the compaction's scratch: a full stride means "grow" too.
-            if most < self.nbr.shape[1]:
+            if most < self._capacity:
                 return
-            capacity = int(most * 1.25) + 1
-            log.info("neighbour stride grows from %d to %d", self.nbr.shape[1], capacity)
-            self.nbr = np.empty((x.shape[0], capacity), dtype=np.int32)
+            self._capacity = int(most * 1.25) + 1
+            log.info("neighbour stride grows to %d", self._capacity)
+            self._nbr = np.empty((self._cell_of.shape[0], self._capacity), dtype=np.int32)
 
     def nbytes(self) -> int:
-        arrays = (self.cell_of, self.order, self.cell_start, self._fill, self.nbr, self.nbr_count)
-        return sum(a.nbytes for a in arrays)
+        arrays = (self._cell_of, self._order, self._nbr, self._nbr_count)
+        return sum(a.nbytes for a in (*arrays, self.cell_start, self._fill))

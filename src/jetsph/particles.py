@@ -1,7 +1,9 @@
 """Particle storage as a struct of arrays, with kind and phase tags.
 
 Only the fields that the scene's models ask for are allocated (PySDM's builder idea): the
-store is built from a set of FieldSpec, and every array has one entry per particle.
+store is built from a set of FieldSpec. Every field is a buffer of `capacity` entries of which
+the first `n` are the particles; `store[name]` is that view. A serial run keeps n equal to
+the capacity; an MPI rank's count changes as particles migrate and halo copies come and go.
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ CORE_FIELDS = (
     FieldSpec("m", state=True, doc="mass per unit depth [kg/m]"),
     FieldSpec("kind", "int8", state=True, doc="FLUID, WALL_NO_SLIP or WALL_FREE_SLIP"),
     FieldSpec("phase", "int8", state=True, doc="index into the phase table"),
+    FieldSpec("gid", "int64", state=True, doc="global id: the particle's index at the start"),
     FieldSpec("rho", doc="density [kg/m^3] (Eq. 6; walls: from the wall pressure)"),
     FieldSpec("p", doc="pressure [Pa] (Eq. 9)"),
     FieldSpec("vol", doc="volume per unit depth [m^2] (Eq. 6)"),
@@ -47,7 +50,7 @@ CORE_FIELDS = (
 
 
 class ParticleStore:
-    """Struct of arrays: one numpy array per declared field, all of the same length."""
+    """Struct of arrays: one buffer per declared field; the first `n` entries are in use."""
 
     def __init__(self, n: int, specs: Iterable[FieldSpec]):
         self.specs: dict[str, FieldSpec] = {}
@@ -56,7 +59,7 @@ class ParticleStore:
                 raise ValueError(f"field {spec.name!r} declared twice")
             self.specs[spec.name] = spec
         self.n = int(n)
-        self.arrays: dict[str, np.ndarray] = {
+        self._buffers: dict[str, np.ndarray] = {
             name: np.zeros(self.n, dtype=spec.dtype) for name, spec in self.specs.items()
         }
         # One reorder buffer per dtype, reused by every field (no allocation per step).
@@ -64,37 +67,56 @@ class ParticleStore:
             dt: np.empty(self.n, dtype=dt) for dt in {s.dtype for s in self.specs.values()}
         }
 
+    @property
+    def capacity(self) -> int:
+        return next(iter(self._buffers.values())).shape[0]
+
     def __getitem__(self, name: str) -> np.ndarray:
-        return self.arrays[name]
+        return self._buffers[name][: self.n]
 
     def get(self, name: str, default: np.ndarray | None = None) -> np.ndarray | None:
-        return self.arrays.get(name, default)
+        return self[name] if name in self._buffers else default
 
     def __contains__(self, name: str) -> bool:
-        return name in self.arrays
+        return name in self._buffers
 
     @property
     def state_fields(self) -> list[str]:
         return [name for name, spec in self.specs.items() if spec.state]
 
+    def resize(self, n: int) -> None:
+        """Set the particle count to n, keeping the first min(n, old n) particles.
+
+        Buffers grow by a quarter beyond what is asked, so that a rank whose count drifts
+        up by migration reallocates rarely; they never shrink.
+        """
+        if n > self.capacity:
+            capacity = max(n, self.capacity + self.capacity // 4)
+            for name, old in self._buffers.items():
+                new = np.zeros(capacity, dtype=old.dtype)
+                new[: self.n] = old[: self.n]
+                self._buffers[name] = new
+            self._scratch = {dt: np.empty(capacity, dtype=dt) for dt in self._scratch}
+        self.n = int(n)
+
     def permute(self, order: np.ndarray, names: Iterable[str] | None = None) -> None:
         """Reorder fields in place so that slot k holds what particle order[k] held."""
         for name in self.state_fields if names is None else names:
-            arr = self.arrays[name]
-            buf = self._scratch[self.specs[name].dtype]
+            arr = self[name]
+            buf = self._scratch[self.specs[name].dtype][: self.n]
             np.take(arr, order, out=buf)
             arr[:] = buf
 
     def load(self, arrays: Mapping[str, np.ndarray]) -> None:
         """Copy arrays (e.g. from a checkpoint or a scene) into the store, checking shapes."""
         for name, values in arrays.items():
-            if name not in self.arrays:
+            if name not in self._buffers:
                 raise KeyError(f"unknown particle field {name!r}")
             if values.shape != (self.n,):
                 raise ValueError(f"field {name!r}: shape {values.shape}, expected ({self.n},)")
-            self.arrays[name][:] = values
+            self[name][:] = values
 
     def nbytes(self) -> int:
-        return sum(a.nbytes for a in self.arrays.values()) + sum(
+        return sum(a.nbytes for a in self._buffers.values()) + sum(
             b.nbytes for b in self._scratch.values()
         )

@@ -12,8 +12,11 @@ from .domain import Domain
 from .io.probes import ProbeRecorder
 from .kernels.probes import probe_sums
 from .neighbours import NeighbourSearch
+from .parallel import SerialSync
 from .particles import ParticleStore
 from .phases import PhaseTable
+
+_NO_OWNER = np.zeros(0, dtype=np.int32)  # serial runs: every particle is the rank's own
 
 
 def probe_points(block: Mapping) -> tuple[list[str], np.ndarray]:
@@ -37,6 +40,7 @@ class ProbeSampler:
         domain: Domain,
         phases: PhaseTable,
         directory,
+        sync=None,
     ):
         self.names, self.position = probe_points(block)
         for name, (x, y) in zip(self.names, self.position, strict=True):
@@ -48,28 +52,37 @@ class ProbeSampler:
                         f" {domain.hi[1]:g}] m; allowed: points inside it"
                     )
         self.store, self.search = store, search
+        self.sync = sync or SerialSync()
         self.fields = list(block["fields"])
         self.signal_phase = phases.names.index(block["phase"])
         self.interval = float(block["interval"])
-        self._values = np.empty((len(self.fields), store.n))
+        self._values = np.empty((len(self.fields), store.capacity))
         self._sums = np.empty((len(self.names), 2 + len(self.fields)))
         self.recorder = ProbeRecorder(
             directory, self.names, self.position, block["phase"], self.fields, self.interval
         )
 
     def sample(self, t: float) -> None:
-        """Record the probes on the current state (the store sorted by the last search)."""
+        """Record the probes on the current state (the store sorted by the last search).
+
+        Each rank sums over the particles it owns (halo copies are skipped), the ranks add
+        their sums, and only then are the sums divided."""
         s, ns, g = self.store, self.search, self.search.grid
+        if self._values.shape[1] < s.n:
+            self._values = np.empty((len(self.fields), s.capacity))
+        values = self._values[:, : s.n]
         for j, name in enumerate(self.fields):
-            self._values[j] = s[name]
+            values[j] = s[name]
+        owner = s.get("owner", _NO_OWNER)
         px = self.position[:, 0].copy()
         py = self.position[:, 1].copy()
         probe_sums(
             px, py, s["x"], s["y"], s["vol"], s["kind"], s["phase"], self.signal_phase,
-            self._values, ns.cell_start, g.origin[0], g.origin[1], 1.0 / g.cell[0],
+            values, owner, self.sync.rank, ns.cell_start, g.origin[0], g.origin[1], 1.0 / g.cell[0],
             1.0 / g.cell[1], g.shape[0], g.shape[1], ns.period_x, ns.period_y, 1.0 / ns.h,
             ns.support, self._sums,
         )  # fmt: skip
+        self.sync.sum_array(self._sums)
         weight = self._sums[:, 0]
         with np.errstate(invalid="ignore", divide="ignore"):
             fraction = np.where(weight > 0, self._sums[:, 1] / weight, 0.0)

@@ -3,8 +3,9 @@
 Stages: neighbours (bin, sort, lists) -> density (Eq. 6, 9) -> walls (Adami 2012, scenes with
 walls only) -> interface (colour gradient and normals) -> curvature (both for scenes with
 surface tension only) -> forces (Eq. 7, 8a, 8b, 8c, 10). After each stage sits a sync
-point that refreshes the halo copies of exactly the fields the next stage reads: nothing
-in a serial run.
+point that refreshes the halo copies of the fields the stage wrote, so that halo copies
+equal their owners' particles at every sync point: nothing to do in a serial run. Under MPI
+the neighbours stage also migrates particles and rebuilds the halo (parallel/).
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ def _first(models: Sequence[Model], kind: type) -> Model | None:
 class Stage:
     name: str
     run: Callable[[float], None]
-    halo_fields: tuple[str, ...]  # what the next stage reads of the neighbours
+    halo_fields: tuple[str, ...]  # what the stage wrote: refreshed on the halo copies after it
     seconds: float = 0.0  # wall time spent, for the profile by pass
 
 
@@ -66,7 +67,7 @@ class Stepper:
         self.shifting = _first(models, ParticleShifting)
         self.damping = _first(models, VelocityDamping)
         # grad C and grad u for the shift: only allocated when the scene shifts particles.
-        self._shift_gradients = np.zeros((store.n if self.shifting else 0, 6))
+        self._shift_gradients = np.zeros((store.capacity if self.shifting else 0, 6))
         self.sync = sync or SerialSync()
         self.search = NeighbourSearch(domain, h, store.n)
         self._force_pass = make_force_pass(
@@ -74,22 +75,25 @@ class Stepper:
             options.surface_tension, options.pressure_operator, options.artificial_viscosity,
         )  # fmt: skip
         self.alpha = (_first(models, ArtificialViscosity) or ArtificialViscosity()).alpha
-        # The force pass has one signature; absent fields are passed as empty arrays.
-        empty = np.zeros(0)
-        self._interface = tuple(store.get(f, empty) for f in ("cx", "cy", "nx", "ny", "kappa"))
-        self.stages = [Stage("neighbours", self._neighbours, ("x", "y", "u", "v", "kind"))]
+        # Halo copies arrive with the whole particle state, so the neighbours stage has no
+        # fields to refresh.
+        self.stages = [Stage("neighbours", self._neighbours, ())]
         self.stages.append(Stage("density", self._density, ("rho", "p", "vol")))
         if options.has_walls:
             self.stages.append(Stage("walls", self._walls, ("rho", "p", "vol", "u", "v")))
         if options.surface_tension:
-            self.stages.append(Stage("interface", self._colour_gradient, ("nx", "ny")))
+            self.stages.append(Stage("interface", self._colour_gradient, ("cx", "cy", "nx", "ny")))
             self.stages.append(Stage("curvature", self._curvature, ("kappa",)))
-        self.stages.append(Stage("forces", self._forces, ()))
+        # Accelerations of halo copies are refreshed too: then the kick moves a copy exactly
+        # as its owner, and maxima over a rank's particles equal those over its own.
+        self.stages.append(Stage("forces", self._forces, ("ax", "ay")))
         self.kick_seconds = 0.0
 
     # -- stages ---------------------------------------------------------------------------
     def _neighbours(self, t: float) -> None:
+        self.sync.redistribute(self.store)
         self.search.update(self.store)
+        self.sync.index_halo(self.store)
 
     def _density(self, t: float) -> None:
         s, ph, ns = self.store, self.phases, self.search
@@ -126,17 +130,23 @@ class Stepper:
     def _forces(self, t: float) -> None:
         s, ns = self.store, self.search
         gx, gy = self.body_force.at(t)
+        if self.shifting is not None and self._shift_gradients.shape[0] < s.n:
+            self._shift_gradients = np.zeros((s.capacity, 6))
+        # The force pass has one signature; absent fields are passed as empty arrays.
+        empty = np.zeros(0)
+        interface = tuple(s.get(f, empty) for f in ("cx", "cy", "nx", "ny", "kappa"))
         self._force_pass(
             s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"], s["vol"],
             ns.nbr, ns.nbr_count, self.inv_h, ns.period_x, ns.period_y, gx, gy,
-            self.phases.mu, s["ax"], s["ay"], self._shift_gradients, self.phases.partner,
-            self.phases.sigma, *self._interface, self.alpha, self.phases.sound_speed,
+            self.phases.mu, s["ax"], s["ay"], self._shift_gradients[: s.n], self.phases.partner,
+            self.phases.sigma, *interface, self.alpha, self.phases.sound_speed,
         )  # fmt: skip
 
     # -- the step -------------------------------------------------------------------------
-    def evaluate(self, t: float) -> None:
-        """Run every stage at time t: fills rho, p, vol and the accelerations."""
-        for stage in self.stages:
+    def evaluate(self, t: float, forces: bool = True) -> None:
+        """Run every stage at time t: fills rho, p, vol and the accelerations (without the
+        force stage: everything but the accelerations, as a restart needs)."""
+        for stage in self.stages if forces else self.stages[:-1]:
             t0 = time.perf_counter()
             stage.run(t)
             self.sync.exchange(self.store, stage.halo_fields)
@@ -162,10 +172,12 @@ class Stepper:
         if self.shifting is not None:
             sh = self.shifting
             shift_particles(
-                s["kind"], s["x"], s["y"], s["u"], s["v"], self._shift_gradients,
+                s["kind"], s["x"], s["y"], s["u"], s["v"], self._shift_gradients[: s.n],
                 sh.coefficient * self.h * u_max * dt,
                 sh.max_shift * self.h, d.lo[0], d.lo[1], d.period(0), d.period(1),
             )  # fmt: skip
+            # The shift of a halo copy saw only part of its neighbours: take the owner's.
+            self.sync.exchange(s, ("x", "y", "u", "v"))
         self.kick_seconds += time.perf_counter() - t0
 
     def profile(self) -> dict[str, float]:

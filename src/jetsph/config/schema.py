@@ -367,11 +367,43 @@ RUN_SCHEMA: dict[str, Any] = {
             "description": "run control",
             "properties": {
                 "threads": {
-                    "type": "integer",
-                    "minimum": 1,
-                    "maximum": 256,
+                    "anyOf": [
+                        {"type": "integer", "minimum": 1, "maximum": 256},
+                        {"const": "auto"},
+                    ],
                     "default": 1,
-                    "description": "number of worker threads, 1 <= threads <= 256",
+                    "description": (
+                        "numba threads per rank: 1 <= threads <= 256, or 'auto' (the cores of"
+                        " the rank); JETSPH_THREADS overrides it"
+                    ),
+                },
+                "decomposition": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "default": {},
+                    "description": "how MPI ranks share the particles (ignored on one rank)",
+                    "properties": {
+                        "method": {
+                            "enum": ["rcb", "slabs"],
+                            "default": "rcb",
+                            "description": "recursive bisection boxes or slabs along x",
+                        },
+                        "rebalance_interval": {
+                            "type": "integer",
+                            "minimum": 1,
+                            "default": 100,
+                            "description": "steps between load-balance checks, >= 1",
+                        },
+                        "imbalance": {
+                            "type": "number",
+                            "exclusiveMinimum": 0,
+                            "default": 0.05,
+                            "description": (
+                                "rebalance when the largest rank holds more than (1 +"
+                                " imbalance) x the mean particle count, > 0"
+                            ),
+                        },
+                    },
                 },
                 "progress_interval": {
                     "type": "number",

@@ -265,6 +265,8 @@ def _issues(error: ValidationError, prefix: tuple[str | int, ...] = ()) -> Itera
         yield _Issue(path, f"{_show(value)} is not {what}; allowed: {allowed}")
     elif kind == "const":
         yield _Issue(path, f"must be {bound!r}, got {_show(value)}")
+    elif kind == "anyOf":  # the alternatives are spelled out in the description
+        yield _Issue(path, f"{_show(value)} is not allowed; allowed: {schema['description']}")
     elif kind == "pattern":
         yield _Issue(path, f"{_show(value)} does not match the pattern {bound}{description}")
     elif kind == "minLength" and bound == 1:

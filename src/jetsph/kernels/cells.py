@@ -71,6 +71,27 @@ def counting_sort(cell_of, cell_start, fill, order):
         cell_of[cell_start[c] : cell_start[c + 1]] = c
 
 
+@njit(parallel=True, cache=True)
+def order_cells_by_key(order, cell_start, key):
+    """Within each cell, put the slots of `order` in increasing key[order[k]] (insertion sort).
+
+    With key = the global particle id this makes the sorted order, and so the order of every
+    neighbour sum, a function of the positions alone: the same whatever the history of the
+    store or the number of MPI ranks that hold it. A cell has a few particles, mostly already
+    in order from the last step, so the sort costs little more than one pass.
+    """
+    for c in prange(cell_start.shape[0] - 1):
+        lo = cell_start[c]
+        for k in range(lo + 1, cell_start[c + 1]):
+            item = order[k]
+            item_key = key[item]
+            j = k - 1
+            while j >= lo and key[order[j]] > item_key:
+                order[j + 1] = order[j]
+                j -= 1
+            order[j + 1] = item
+
+
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def build_neighbour_lists(
     x, y, cell_of, cell_start, nx, ny, period_x, period_y, support, nbr, nbr_count

@@ -16,13 +16,17 @@ from .quintic import w_value
 
 @njit(parallel=True, cache=True)
 def probe_sums(
-    px, py, x, y, vol, kind, phase, signal_phase, values, cell_start, origin_x, origin_y,
+    px, py, x, y, vol, kind, phase, signal_phase, values, owner, rank, cell_start, origin_x,
+    origin_y,
     inv_cell_x, inv_cell_y, nx, ny, period_x, period_y, inv_h, support, sums,
 ):  # fmt: skip
     """sums[p] = (S_0, S_c, S_f for each row of `values`) of probe p (see module doc).
 
-    The store must be sorted by cell (cell_start from the last neighbour search).
+    The store must be sorted by cell (cell_start from the last neighbour search). Under
+    MPI only the rank's own particles count (owner[k] == rank); an empty owner array means
+    all of them.
     """
+    check_owner = owner.shape[0] > 0
     inv_h2 = inv_h * inv_h
     support2 = support * support
     nf = values.shape[0]
@@ -45,7 +49,7 @@ def probe_sums(
                     continue
                 cell = gy * nx + gx
                 for k in range(cell_start[cell], cell_start[cell + 1]):
-                    if kind[k] != FLUID:
+                    if kind[k] != FLUID or (check_owner and owner[k] != rank):
                         continue
                     dx = wrap_delta(px[p] - x[k], period_x)
                     dy = wrap_delta(py[p] - y[k], period_y)

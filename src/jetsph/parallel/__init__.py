@@ -1,17 +1,88 @@
-"""Parallel execution. One rank uses the null object below: every sync point is free."""
+"""Parallel execution. One rank uses the null object below: every sync point is free and no
+MPI module is imported; several ranks use DomainSync (domain_sync.py) through mpi4py."""
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
+
+import numpy as np
 
 from ..particles import ParticleStore
+from .environment import launched_ranks, threads_per_rank
 
 
 class SerialSync:
-    """Null halo exchange for a single rank: the sync points of the step cost nothing."""
+    """The sync interface for a single rank: one process owns every particle."""
 
     size = 1
     rank = 0
+    is_root = True
+    halo_count = 0
+
+    def distribute(self, arrays: Mapping[str, np.ndarray]) -> Mapping[str, np.ndarray]:
+        """The particles this rank owns: all of them."""
+        return arrays
+
+    def redistribute(self, store: ParticleStore) -> None:
+        """Migrate and fetch halo copies (nothing to migrate in a serial run)."""
+
+    def index_halo(self, store: ParticleStore) -> None:
+        """Locate the halo copies after the sort (there are none)."""
 
     def exchange(self, store: ParticleStore, fields: Iterable[str]) -> None:
         """Refresh the halo copies of `fields` (nothing to refresh in a serial run)."""
+
+    def owned(self, store: ParticleStore) -> slice:
+        return slice(None)
+
+    def gather(self, store: ParticleStore, names: Iterable[str]) -> dict[str, np.ndarray]:
+        """The named fields of all particles in global-id order (the order of the start)."""
+        order = np.argsort(store["gid"], kind="stable")
+        return {name: store[name][order] for name in (*names, "gid")}
+
+    def check_count(self, store: ParticleStore) -> None:
+        """No particle can be lost to a migration here."""
+
+    def max(self, *values: float) -> tuple[float, ...]:
+        return values
+
+    def sum(self, value):
+        return value
+
+    def sum_array(self, values: np.ndarray) -> None:
+        """Add an array over the ranks, in place (one rank: as it is)."""
+
+    def first_failure(self, failure: BaseException | None) -> BaseException | None:
+        return failure
+
+    def bcast(self, value):
+        """Rank 0's value on every rank."""
+        return value
+
+    def barrier(self) -> None:
+        """Wait for the other ranks (there are none)."""
+
+
+def make_sync(domain, support: float, block: Mapping) -> SerialSync:
+    """SerialSync for one rank; DomainSync over MPI_COMM_WORLD when launched on several.
+
+    `block` is the config's run.decomposition (method, rebalance_interval, imbalance).
+    """
+    if launched_ranks() <= 1:
+        return SerialSync()
+    from mpi4py import MPI
+
+    from .domain_sync import DomainSync
+
+    comm = MPI.COMM_WORLD
+    if comm.Get_size() == 1:
+        return SerialSync()
+    lo = [domain.lo[a] if domain.periodic[a] else domain.lo[a] - domain.margin for a in range(2)]
+    hi = [domain.hi[a] if domain.periodic[a] else domain.hi[a] + domain.margin for a in range(2)]
+    return DomainSync(
+        comm, ((lo[0], hi[0]), (lo[1], hi[1])), (domain.period(0), domain.period(1)), support,
+        block["method"], block["rebalance_interval"], block["imbalance"],
+    )  # fmt: skip
+
+
+__all__ = ["SerialSync", "launched_ranks", "make_sync", "threads_per_rank"]

@@ -1,0 +1,253 @@
+"""Domain decomposition over MPI ranks: ownership, migration, halo copies, sync points.
+
+Each rank owns the particles in its box (decomposition.py) and holds, besides them, halo
+copies of the other ranks' particles that lie within one kernel support of its box. Every
+step the neighbours stage calls `redistribute` (drop the copies, rebalance when the counts
+drift apart, migrate particles that left the box, fetch fresh copies with their whole
+state) and, after the sort, `index_halo` (which slot holds which copy). After every later
+stage `exchange` refreshes the fields that stage wrote: a copy then equals its owner at
+every sync point, and every pass runs unchanged over owned particles and copies alike.
+
+The bitwise agreement of 1, 2 and 3 ranks rests on two things: a copy carries exactly its
+owner's numbers, and the store is sorted by (cell, global id), so each neighbour sum adds
+the same terms in the same order whichever rank computes it.
+
+Messages: particles (migration, halo) travel by one Alltoallv each; field refreshes go
+point to point to the peers only (the ranks whose boxes lie within a support).
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterable, Mapping
+
+import numpy as np
+
+from ..particles import ParticleStore
+from .decomposition import Decomposition, bisect
+
+log = logging.getLogger(__name__)
+
+# Halo selection margin: a particle at distance d >= support from a box has no neighbour in
+# it; the margin only guards the comparison against round-off (an extra copy is harmless).
+HALO_SLACK = 1e-9
+
+
+class DomainSync:
+    """The MPI implementation of the sync interface (see SerialSync for the null object)."""
+
+    def __init__(
+        self,
+        comm,
+        bounds: tuple[tuple[float, float], tuple[float, float]],
+        periods: tuple[float, float],
+        support: float,
+        method: str = "rcb",
+        rebalance_interval: int = 100,
+        imbalance: float = 0.05,
+    ):
+        from mpi4py import MPI  # only MPI runs import it
+
+        self._mpi = MPI
+        self.comm = comm
+        self.size = comm.Get_size()
+        self.rank = comm.Get_rank()
+        self.is_root = self.rank == 0
+        self.bounds = bounds
+        self.periods = periods
+        self.reach = support * (1.0 + HALO_SLACK)
+        self.method = method
+        self.rebalance_interval = rebalance_interval
+        self.imbalance = imbalance
+        self.decomposition: Decomposition | None = None
+        self.peers: list[int] = []
+        self._calls = 0
+        self._send: dict[int, np.ndarray] = {}
+        self._recv: dict[int, np.ndarray] = {}
+        self.total = 0  # particles over all ranks, checked after every migration
+        self.seconds = {"migration": 0.0, "halo": 0.0, "exchange": 0.0}
+        self.halo_count = 0
+
+    # -- decomposition --------------------------------------------------------------------
+    def _decompose(self, x: np.ndarray, y: np.ndarray, replicated: bool) -> None:
+        """Cut the plane for the particles at (x, y): every rank's own (replicated=False)
+        or the same full set on every rank (replicated=True: no sums needed)."""
+        add = (lambda c: c) if replicated else self._add_counts
+        self.decomposition = bisect(x, y, self.size, self.bounds, self.periods, add, self.method)
+        self.peers = self.decomposition.peers(self.rank, self.reach)
+
+    def _add_counts(self, counts: np.ndarray) -> np.ndarray:
+        out = np.empty_like(counts)
+        self.comm.Allreduce(counts, out, op=self._mpi.SUM)
+        return out
+
+    def distribute(self, arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """From the full particle set (the same on every rank: a scene or a checkpoint), the
+        particles of this rank's box, with their owner."""
+        x, y = arrays["x"], arrays["y"]
+        self._decompose(x, y, replicated=True)
+        self.total = x.shape[0]
+        mine = self.decomposition.owner_of(x, y) == self.rank
+        out = {k: np.ascontiguousarray(v[mine]) for k, v in arrays.items()}
+        out["owner"] = np.full(int(mine.sum()), self.rank, dtype=np.int32)
+        return out
+
+    # -- per step -------------------------------------------------------------------------
+    def redistribute(self, store: ParticleStore) -> None:
+        """Drop the halo copies, rebalance if due, migrate, and fetch new halo copies."""
+        t0 = self._mpi.Wtime()
+        _compact(store, store["owner"] == self.rank)
+        self._calls += 1
+        if self._calls % self.rebalance_interval == 0 and self._unbalanced(store.n):
+            self._decompose(store["x"], store["y"], replicated=False)
+            log.debug("rank %d: rebalanced, %d peers", self.rank, len(self.peers))
+        dest = self.decomposition.owner_of(store["x"], store["y"])
+        leaving = dest != self.rank
+        # A collective: every rank takes part, with leavers or without.
+        leavers = {int(r): np.flatnonzero(dest == r) for r in np.unique(dest[leaving])}
+        arrived = self._route(store, leavers)
+        _compact(store, ~leaving)
+        _append(store, arrived, self.rank)
+        t1 = self._mpi.Wtime()
+        self.seconds["migration"] += t1 - t0
+        d = self.decomposition
+        x, y = store["x"], store["y"]
+        halo = {r: np.flatnonzero(d.gap2(r, x, y) < self.reach**2) for r in self.peers}
+        copies = self._route(store, halo)
+        n_own = store.n
+        _append(store, copies, None)
+        self.halo_count = store.n - n_own
+        self.seconds["halo"] += self._mpi.Wtime() - t1
+
+    def _unbalanced(self, n: int) -> bool:
+        most = self.comm.allreduce(n, op=self._mpi.MAX)
+        total = self.comm.allreduce(n, op=self._mpi.SUM)
+        return most > (1.0 + self.imbalance) * total / self.size
+
+    def _route(self, store: ParticleStore, send: Mapping[int, np.ndarray]) -> np.ndarray:
+        """Send the whole state of particles send[r] to rank r, from every rank to every
+        rank (one Alltoallv); returns what arrived, one row per state field."""
+        names = store.state_fields
+        counts = np.zeros(self.size, dtype=np.int64)
+        for r, idx in send.items():
+            counts[r] = idx.size
+        ranks = sorted(send)
+        order = np.concatenate([send[r] for r in ranks]) if ranks else np.zeros(0, np.int64)
+        packed = np.empty((order.size, len(names)))
+        for f, name in enumerate(names):
+            packed[:, f] = store[name][order]
+        incoming = np.empty(self.size, dtype=np.int64)
+        self.comm.Alltoall(counts, incoming)
+        received = np.empty((int(incoming.sum()), len(names)))
+        width = len(names)
+        displ = np.concatenate(([0], np.cumsum(counts)[:-1])) * width
+        rdispl = np.concatenate(([0], np.cumsum(incoming)[:-1])) * width
+        dtype = self._mpi.DOUBLE
+        self.comm.Alltoallv(
+            [packed, (counts * width, displ), dtype], [received, (incoming * width, rdispl), dtype]
+        )
+        return received
+
+    def index_halo(self, store: ParticleStore) -> None:
+        """After the sort: the slots of the copies from each peer and of the particles sent
+        to each peer, both in global-id order (so that the two sides agree)."""
+        owner, gid = store["owner"], store["gid"]
+        x, y = store["x"], store["y"]
+        own = owner == self.rank
+        d = self.decomposition
+        for r in self.peers:
+            recv = np.flatnonzero(owner == r)
+            self._recv[r] = recv[np.argsort(gid[recv], kind="stable")]
+            send = np.flatnonzero(own & (d.gap2(r, x, y) < self.reach**2))
+            self._send[r] = send[np.argsort(gid[send], kind="stable")]
+
+    def exchange(self, store: ParticleStore, fields: Iterable[str]) -> None:
+        """Refresh `fields` of the halo copies from their owners (peers only)."""
+        fields = tuple(fields)
+        if not fields:
+            return
+        t0 = self._mpi.Wtime()
+        requests, inbox = [], {}
+        for r in self.peers:
+            buf = np.empty((len(fields), self._recv[r].size))
+            inbox[r] = buf
+            requests.append(self.comm.Irecv(buf, source=r, tag=7))
+        outbox = []
+        for r in self.peers:
+            idx = self._send[r]
+            buf = np.empty((len(fields), idx.size))
+            for f, name in enumerate(fields):
+                np.take(store[name], idx, out=buf[f])
+            outbox.append(buf)
+            requests.append(self.comm.Isend(buf, dest=r, tag=7))
+        self._mpi.Request.Waitall(requests)
+        for r, buf in inbox.items():
+            for f, name in enumerate(fields):
+                store[name][self._recv[r]] = buf[f]
+        self.seconds["exchange"] += self._mpi.Wtime() - t0
+
+    # -- whole-run views ------------------------------------------------------------------
+    def owned(self, store: ParticleStore) -> np.ndarray:
+        return store["owner"] == self.rank
+
+    def gather(self, store: ParticleStore, names: Iterable[str]) -> dict[str, np.ndarray] | None:
+        """The named fields of all particles on the root, in global-id order (None elsewhere)."""
+        own = self.owned(store)
+        local = {name: store[name][own] for name in (*names, "gid")}
+        pieces = self.comm.gather(local, root=0)
+        if not self.is_root:
+            return None
+        merged = {k: np.concatenate([p[k] for p in pieces]) for k in local}
+        order = np.argsort(merged["gid"], kind="stable")
+        return {k: v[order] for k, v in merged.items()}
+
+    def check_count(self, store: ParticleStore) -> None:
+        """Migration keeps every particle exactly once: the owned counts add up."""
+        total = self.sum(int(np.count_nonzero(self.owned(store))))
+        if total != self.total:
+            raise RuntimeError(f"particle count {total} after migration, expected {self.total}")
+
+    def max(self, *values: float) -> tuple[float, ...]:
+        return tuple(self.comm.allreduce(v, op=self._mpi.MAX) for v in values)
+
+    def sum(self, value):
+        return self.comm.allreduce(value, op=self._mpi.SUM)
+
+    def sum_array(self, values: np.ndarray) -> None:
+        """Add an array over the ranks, in place."""
+        self.comm.Allreduce(self._mpi.IN_PLACE, values, op=self._mpi.SUM)
+
+    def first_failure(self, failure: BaseException | None) -> BaseException | None:
+        """The failure of the lowest rank that has one, on every rank (None if none has)."""
+        flags = self.comm.allgather(failure is not None)
+        if not any(flags):
+            return None
+        source = flags.index(True)
+        return self.comm.bcast(failure, root=source)
+
+    def bcast(self, value):
+        return self.comm.bcast(value, root=0)
+
+    def barrier(self) -> None:
+        self.comm.Barrier()
+
+
+def _compact(store: ParticleStore, keep: np.ndarray) -> None:
+    """Keep the particles where `keep` is true, in their order (state fields only)."""
+    idx = np.flatnonzero(keep)
+    if idx.size == store.n:
+        return
+    for name in store.state_fields:
+        arr = store[name]
+        arr[: idx.size] = arr[idx]
+    store.resize(idx.size)
+
+
+def _append(store: ParticleStore, rows: np.ndarray, owner: int | None) -> None:
+    """Append particles packed by _route; owner None keeps the sender's owner field."""
+    n = store.n
+    store.resize(n + rows.shape[0])
+    for f, name in enumerate(store.state_fields):
+        store[name][n:] = rows[:, f]
+    if owner is not None:
+        store["owner"][n:] = owner
