@@ -1,6 +1,7 @@
 """Command line: jetsph run | validate | verify | bench | scenes | analyse.
 
-Exit codes: 0 success, 2 bad input (config, arguments, checkpoint), 3 the run went unstable.
+Exit codes: 0 success, 2 bad input (config, arguments, checkpoint), 3 the run went unstable,
+4 an MPI run aborted (an unexpected error on one rank).
 """
 
 from __future__ import annotations
@@ -16,12 +17,14 @@ import yaml
 from .config import ConfigError, load_config
 from .health import SimulationError
 from .io import CheckpointError
+from .parallel import launched_ranks
 from .scenes import SCENES, builtin_config, scene_schemas
 
 log = logging.getLogger("jetsph")
 
 EXIT_INPUT = 2
 EXIT_UNSTABLE = 3
+EXIT_FAILED = 4  # an MPI run aborted after an unexpected error on one of its ranks
 
 
 def resolve_config_path(arg: str) -> Path:
@@ -148,9 +151,42 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     level = logging.DEBUG if args.verbose else logging.WARNING if args.quiet else logging.INFO
-    logging.basicConfig(
-        level=level, format="%(asctime)s %(levelname)s %(name)s: %(message)s", force=True
-    )
+    fmt = "%(asctime)s %(levelname)s %(name)s: %(message)s"
+    if launched_ranks() > 1:
+        return _main_mpi(args, level, fmt)
+    logging.basicConfig(level=level, format=fmt, force=True)
+    return _dispatch(args)
+
+
+def _main_mpi(args: argparse.Namespace, level: int, fmt: str) -> int:
+    """Under MPI: rank 0 logs as asked, the others warnings and errors only, tagged with
+    their rank. Bad input and an unstable run are seen by every rank together (the config
+    and checkpoint are read by all, the health check's verdict is shared), so every rank
+    leaves with the same code. A failure of one rank alone (an output it cannot write, an
+    unexpected error: code 4) aborts all of them: the others would otherwise wait for it
+    forever at the next collective."""
+    from mpi4py import MPI
+
+    rank = MPI.COMM_WORLD.Get_rank()
+    if rank > 0:
+        level, fmt = max(level, logging.WARNING), f"[rank {rank}] {fmt}"
+    logging.basicConfig(level=level, format=fmt, force=True)
+    try:
+        return _dispatch(args, shared_io=False)
+    except OSError as exc:  # perhaps on this rank only (rank 0 writes the outputs)
+        log.error("cannot read or write %s: %s", exc.filename or "a file", exc.strerror or exc)
+        code = EXIT_INPUT
+    except BaseException:
+        log.exception("rank %d failed; aborting all ranks", rank)
+        code = EXIT_FAILED
+    # This rank alone fails: leaving would leave the others waiting at the next collective.
+    MPI.COMM_WORLD.Abort(code)
+    return code
+
+
+def _dispatch(args: argparse.Namespace, shared_io: bool = True) -> int:
+    """Run the command; expected failures become an exit code and a one-line message
+    (OSError too unless shared_io is false: then it is the caller's to handle)."""
     try:
         return args.func(args)
     except ConfigError as exc:
@@ -163,6 +199,8 @@ def main(argv: list[str] | None = None) -> int:
         log.error("simulation stopped: %s", exc)
         return EXIT_UNSTABLE
     except OSError as exc:  # e.g. an output directory that cannot be written
+        if not shared_io:
+            raise
         log.error("cannot read or write %s: %s", exc.filename or "a file", exc.strerror or exc)
         return EXIT_INPUT
 

@@ -8,6 +8,7 @@ good checkpoint; the failing state itself is written as a snapshot for inspectio
 
 from __future__ import annotations
 
+import json
 import logging
 import math
 import time
@@ -54,6 +55,7 @@ OUTPUT_FIELDS = {
     "phase": ("phase",),
 }
 DEFAULT_CHECKPOINTS = 10
+PROFILE_FILE = "run_profile.json"
 # Config blocks a restart must share with the checkpoint (the rest may change, e.g. time.end).
 RESTART_INVARIANT = ("scene", "phases", "physics")
 # The rank that owns a particle: only MPI runs have it, and it is never written out.
@@ -327,9 +329,15 @@ class Simulation:
 
     def run(self, restart: bool = False) -> None:
         """The whole run: from t = 0 (or the latest checkpoint) to time.end."""
+        failure = None
         if self.sync.is_root:
-            self.directory.mkdir(parents=True, exist_ok=True)  # a bad path fails before compute
-        self.sync.barrier()
+            try:
+                self.directory.mkdir(parents=True, exist_ok=True)  # a bad path fails first
+            except OSError as exc:
+                failure = exc
+        failure = self.sync.first_failure(failure)
+        if failure is not None:
+            raise failure
         if restart:
             path = latest_checkpoint(self.directory)
             if path is None:
@@ -354,7 +362,22 @@ class Simulation:
         if self._checkpoint_step != self.step:
             self.write_checkpoint()
         steps = self.step - step0
+        rate = steps * self.n_fluid / max(wall, 1e-12)
         log.info(
             "done: %d steps to t = %.6g s in %.2f s wall, %.3f M particle-steps/s (%d fluid)",
-            steps, self.t, wall, steps * self.n_fluid / max(wall, 1e-12) / 1e6, self.n_fluid,
+            steps, self.t, wall, rate / 1e6, self.n_fluid,
         )  # fmt: skip
+        self.write_profile(steps, wall, rate)
+
+    def write_profile(self, steps: int, wall: float, rate: float) -> None:
+        """run_profile.json: where this run's wall time went, by stage and (MPI) by rank."""
+        ranks = self.sync.stats(self.store)
+        if not self.sync.is_root:
+            return
+        profile = {
+            "ranks": self.sync.size, "steps": steps, "wall_s": wall,
+            "fluid_particles": self.n_fluid, "particles": self.n_total,
+            "particle_steps_per_s": rate,
+            "stages_s": self.stepper.profile(), "parallel": ranks,
+        }  # fmt: skip
+        atomic_write_text(self.directory / PROFILE_FILE, json.dumps(profile, indent=1) + "\n")

@@ -15,6 +15,9 @@ class SimulationError(RuntimeError):
         self.step = step
         self.time = time
 
+    def __reduce__(self):  # pickled to share one rank's diagnosis with the others
+        return type(self), (str(self), self.step, self.time)
+
 
 def check(
     store: ParticleStore,

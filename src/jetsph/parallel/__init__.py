@@ -59,8 +59,9 @@ class SerialSync:
         """Rank 0's value on every rank."""
         return value
 
-    def barrier(self) -> None:
-        """Wait for the other ranks (there are none)."""
+    def stats(self, store: ParticleStore) -> list[dict] | None:
+        """Per-rank decomposition statistics (none for one rank)."""
+        return None
 
 
 def make_sync(domain, support: float, block: Mapping) -> SerialSync:

@@ -67,6 +67,9 @@ class DomainSync:
         self.total = 0  # particles over all ranks, checked after every migration
         self.seconds = {"migration": 0.0, "halo": 0.0, "exchange": 0.0}
         self.halo_count = 0
+        self._halo_sum = 0
+        self.migrated = 0  # particles received from other ranks' boxes
+        self.rebalances = 0
 
     # -- decomposition --------------------------------------------------------------------
     def _decompose(self, x: np.ndarray, y: np.ndarray, replicated: bool) -> None:
@@ -100,6 +103,7 @@ class DomainSync:
         self._calls += 1
         if self._calls % self.rebalance_interval == 0 and self._unbalanced(store.n):
             self._decompose(store["x"], store["y"], replicated=False)
+            self.rebalances += 1
             log.debug("rank %d: rebalanced, %d peers", self.rank, len(self.peers))
         dest = self.decomposition.owner_of(store["x"], store["y"])
         leaving = dest != self.rank
@@ -108,6 +112,7 @@ class DomainSync:
         arrived = self._route(store, leavers)
         _compact(store, ~leaving)
         _append(store, arrived, self.rank)
+        self.migrated += arrived.shape[0]
         t1 = self._mpi.Wtime()
         self.seconds["migration"] += t1 - t0
         d = self.decomposition
@@ -117,6 +122,7 @@ class DomainSync:
         n_own = store.n
         _append(store, copies, None)
         self.halo_count = store.n - n_own
+        self._halo_sum += self.halo_count
         self.seconds["halo"] += self._mpi.Wtime() - t1
 
     def _unbalanced(self, n: int) -> bool:
@@ -228,8 +234,15 @@ class DomainSync:
     def bcast(self, value):
         return self.comm.bcast(value, root=0)
 
-    def barrier(self) -> None:
-        self.comm.Barrier()
+    def stats(self, store: ParticleStore) -> list[dict] | None:
+        """Per rank (on the root): particles owned, mean halo copies per step, particles
+        migrated, rebalances, and seconds in migration, halo building and exchanges."""
+        mine = {
+            "rank": self.rank, "owned": int(np.count_nonzero(self.owned(store))),
+            "halo_mean": self._halo_sum / max(self._calls, 1), "migrated": self.migrated,
+            "rebalances": self.rebalances, **{f"{k}_s": v for k, v in self.seconds.items()},
+        }  # fmt: skip
+        return self.comm.gather(mine, root=0)
 
 
 def _compact(store: ParticleStore, keep: np.ndarray) -> None:

@@ -1,0 +1,89 @@
+"""Recursive coordinate bisection: balance, ownership, halo distances and peers (no MPI)."""
+
+import numpy as np
+import pytest
+
+from jetsph.parallel.decomposition import HISTOGRAM_BINS, bisect
+
+
+def clustered_points(n: int, seed: int = 3) -> tuple[np.ndarray, np.ndarray]:
+    """Half the points in a dense blob (a jet-like load), half uniform in [0, 2] x [0, 1]."""
+    rng = np.random.default_rng(seed)
+    x = np.concatenate([rng.uniform(0, 2, n // 2), rng.normal(0.4, 0.05, n - n // 2) % 2.0])
+    y = np.concatenate([rng.uniform(0, 1, n // 2), rng.normal(0.5, 0.05, n - n // 2) % 1.0])
+    return x, y
+
+
+BOUNDS = ((0.0, 2.0), (0.0, 1.0))
+
+
+@pytest.mark.parametrize("ranks", [1, 2, 3, 5, 7, 16])
+@pytest.mark.parametrize("method", ["rcb", "slabs"])
+def test_boxes_hold_equal_counts_and_every_point_has_one_owner(ranks, method):
+    x, y = clustered_points(40_000)
+    d = bisect(x, y, ranks, BOUNDS, (2.0, 0.0), method=method)
+    owner = d.owner_of(x, y)
+    counts = np.bincount(owner, minlength=ranks)
+    # The cut of a level is placed within one histogram bin's share of the box.
+    spread = (counts.max() - counts.min()) / (x.size / ranks)
+    print(f"{method} {ranks} ranks: counts {counts.min()}..{counts.max()}, spread {spread:.2e}")
+    assert counts.sum() == x.size
+    assert spread < 0.01 if ranks > 1 else spread == 0
+    b = d.boxes[owner]
+    inside = (b[:, 0] <= x) & (x <= b[:, 1]) & (b[:, 2] <= y) & (y <= b[:, 3])
+    assert inside.all()
+    if method == "slabs":
+        assert np.all(np.isinf(d.boxes[:, 2:])), "slabs cut along x only"
+
+
+def test_the_balance_is_as_fine_as_the_histogram():
+    x, y = clustered_points(200_000, seed=5)
+    d = bisect(x, y, 2, BOUNDS, (0.0, 0.0))
+    counts = np.bincount(d.owner_of(x, y), minlength=2)
+    # A linear split of one bin misplaces a fraction of that bin's count.
+    bin_mean = x.size / HISTOGRAM_BINS
+    print(f"imbalance {abs(counts[0] - counts[1]) / 2:.0f} particles, bin mean {bin_mean:.0f}")
+    assert abs(counts[0] - counts[1]) / 2 < bin_mean
+
+
+def test_distance_to_a_box_takes_the_nearest_periodic_image():
+    x, y = clustered_points(2_000)
+    d = bisect(x, y, 4, BOUNDS, (2.0, 1.0))
+    rng = np.random.default_rng(1)
+    px, py = rng.uniform(0, 2, 300), rng.uniform(0, 1, 300)
+    for r in range(4):
+        x0, x1, y0, y1 = d.boxes[r]
+        # Brute force: the distance to a dense sample of the box, over the 9 images.
+        gx, gy = np.meshgrid(np.linspace(x0, x1, 201), np.linspace(y0, y1, 201))
+        best = np.full(px.size, np.inf)
+        for sx in (-2.0, 0.0, 2.0):
+            for sy in (-1.0, 0.0, 1.0):
+                dx = px[:, None] - (gx.ravel() + sx)
+                dy = py[:, None] - (gy.ravel() + sy)
+                best = np.minimum(best, (dx * dx + dy * dy).min(axis=1))
+        sample = max(x1 - x0, y1 - y0) / 200
+        err = np.abs(np.sqrt(d.gap2(r, px, py)) - np.sqrt(best)).max()
+        assert err <= sample, f"box {r}: distance off by {err:.3g} (sample spacing {sample:.3g})"
+
+
+def test_peers_include_every_rank_holding_a_neighbour():
+    x, y = clustered_points(20_000)
+    support = 0.06
+    d = bisect(x, y, 7, BOUNDS, (2.0, 0.0))
+    owner = d.owner_of(x, y)
+    rng = np.random.default_rng(2)
+    pick = rng.choice(x.size, 400, replace=False)
+    for i in pick:
+        dx = x - x[i]
+        dx -= 2.0 * np.round(dx / 2.0)  # periodic in x only
+        near = np.flatnonzero(dx * dx + (y - y[i]) ** 2 < support**2)
+        needed = set(owner[near]) - {owner[i]}
+        assert needed <= set(d.peers(int(owner[i]), support))
+    for r in range(7):
+        for s in d.peers(r, support):
+            assert r in d.peers(s, support), "the peer relation is symmetric"
+
+
+def test_an_unknown_method_is_named():
+    with pytest.raises(ValueError, match="allowed: \\['rcb', 'slabs'\\]"):
+        bisect(np.zeros(3), np.zeros(3), 2, BOUNDS, (0.0, 0.0), method="grid")

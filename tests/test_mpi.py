@@ -1,0 +1,206 @@
+"""The same run on 1, 2 and 3 MPI ranks, launched with the mpiexec of the environment (the
+PyPI `mpich` wheel puts it next to the interpreter: `pip install -e .[mpi]`).
+
+The agreement asked for is bitwise, not "to round-off": every neighbour sum adds the same
+terms in the same order on any number of ranks (the store is sorted by cell and global id,
+and a halo copy carries its owner's numbers exactly), and the only reductions that feed the
+physics are maxima, which do not depend on the order. A tolerance would hide a halo that is
+one field short; equality does not.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from jetsph.io.snapshots import read_snapshot
+
+MPIEXEC = Path(sys.executable).parent / "mpiexec"
+if not MPIEXEC.exists():
+    if os.environ.get("JETSPH_REQUIRE_MPI") == "1":
+        raise RuntimeError(f"no mpiexec at {MPIEXEC}: install the mpi extra (pip install .[mpi])")
+    pytest.skip(
+        f"no mpiexec next to {sys.executable} (pip install .[mpi])", allow_module_level=True
+    )
+
+STEPS = 500
+TIMEOUT = 300
+
+
+def write_config(directory: Path, scene: str, across: int, steps: int, **blocks) -> Path:
+    """The built-in config of `scene`, small, `steps` steps, outputs at the end only."""
+    out = subprocess.run(
+        [sys.executable, "-m", "jetsph.cli", "validate", scene],
+        check=True, capture_output=True, text=True,
+    )  # fmt: skip
+    config = yaml.safe_load(out.stdout)
+    config["scene"]["particles_across"] = across
+    config["time"]["max_steps"] = steps
+    config["output"] = {"directory": str(directory / "out"), "checkpoint_interval": 1.0e3}
+    config["run"].update(progress_interval=0, decomposition={"rebalance_interval": 50})
+    for block, values in blocks.items():
+        config.setdefault(block, {}).update(values)
+    path = directory / "config.yaml"
+    path.write_text(yaml.safe_dump(config))
+    return path
+
+
+def launch(ranks: int, *args: str) -> list[str]:
+    command = [sys.executable, "-m", "jetsph.cli", "-q", *args]
+    return command if ranks == 1 else [str(MPIEXEC), "-n", str(ranks), *command]
+
+
+def run(ranks: int, *args: str, expect: int = 0) -> subprocess.CompletedProcess:
+    done = subprocess.run(launch(ranks, *args), capture_output=True, text=True, timeout=TIMEOUT)
+    assert done.returncode == expect, done.stderr[-3000:]
+    return done
+
+
+def last_snapshot(directory: Path) -> dict[str, np.ndarray]:
+    fields, _ = read_snapshot(sorted(directory.glob("snapshot_*.h5"))[-1])
+    return fields
+
+
+def assert_bitwise(reference: dict, other: dict, label: str) -> None:
+    for name, values in reference.items():
+        diff = np.abs(values.astype(float) - other[name].astype(float)).max()
+        print(f"{label}: {name} max difference {diff:.3g}")
+        assert np.array_equal(values, other[name]), f"{label}: {name} differs by up to {diff}"
+
+
+@pytest.fixture(scope="module", params=["taylor_green", "square_droplet"])
+def runs(request, tmp_path_factory):
+    """The scene run for STEPS steps on 1, 2 and 3 ranks (TGV: periodic with shifting; the
+    droplet: liquid and gas at density ratio 1000 with surface tension)."""
+    scene = request.param
+    across = {"taylor_green": 24, "square_droplet": 20}[scene]
+    out = {}
+    for ranks in (1, 2, 3):
+        directory = tmp_path_factory.mktemp(f"{scene}-{ranks}")
+        run(ranks, "run", str(write_config(directory, scene, across, STEPS)))
+        out[ranks] = directory / "out"
+    return scene, across, out
+
+
+def test_one_two_and_three_ranks_agree_bitwise_after_500_steps(runs):
+    scene, _, out = runs
+    reference = last_snapshot(out[1])
+    for ranks in (2, 3):
+        assert_bitwise(reference, last_snapshot(out[ranks]), f"{scene} {ranks} ranks")
+
+
+def test_particle_count_and_mass_are_conserved_across_migrations(runs):
+    scene, _, out = runs
+    for ranks in (2, 3):
+        profile = json.loads((out[ranks] / "run_profile.json").read_text())
+        stats = profile["parallel"]
+        migrated = sum(r["migrated"] for r in stats)
+        owned = [r["owned"] for r in stats]
+        print(f"{scene} {ranks} ranks: {migrated} migrations, owned {owned}, halo", end=" ")
+        print([round(r["halo_mean"]) for r in stats])
+        if scene == "taylor_green":  # the droplet's particles hardly move in 500 steps
+            assert migrated > 0, "the particles crossed no rank boundary: nothing was tested"
+        assert sum(owned) == profile["particles"]
+    # Each global id once, with its mass unchanged to the bit (the run checks the count at
+    # every health check too).
+    for ranks in (1, 2, 3):
+        path = sorted(out[ranks].glob("checkpoint_*.h5"))[-1]
+        from jetsph.io import load_checkpoint
+
+        arrays = load_checkpoint(path).arrays
+        assert np.array_equal(arrays["gid"], np.arange(arrays["gid"].size))
+        if ranks == 1:
+            mass = arrays["m"]
+        assert np.array_equal(arrays["m"], mass)
+
+
+def test_a_restart_on_another_rank_count_continues_bitwise(runs, tmp_path):
+    scene, across, out = runs
+    config = write_config(tmp_path, scene, across, STEPS // 2)
+    run(2, "run", str(config))
+    run(3, "run", str(config), "--restart")
+    assert_bitwise(last_snapshot(out[1]), last_snapshot(tmp_path / "out"), f"{scene} 2 -> 3")
+
+
+def test_probes_on_three_ranks_equal_the_serial_ones_to_round_off(tmp_path):
+    """Probe sums are added over the ranks, so their order differs: round-off, not bits."""
+    from jetsph.analysis import load_probes
+
+    probes = {"interval": 0.001, "phase": "fluid", "points": [[0.25, 0.25], [0.5, 0.7]],
+              "fields": ["u", "v", "p"]}  # fmt: skip
+    data = {}
+    for ranks in (1, 3):
+        directory = tmp_path / str(ranks)
+        directory.mkdir()
+        run(ranks, "run", str(write_config(directory, "taylor_green", 24, 200, probes=probes)))
+        data[ranks] = load_probes(directory / "out" / "probes.h5")
+    for name in ("u", "v", "p"):
+        a, b = data[1].fields[name], data[3].fields[name]
+        err = np.abs(a - b).max() / np.abs(a).max()
+        print(f"probe {name}: relative difference {err:.2e} over {a.size} samples")
+        assert a.shape == b.shape and err < 1e-12
+
+
+def test_a_failure_on_one_rank_stops_every_rank_with_its_diagnosis(tmp_path):
+    """A time step far too large: the health check fails on the ranks that see it; the
+    others learn of it at the same check, and all exit with the 'unstable' code."""
+    config = write_config(tmp_path, "taylor_green", 24, 200, time={"dt": 0.05})
+    done = run(3, "run", str(config), expect=3)
+    assert "simulation stopped" in done.stderr
+    assert (tmp_path / "out" / "failure.txt").exists()
+
+
+def test_an_output_error_on_the_root_does_not_leave_the_others_waiting(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    config = write_config(tmp_path, "taylor_green", 24, 10)
+    done = run(2, "run", str(config), "--output", str(blocker / "out"), expect=2)
+    assert "cannot read or write" in done.stderr
+
+
+def descendants(pid: int) -> list[int]:
+    """Processes below pid (from /proc)."""
+    children: dict[int, list[int]] = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
+    out, todo = [], [pid]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            out.append(child)
+            todo.append(child)
+    return out
+
+
+def test_a_rank_that_dies_ends_the_run_instead_of_hanging(tmp_path):
+    config = write_config(tmp_path, "taylor_green", 24, 10**6)
+    proc = subprocess.Popen(launch(2, "run", str(config)), stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        ranks = []
+        while len(ranks) < 2 and time.monotonic() < deadline:
+            time.sleep(0.5)
+            ranks = [p for p in descendants(proc.pid)
+                     if b"jetsph.cli" in Path(f"/proc/{p}/cmdline").read_bytes()]  # fmt: skip
+        assert len(ranks) == 2, "the two ranks did not start"
+        time.sleep(3)  # let them get into the time loop
+        os.kill(ranks[-1], signal.SIGKILL)
+        code = proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            pytest.fail("the run hung after a rank died")
+    print(f"mpiexec exited with {code} after a rank was killed")
+    assert code != 0
