@@ -12,8 +12,9 @@ The bitwise agreement of 1, 2 and 3 ranks rests on two things: a copy carries ex
 owner's numbers, and the store is sorted by (cell, global id), so each neighbour sum adds
 the same terms in the same order whichever rank computes it.
 
-Messages: particles (migration, halo) travel by one Alltoallv each; field refreshes go
-point to point to the peers only (the ranks whose boxes lie within a support).
+Messages go point to point to the peers only (the ranks whose boxes lie within a support):
+counts then rows for migration and halo copies, rows for the field refreshes. Only after a
+rebalance may a particle move to any rank; that step uses one Alltoallv.
 """
 
 from __future__ import annotations
@@ -101,15 +102,20 @@ class DomainSync:
         t0 = self._mpi.Wtime()
         _compact(store, store["owner"] == self.rank)
         self._calls += 1
-        if self._calls % self.rebalance_interval == 0 and self._unbalanced(store.n):
+        rebalance = self._calls % self.rebalance_interval == 0 and self._unbalanced(store.n)
+        if rebalance:
             self._decompose(store["x"], store["y"], replicated=False)
             self.rebalances += 1
             log.debug("rank %d: rebalanced, %d peers", self.rank, len(self.peers))
         dest = self.decomposition.owner_of(store["x"], store["y"])
         leaving = dest != self.rank
-        # A collective: every rank takes part, with leavers or without.
         leavers = {int(r): np.flatnonzero(dest == r) for r in np.unique(dest[leaving])}
-        arrived = self._route(store, leavers)
+        # Particles move less than a support per step, so they go to peers, except after a
+        # rebalance (or a box thinner than a step): then every rank may send to every rank.
+        far = rebalance or self.comm.allreduce(
+            not set(leavers) <= set(self.peers), op=self._mpi.LOR
+        )
+        arrived = self._route(store, leavers, everywhere=far)
         _compact(store, ~leaving)
         _append(store, arrived, self.rank)
         self.migrated += arrived.shape[0]
@@ -118,7 +124,7 @@ class DomainSync:
         d = self.decomposition
         x, y = store["x"], store["y"]
         halo = {r: np.flatnonzero(d.gap2(r, x, y) < self.reach**2) for r in self.peers}
-        copies = self._route(store, halo)
+        copies = self._route(store, halo, everywhere=False)
         n_own = store.n
         _append(store, copies, None)
         self.halo_count = store.n - n_own
@@ -130,27 +136,47 @@ class DomainSync:
         total = self.comm.allreduce(n, op=self._mpi.SUM)
         return most > (1.0 + self.imbalance) * total / self.size
 
-    def _route(self, store: ParticleStore, send: Mapping[int, np.ndarray]) -> np.ndarray:
-        """Send the whole state of particles send[r] to rank r, from every rank to every
-        rank (one Alltoallv); returns what arrived, one row per state field."""
+    def _route(
+        self, store: ParticleStore, send: Mapping[int, np.ndarray], everywhere: bool
+    ) -> np.ndarray:
+        """Send the whole state of the particles send[r] to rank r; returns what arrived,
+        one row per particle, one column per state field. A collective: to the peers only
+        (counts, then rows, point to point), or, with `everywhere`, one Alltoallv over all
+        ranks."""
         names = store.state_fields
-        counts = np.zeros(self.size, dtype=np.int64)
+        width = len(names)
+        packed = {r: np.empty((idx.size, width)) for r, idx in send.items()}
         for r, idx in send.items():
-            counts[r] = idx.size
-        ranks = sorted(send)
-        order = np.concatenate([send[r] for r in ranks]) if ranks else np.zeros(0, np.int64)
-        packed = np.empty((order.size, len(names)))
-        for f, name in enumerate(names):
-            packed[:, f] = store[name][order]
+            for f, name in enumerate(names):
+                packed[r][:, f] = store[name][idx]  # ints are exact in float64 below 2^53
+        if everywhere:
+            return self._alltoallv(packed, width)
+        mpi, comm = self._mpi, self.comm
+        counts = {r: np.zeros(1, dtype=np.int64) for r in self.peers}
+        requests = [comm.Irecv(counts[r], source=r, tag=1) for r in self.peers]
+        sizes = [np.array([packed[r].shape[0] if r in packed else 0]) for r in self.peers]
+        requests += [comm.Isend(n, dest=r, tag=1) for r, n in zip(self.peers, sizes, strict=True)]
+        mpi.Request.Waitall(requests)
+        inbox = {r: np.empty((int(counts[r][0]), width)) for r in self.peers}
+        requests = [comm.Irecv(inbox[r], source=r, tag=2) for r in self.peers]
+        empty = np.empty((0, width))
+        requests += [comm.Isend(packed.get(r, empty), dest=r, tag=2) for r in self.peers]
+        mpi.Request.Waitall(requests)
+        return np.concatenate([inbox[r] for r in self.peers] or [empty])
+
+    def _alltoallv(self, packed: Mapping[int, np.ndarray], width: int) -> np.ndarray:
+        counts = np.zeros(self.size, dtype=np.int64)
+        for r, rows in packed.items():
+            counts[r] = rows.shape[0]
+        flat = np.concatenate([packed[r] for r in sorted(packed)] or [np.empty((0, width))])
         incoming = np.empty(self.size, dtype=np.int64)
         self.comm.Alltoall(counts, incoming)
-        received = np.empty((int(incoming.sum()), len(names)))
-        width = len(names)
+        received = np.empty((int(incoming.sum()), width))
         displ = np.concatenate(([0], np.cumsum(counts)[:-1])) * width
         rdispl = np.concatenate(([0], np.cumsum(incoming)[:-1])) * width
         dtype = self._mpi.DOUBLE
         self.comm.Alltoallv(
-            [packed, (counts * width, displ), dtype], [received, (incoming * width, rdispl), dtype]
+            [flat, (counts * width, displ), dtype], [received, (incoming * width, rdispl), dtype]
         )
         return received
 
@@ -214,7 +240,9 @@ class DomainSync:
             raise RuntimeError(f"particle count {total} after migration, expected {self.total}")
 
     def max(self, *values: float) -> tuple[float, ...]:
-        return tuple(self.comm.allreduce(v, op=self._mpi.MAX) for v in values)
+        out = np.array(values, dtype=np.float64)
+        self.comm.Allreduce(self._mpi.IN_PLACE, out, op=self._mpi.MAX)
+        return tuple(float(v) for v in out)
 
     def sum(self, value):
         return self.comm.allreduce(value, op=self._mpi.SUM)
