@@ -98,6 +98,11 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "surface_tension": [],
         "relaxation": {"duration": 0.0, "timescale": 0.01},
         "shifting": {"enabled": False, "coefficient": 0.5, "max_shift": 0.1},
+        "slice_corrections": {
+            "curvature": {"enabled": False},
+            "cylindrical_viscosity": {"enabled": False},
+            "radial_velocity": {"enabled": False},
+        },
     }
     assert config["time"] == {
         "end": 1.0,
@@ -143,7 +148,8 @@ def test_unknown_key_names_path_and_allowed_keys():
     raw["phases"][0]["densty"] = raw["phases"][0].pop("density")
     assert errors_of(raw).splitlines() == [
         "phases[0]: missing required key 'density' (reference density in kg/m^3, density > 0)",
-        "phases[0].densty: unknown key; allowed keys: density, gamma, name, sound_speed, viscosity",
+        "phases[0].densty: unknown key; allowed keys: cross, density, gamma, name, sound_speed,"
+        " viscosity, viscosity_model",
     ]
 
 
@@ -200,7 +206,7 @@ def test_bad_enum_value():
     message = errors_of(with_change(("output", "fields"), ["position", "vorticity"]))
     assert message == (
         "output.fields[1]: 'vorticity' is not an allowed value; allowed: position, velocity, "
-        "acceleration, pressure, density, volume, mass, kind, phase"
+        "acceleration, pressure, density, volume, mass, kind, phase, shear_rate, viscosity"
     )
 
 

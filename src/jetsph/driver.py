@@ -31,6 +31,7 @@ from .io import (
 )
 from .io.probes import PROBE_FILE
 from .kernels.integration import max_speed_and_acceleration
+from .kernels.rheology import max_kinematic_viscosity
 from .particles import CORE_FIELDS, FLUID, ParticleStore
 from .phases import PhaseTable
 from .probes import ProbeSampler
@@ -50,6 +51,8 @@ OUTPUT_FIELDS = {
     "mass": ("m",),
     "kind": ("kind",),
     "phase": ("phase",),
+    "shear_rate": ("shear_rate",),
+    "viscosity": ("mu",),
 }
 DEFAULT_CHECKPOINTS = 10
 # Config blocks a restart must share with the checkpoint (the rest may change, e.g. time.end).
@@ -215,13 +218,16 @@ class Simulation:
         """Step until t == t_stop exactly (or max_steps steps), writing due outputs."""
         self.initialise()
         s = self.store
+        cross = self.options.cross
         wall0 = last = time.perf_counter()
         step0, t0 = self.step, self.t
         while self.t < t_stop and (max_steps is None or self.step - step0 < max_steps):
             self.u_max, a_max = max_speed_and_acceleration(
                 s["kind"], s["u"], s["v"], s["ax"], s["ay"]
             )
-            dt = self.control.dt(self.u_max, a_max)
+            # Cross phases: the viscous limit follows the current viscosity (Eq. 1).
+            nu = max_kinematic_viscosity(s["kind"], s["mu"], s["rho"]) if cross else None
+            dt = self.control.dt(self.u_max, a_max, nu)
             target = min(
                 t_stop, self.snapshot_event.time, self.checkpoint_event.time, self.probe_event.time
             )
@@ -256,8 +262,9 @@ class Simulation:
                 self.directory.mkdir(parents=True, exist_ok=True)
                 atomic_write_text(self.directory / "failure.txt", str(failure) + "\n")
                 self.write_probes()
+                present = [k for k, cols in OUTPUT_FIELDS.items() if cols[0] in self.store]
                 SnapshotWriter(self.directory, prefix="failure").write(
-                    self.step, self.t, self.snapshot_fields(list(OUTPUT_FIELDS))
+                    self.step, self.t, self.snapshot_fields(present)
                 )
             raise
 

@@ -6,7 +6,8 @@ with one force evaluation per step, which suits Eq. 6 (positions alone give the 
   a^{n+1} = a(x^{n+1}, u^{n+1/2}),  u^{n+1} = u^{n+1/2} + dt/2 a^{n+1}.
 Limits (Adami, Hu & Adams 2012/2013; Morris et al. 1997), h the smoothing length:
   acoustic  dt <= cfl h / (c_max + |u|_max)
-  viscous   dt <= viscous_factor h^2 / nu_max
+  viscous   dt <= viscous_factor h^2 / nu_max   (nu_max: the largest current mu_a/rho_a
+            over the fluid when a phase is Cross, Eq. 1; else the phases' largest mu/rho0)
   force     dt <= force_factor sqrt(h / |a|_max)
   capillary dt <= capillary_factor sqrt(rho_mean h^3 / (2 pi sigma))  per surface-tension
             pair, rho_mean the mean of the pair's reference densities (Brackbill, Kothe &
@@ -31,12 +32,12 @@ class TimeStepControl:
     capillary_pairs: tuple[tuple[float, float], ...] = ()  # (sigma, rho_mean) per pair
     fixed_dt: float | None = None
 
-    def limits(self, u_max: float, a_max: float) -> dict[str, float]:
-        """Each stability limit in seconds (infinite where the term is absent)."""
+    def limits(self, u_max: float, a_max: float, nu_max: float | None = None) -> dict[str, float]:
+        """Each stability limit in seconds (infinite where the term is absent); nu_max, when
+        given, replaces the constant one (the current viscosity of a Cross run)."""
+        nu = self.nu_max if nu_max is None else nu_max
         out = {"acoustic": self.cfl * self.h / (self.c_max + u_max)}
-        out["viscous"] = (
-            self.viscous_factor * self.h**2 / self.nu_max if self.nu_max > 0 else math.inf
-        )
+        out["viscous"] = self.viscous_factor * self.h**2 / nu if nu > 0 else math.inf
         out["force"] = self.force_factor * math.sqrt(self.h / a_max) if a_max > 0 else math.inf
         out["capillary"] = min(
             (
@@ -47,7 +48,7 @@ class TimeStepControl:
         )
         return out
 
-    def dt(self, u_max: float, a_max: float) -> float:
+    def dt(self, u_max: float, a_max: float, nu_max: float | None = None) -> float:
         if self.fixed_dt is not None:
             return self.fixed_dt
-        return min(self.limits(u_max, a_max).values())
+        return min(self.limits(u_max, a_max, nu_max).values())

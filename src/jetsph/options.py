@@ -8,9 +8,13 @@ from dataclasses import dataclass
 from .models import (
     AdamiWalls,
     ArtificialViscosity,
+    CrossViscosity,
+    CylindricalViscosity,
     Model,
     NewtonianViscosity,
     ParticleShifting,
+    RadialVelocityCorrection,
+    SliceCurvature,
     SurfaceTensionCSF,
     TaitEOS,
 )
@@ -27,6 +31,15 @@ class Options:
     surface_tension: bool = False
     pressure_operator: str = "sum"
     artificial_viscosity: bool = False
+    cross: bool = False  # per-particle viscosity of Eq. 1 (some phase is Cross)
+    cylindrical_viscosity: bool = False  # Eq. 15a, b
+    slice_curvature: bool = False  # Eq. 14
+    radial_velocity: bool = False  # Eq. 16
+
+    @property
+    def velocity_gradient(self) -> bool:
+        """Whether the step has the velocity-gradient stage (kernels/rheology.py)."""
+        return self.cross or self.cylindrical_viscosity
 
     @classmethod
     def from_models(cls, models: Iterable[Model]) -> Options:
@@ -41,4 +54,8 @@ class Options:
             surface_tension=any(isinstance(m, SurfaceTensionCSF) for m in models),
             pressure_operator=eos[0].pressure_operator if eos else "sum",
             artificial_viscosity=any(isinstance(m, ArtificialViscosity) for m in models),
+            cross=any(isinstance(m, CrossViscosity) for m in models),
+            cylindrical_viscosity=any(isinstance(m, CylindricalViscosity) for m in models),
+            slice_curvature=any(isinstance(m, SliceCurvature) for m in models),
+            radial_velocity=any(isinstance(m, RadialVelocityCorrection) for m in models),
         )

@@ -11,7 +11,11 @@ import numpy as np
 @dataclass(frozen=True)
 class PhaseTable:
     """Reference density, speed of sound, Tait exponent and dynamic viscosity per phase,
-    and the surface-tension partner phase (-1: none) with the pair's coefficient sigma."""
+    and the surface-tension partner phase (-1: none) with the pair's coefficient sigma.
+
+    Cross phases (viscosity_model: cross, Eq. 1) have is_cross set and their constants in
+    mu0, mu_inf, tau, m (zero for Newtonian phases); their `mu` is the zero-shear mu0, the
+    largest viscosity they can take."""
 
     names: tuple[str, ...]
     rho0: np.ndarray
@@ -20,6 +24,11 @@ class PhaseTable:
     mu: np.ndarray
     partner: np.ndarray
     sigma: np.ndarray
+    is_cross: np.ndarray
+    mu0: np.ndarray
+    mu_inf: np.ndarray
+    tau: np.ndarray
+    m: np.ndarray
 
     @classmethod
     def from_config(
@@ -27,6 +36,9 @@ class PhaseTable:
     ) -> PhaseTable:
         def column(key: str) -> np.ndarray:
             return np.array([float(ph[key]) for ph in phases], dtype=np.float64)
+
+        def cross(key: str) -> np.ndarray:
+            return np.array([float(ph.get("cross", {}).get(key, 0.0)) for ph in phases])
 
         names = tuple(ph["name"] for ph in phases)
         partner = np.full(len(names), -1, dtype=np.int64)
@@ -40,14 +52,25 @@ class PhaseTable:
             rho0=column("density"),
             sound_speed=column("sound_speed"),
             gamma=column("gamma"),
-            mu=column("viscosity"),
+            mu=np.array([zero_shear_viscosity(ph) for ph in phases]),
             partner=partner,
             sigma=sigma,
+            is_cross=np.array([is_cross_phase(ph) for ph in phases], dtype=np.bool_),
+            mu0=cross("mu0"),
+            mu_inf=cross("mu_inf"),
+            tau=cross("tau"),
+            m=cross("m"),
         )
 
     @property
+    def any_cross(self) -> bool:
+        return bool(self.is_cross.any())
+
+    @property
     def nu_max(self) -> float:
-        """Largest kinematic viscosity mu/rho0, for the viscous time-step limit."""
+        """Largest kinematic viscosity mu/rho0 (Cross phases: mu0/rho0), for the viscous
+        time-step limit of a Newtonian run; with a Cross phase the driver takes the current
+        viscosities instead."""
         return float(np.max(self.mu / self.rho0))
 
     @property
@@ -66,3 +89,13 @@ class PhaseTable:
             for a, b in enumerate(self.partner)
             if b > a
         ]
+
+
+def is_cross_phase(phase: Mapping) -> bool:
+    """True for a phase of a validated config with viscosity_model 'cross' (Eq. 1)."""
+    return phase.get("viscosity_model", "newtonian") == "cross"
+
+
+def zero_shear_viscosity(phase: Mapping) -> float:
+    """The viscosity of a phase at rest: `viscosity` (Newtonian) or cross.mu0 (Eq. 1)."""
+    return float(phase["cross"]["mu0"] if is_cross_phase(phase) else phase["viscosity"])

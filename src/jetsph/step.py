@@ -1,8 +1,10 @@
 """One time step as a fixed sequence of neighbour passes (stages) with sync points.
 
 Stages: neighbours (bin, sort, lists) -> density (Eq. 6, 9) -> walls (Adami 2012, scenes with
-walls only) -> interface (colour gradient and normals) -> curvature (both for scenes with
-surface tension only) -> forces (Eq. 7, 8a, 8b, 8c, 10). After each stage sits a sync
+walls only) -> velocity_gradient (Eq. 13 and, for Cross phases, Eq. 11, 12, 1; for the
+cylindrical viscosity Eq. 15 its du/dy, dv/dy; scenes with either only) -> interface (colour
+gradient and normals) -> curvature (both for scenes with surface tension only) -> forces
+(Eq. 7, 8a, 8b, 8c, 10 and the slice corrections Eq. 14-16). After each stage sits a sync
 point that refreshes the halo copies of exactly the fields the next stage reads: nothing
 in a serial run.
 """
@@ -20,9 +22,17 @@ from .domain import Domain
 from .kernels.density import density_pass
 from .kernels.forces import make_force_pass
 from .kernels.integration import damp_velocities, kick, kick_drift, shift_particles
+from .kernels.rheology import velocity_gradient_pass
 from .kernels.surface_tension import colour_gradient_pass, curvature_pass
 from .kernels.walls import wall_pass
-from .models import ArtificialViscosity, BodyForce, Model, ParticleShifting, VelocityDamping
+from .models import (
+    ArtificialViscosity,
+    BodyForce,
+    Model,
+    ParticleShifting,
+    SliceCurvature,
+    VelocityDamping,
+)
 from .neighbours import NeighbourSearch
 from .options import Options
 from .parallel import SerialSync
@@ -72,15 +82,23 @@ class Stepper:
         self._force_pass = make_force_pass(
             options.has_walls, options.viscous, options.viscous_operator, options.shifting,
             options.surface_tension, options.pressure_operator, options.artificial_viscosity,
+            options.cross, options.cylindrical_viscosity, options.slice_curvature,
+            options.radial_velocity,
         )  # fmt: skip
+        curvature = _first(models, SliceCurvature)
+        self.inv_lc = 1.0 / curvature.potential_core_length if curvature else 0.0
         self.alpha = (_first(models, ArtificialViscosity) or ArtificialViscosity()).alpha
         # The force pass has one signature; absent fields are passed as empty arrays.
-        empty = np.zeros(0)
+        self._empty = empty = np.zeros(0)
         self._interface = tuple(store.get(f, empty) for f in ("cx", "cy", "nx", "ny", "kappa"))
         self.stages = [Stage("neighbours", self._neighbours, ("x", "y", "u", "v", "kind"))]
         self.stages.append(Stage("density", self._density, ("rho", "p", "vol")))
         if options.has_walls:
             self.stages.append(Stage("walls", self._walls, ("rho", "p", "vol", "u", "v")))
+        if options.velocity_gradient:
+            # The force pass reads mu of the neighbours (Eq. 10); du/dy, dv/dy only its own.
+            halo = ("mu",) if options.cross else ()
+            self.stages.append(Stage("velocity_gradient", self._velocity_gradient, halo))
         if options.surface_tension:
             self.stages.append(Stage("interface", self._colour_gradient, ("nx", "ny")))
             self.stages.append(Stage("curvature", self._curvature, ("kappa",)))
@@ -108,6 +126,15 @@ class Stepper:
             ns.period_x, ns.period_y, gx, gy, ph.rho0, ph.sound_speed, ph.gamma, self.p_back,
         )  # fmt: skip
 
+    def _velocity_gradient(self, t: float) -> None:
+        s, ph, ns, e = self.store, self.phases, self.search, self._empty
+        velocity_gradient_pass(
+            s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["vol"], ns.nbr,
+            ns.nbr_count, self.inv_h, ns.period_x, ns.period_y, ph.is_cross, ph.mu, ph.mu0,
+            ph.mu_inf, ph.tau, ph.m, self.options.cross, self.options.cylindrical_viscosity,
+            s.get("shear_rate", e), s.get("mu", e), s.get("dudy", e), s.get("dvdy", e),
+        )  # fmt: skip
+
     def _colour_gradient(self, t: float) -> None:
         s, ph, ns = self.store, self.phases, self.search
         colour_gradient_pass(
@@ -124,13 +151,14 @@ class Stepper:
         )  # fmt: skip
 
     def _forces(self, t: float) -> None:
-        s, ns = self.store, self.search
+        s, ns, e = self.store, self.search, self._empty
         gx, gy = self.body_force.at(t)
         self._force_pass(
             s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"], s["vol"],
             ns.nbr, ns.nbr_count, self.inv_h, ns.period_x, ns.period_y, gx, gy,
             self.phases.mu, s["ax"], s["ay"], self._shift_gradients, self.phases.partner,
             self.phases.sigma, *self._interface, self.alpha, self.phases.sound_speed,
+            s.get("mu", e), s.get("dudy", e), s.get("dvdy", e), self.inv_lc,
         )  # fmt: skip
 
     # -- the step -------------------------------------------------------------------------

@@ -23,13 +23,94 @@ OUTPUT_FIELDS = [
     "mass",
     "kind",
     "phase",
+    "shear_rate",
+    "viscosity",
 ]
+
+_CROSS: dict[str, Any] = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["mu0", "mu_inf"],
+    "description": "constants of the Cross model (Eq. 1),"
+    " mu = (mu0 - mu_inf) / (1 + (tau gdot)^m) + mu_inf",
+    "properties": {
+        "mu0": {
+            "type": "number",
+            "exclusiveMinimum": 0,
+            "description": "zero-shear dynamic viscosity in Pa s, mu0 > 0",
+        },
+        "mu_inf": {
+            "type": "number",
+            "minimum": 0,
+            "description": "infinite-shear dynamic viscosity in Pa s, 0 <= mu_inf < mu0",
+        },
+        "tau": {
+            "type": "number",
+            "exclusiveMinimum": 0,
+            "default": 6.02e-3,
+            "description": "time constant in s, tau > 0 (liquid L2: 6.02e-3, see docs)",
+        },
+        "m": {
+            "type": "number",
+            "exclusiveMinimum": 0,
+            "maximum": 1,
+            "default": 0.630,
+            "description": "Cross exponent, 0 < m <= 1 (liquid L2: 0.630, see docs)",
+        },
+    },
+}
+
+_SWITCH = {"type": "boolean", "default": False, "description": "apply the correction"}
+
+_SLICE_CORRECTIONS: dict[str, Any] = {
+    "type": "object",
+    "additionalProperties": False,
+    "default": {},
+    "description": "corrections of a 2D slice through the axis (y = 0) of a round jet",
+    "properties": {
+        "curvature": {
+            "type": "object",
+            "additionalProperties": False,
+            "default": {},
+            "description": "extra surface-tension force of the azimuthal curvature (Eq. 14);"
+            " needs a surface-tension pair",
+            "properties": {
+                "enabled": _SWITCH,
+                "jet_diameter": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "description": "liquid jet diameter D_l in m for L_c = 6 D_l / sqrt(M)"
+                    " (absent: eps_x = 1 everywhere)",
+                },
+                "momentum_flux_ratio": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "description": "momentum flux ratio M (Eq. 2) for L_c = 6 D_l / sqrt(M)",
+                },
+            },
+        },
+        "cylindrical_viscosity": {
+            "type": "object",
+            "additionalProperties": False,
+            "default": {},
+            "description": "cylindrical Laplacian terms of the viscous force (Eq. 15a, b)",
+            "properties": {"enabled": _SWITCH},
+        },
+        "radial_velocity": {
+            "type": "object",
+            "additionalProperties": False,
+            "default": {},
+            "description": "radial-velocity correction of the mass flux (Eq. 16)",
+            "properties": {"enabled": _SWITCH},
+        },
+    },
+}
 
 _PHASE: dict[str, Any] = {
     "type": "object",
     "description": "one fluid phase",
     "additionalProperties": False,
-    "required": ["name", "density", "viscosity", "sound_speed"],
+    "required": ["name", "density", "sound_speed"],
     "properties": {
         "name": {
             "type": "string",
@@ -44,8 +125,16 @@ _PHASE: dict[str, Any] = {
         "viscosity": {
             "type": "number",
             "minimum": 0,
-            "description": "dynamic viscosity in Pa s, viscosity >= 0",
+            "description": "dynamic viscosity in Pa s, viscosity >= 0 (Newtonian phases)",
         },
+        "viscosity_model": {
+            "type": "string",
+            "enum": ["cross", "newtonian"],
+            "default": "newtonian",
+            "description": "'newtonian' (constant viscosity) or 'cross' (shear-thinning, Eq. 1,"
+            " constants in 'cross')",
+        },
+        "cross": _CROSS,
         "sound_speed": {
             "type": "number",
             "exclusiveMinimum": 0,
@@ -194,6 +283,7 @@ RUN_SCHEMA: dict[str, Any] = {
                         },
                     },
                 },
+                "slice_corrections": _SLICE_CORRECTIONS,
                 "shifting": {
                     "type": "object",
                     "additionalProperties": False,

@@ -377,6 +377,71 @@ def _cross_field_issues(config: dict) -> list[_Issue]:
         )
     issues.extend(_surface_tension_issues(config["physics"]["surface_tension"], names))
     issues.extend(_probe_issues(config.get("probes"), names))
+    issues.extend(_viscosity_issues(config))
+    issues.extend(_slice_issues(config))
+    return issues
+
+
+def _viscosity_issues(config: dict) -> list[_Issue]:
+    """A Newtonian phase has 'viscosity' and no 'cross'; a Cross phase the reverse, with
+    mu_inf < mu0; the Cross output fields need a Cross phase."""
+    issues = []
+    for index, phase in enumerate(config["phases"]):
+        path = ("phases", index)
+        if phase["viscosity_model"] == "cross":
+            if "cross" not in phase:
+                issues.append(
+                    _Issue(path, "missing required key 'cross' (the constants mu0, mu_inf,"
+                           " tau, m of Eq. 1) for viscosity_model 'cross'")
+                )  # fmt: skip
+            elif phase["cross"]["mu_inf"] >= phase["cross"]["mu0"]:
+                c = phase["cross"]
+                issues.append(
+                    _Issue((*path, "cross", "mu_inf"), f"{_show(c['mu_inf'])} is not below"
+                           f" mu0 = {_show(c['mu0'])}; allowed: 0 <= mu_inf < mu0")
+                )  # fmt: skip
+            if "viscosity" in phase:
+                issues.append(
+                    _Issue((*path, "viscosity"), "not used by a Cross phase (its viscosity is"
+                           " Eq. 1 of cross.mu0, mu_inf, tau, m); allowed: remove it")
+                )  # fmt: skip
+        else:
+            if "viscosity" not in phase:
+                issues.append(
+                    _Issue(path, "missing required key 'viscosity' (dynamic viscosity in"
+                           " Pa s, viscosity >= 0 (Newtonian phases))")
+                )  # fmt: skip
+            if "cross" in phase:
+                issues.append(
+                    _Issue((*path, "cross"), "only for a Cross phase; allowed: remove it or"
+                           " set viscosity_model: cross")
+                )  # fmt: skip
+    if not any(ph["viscosity_model"] == "cross" for ph in config["phases"]):
+        for name in ("shear_rate", "viscosity"):
+            if name in config["output"]["fields"]:
+                issues.append(
+                    _Issue(("output", "fields"), f"{name!r} needs a phase with"
+                           " viscosity_model: cross; allowed without one: the other fields")
+                )  # fmt: skip
+    return issues
+
+
+def _slice_issues(config: dict) -> list[_Issue]:
+    """Eq. 14 needs a surface-tension pair; D_l and M of L_c come together."""
+    curvature = config["physics"]["slice_corrections"]["curvature"]
+    path = ("physics", "slice_corrections", "curvature")
+    issues = []
+    if curvature["enabled"] and not config["physics"]["surface_tension"]:
+        issues.append(
+            _Issue((*path, "enabled"), "the curvature force of Eq. 14 needs a surface-tension"
+                   " pair; allowed: false, or add physics.surface_tension")
+        )  # fmt: skip
+    given = [key for key in ("jet_diameter", "momentum_flux_ratio") if key in curvature]
+    if len(given) == 1:
+        issues.append(
+            _Issue(path, f"{given[0]!r} without its partner: L_c = 6 D_l / sqrt(M) needs both"
+                   " jet_diameter and momentum_flux_ratio; allowed: both or neither")
+        )  # fmt: skip
     return issues
 
 

@@ -25,8 +25,22 @@ only, which on a lattice droplet is 20-60 % high while the light side's is as mu
 (their mean is within 2 %; tested).
 Since rho_a = m_a / V_a exactly (Eq. 6), m_a du_a/dt is V_a (f_p + f_v): antisymmetric in a
 and b, so momentum is conserved to round-off.
+
+With `cross` (a Cross phase in the run, Eq. 1) Eq. 10 takes the per-particle viscosities of
+the velocity-gradient stage, nu_a = mu_a / rho_a; a wall neighbour takes the viscosity of
+the fluid particle it acts on (wall particles have no shear rate of their own).
+Corrections of a 2D slice of a round jet, axis y = 0, eps_y = 1 - exp(-y^2/h^2):
+  Eq. 15a, b  f_v += mu_a eps_y ((1/y) du/dy, (1/y) dv/dy - v/y^2)   (du/dy, dv/dy: stage)
+  Eq. 14      kappa~_a += eps_x eps_y sign(n_y y) / |y| in Eq. 8c, i.e.
+              f_curv = -eps_x eps_y sigma_a sign(n_y y)/|y| grad C_a,
+              eps_x = (1 - x/L_c)^0.2 on 0 < x < L_c, 1 for x <= 0, 0 for x >= L_c
+  Eq. 16      dv_a/dt += -eps_y v_a^2 / y_a   (U_r(y + dy) = U_y (1 - dy/y) along the path)
+The sign(n_y y) of Eq. 14 (n the outward normal of a's phase) makes it the azimuthal
+curvature of a's own phase: +1/|y| for the jet, -1/|y| for the gas around it, so that both
+sides of the interface push the same way, as the two sides of Eq. 8c do.
 """
 
+import math
 from functools import cache
 
 from numba import njit, prange
@@ -49,6 +63,10 @@ def make_force_pass(
     surface_tension: bool = False,
     pressure_operator: str = "sum",
     artificial_viscosity: bool = False,
+    cross: bool = False,
+    cylindrical: bool = False,
+    slice_curvature: bool = False,
+    radial_velocity: bool = False,
 ):
     """Compile the force pass for one set of flags (cached per process).
 
@@ -65,9 +83,11 @@ def make_force_pass(
     def force_pass(
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
         gx, gy, mu, ax, ay, gc, partner, sigma, cgx, cgy, nx, ny, kappa, alpha, sound_speed,
+        mu_p, dudy, dvdy, inv_lc,
     ):  # fmt: skip
-        """Acceleration of every fluid particle; mu is the dynamic viscosity per phase,
-        partner and sigma the surface-tension partner phase and coefficient per phase."""
+        """Acceleration of every fluid particle; mu is the dynamic viscosity per phase (mu_p
+        per particle with `cross`), partner and sigma the surface-tension partner phase and
+        coefficient per phase; inv_lc = 1 / L_c of Eq. 14 (0: eps_x = 1)."""
         eta2 = (ETA_OVER_H / inv_h) ** 2
         eps2 = 0.01 / (inv_h * inv_h)
         inv_h2 = inv_h * inv_h
@@ -77,7 +97,8 @@ def make_force_pass(
                 continue
             pa = p[i]
             rhoa = rho[i]
-            nua = mu[phase[i]] / rhoa
+            mua = mu_p[i] if cross else mu[phase[i]]
+            nua = mua / rhoa
             fx = 0.0
             fy = 0.0
             cx = 0.0
@@ -117,7 +138,8 @@ def make_force_pass(
                 # Free-slip walls exert no shear (Adami et al. 2012).
                 if viscous and (not has_walls or kind[k] != WALL_FREE_SLIP):
                     rhob = rho[k]
-                    mu_ab = rhoa * rhob / (rhoa + rhob) * (nua + mu[phase[k]] / rhob)
+                    mub = (mu_p[k] if kind[k] == FLUID else mua) if cross else mu[phase[k]]
+                    mu_ab = rhoa * rhob / (rhoa + rhob) * (nua + mub / rhob)
                     if monaghan:
                         du_dot_dr = (u[i] - u[k]) * dx + (v[i] - v[k]) * dy
                         s += K * vb * mu_ab * du_dot_dr / (r2 + eta2) * F
@@ -153,11 +175,21 @@ def make_force_pass(
                     uyx += dvb * dx
                     uyy += dvb * dy
             if surface_tension:
-                st = -sigma[pha] * ks / ws if curved else 0.0
+                curv = ks / ws if curved else 0.0
+                if slice_curvature and curved:
+                    curv += slice_curvature_term(x[i], y[i], ny[i], inv_h, inv_lc)
+                st = -sigma[pha] * curv
                 fx += st * cgx[i]
                 fy += st * cgy[i]
+            if viscous and cylindrical:
+                ey, ey2 = eps_y_over_y(y[i], inv_h)
+                fx += mua * ey * dudy[i]
+                fy += mua * (ey * dvdy[i] - ey2 * v[i])
             ax[i] = fx / rhoa + gx
             ay[i] = fy / rhoa + gy
+            if radial_velocity:
+                ey, _ = eps_y_over_y(y[i], inv_h)
+                ay[i] -= ey * v[i] * v[i]
             if shifting:
                 gc[i, 0] = cx
                 gc[i, 1] = cy
@@ -167,3 +199,33 @@ def make_force_pass(
                 gc[i, 5] = uyy
 
     return force_pass
+
+
+@njit(inline="always", cache=True)
+def eps_y_over_y(y, inv_h):
+    """(eps_y / y, eps_y / y^2) with eps_y = 1 - exp(-y^2/h^2) (Eq. 14), finite on the axis:
+    their limits at y -> 0 are y/h^2 -> 0 and 1/h^2."""
+    q2 = y * y * inv_h * inv_h
+    if q2 < 1e-12:
+        return y * inv_h * inv_h, inv_h * inv_h
+    e = -math.expm1(-q2)
+    return e / y, e / (y * y)
+
+
+@njit(inline="always", cache=True)
+def eps_x(x, inv_lc):
+    """eps_x = (1 - x/L_c)^0.2 on 0 < x < L_c, 1 upstream (x <= 0), 0 beyond L_c (Eq. 14)."""
+    if x <= 0.0:
+        return 1.0
+    t = 1.0 - x * inv_lc
+    return t**0.2 if t > 0.0 else 0.0
+
+
+@njit(inline="always", cache=True)
+def slice_curvature_term(x, y, ny, inv_h, inv_lc):
+    """eps_x eps_y sign(n_y y) / |y| (Eq. 14): the azimuthal curvature of a's phase."""
+    s = ny * y
+    if s == 0.0:
+        return 0.0
+    ey, _ = eps_y_over_y(y, inv_h)
+    return eps_x(x, inv_lc) * ey * (1.0 if s > 0.0 else -1.0) * (1.0 if y > 0.0 else -1.0)

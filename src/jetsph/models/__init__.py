@@ -137,3 +137,65 @@ class ArtificialViscosity(Model):
 
     stage: ClassVar[str] = "forces"
     alpha: float = 0.0
+
+
+# Cross constants of liquid L2 (CMC, Table 1). The paper's text gives "tau and m ... 0.630
+# and 6.02e-3"; in that order the viscosity is nearly constant (0.21-0.22 Pa s over 1-1e6
+# 1/s), against its Fig. 2. tau = 6.02e-3 s and m = 0.630 give Fig. 2 (see SPEC.md and
+# docs/numerics.md), so those are the defaults; both are configurable per phase.
+CROSS_TAU = 6.02e-3  # s
+CROSS_M = 0.630
+L2_CROSS = {"mu0": 0.420, "mu_inf": 0.018, "tau": CROSS_TAU, "m": CROSS_M}
+
+
+@dataclass(frozen=True)
+class CrossViscosity(Model):
+    """Shear-thinning viscosity of Eq. 1 per particle of a Cross phase, from the shear rate
+    of the trace-free strain rate (Eq. 11, 12) of the SPH velocity gradient (Eq. 13), in a
+    stage before the force pass (kernels/rheology.py). The force pass then reads mu_a, mu_b
+    per particle in Eq. 10. Only scenes with a Cross phase carry it: Newtonian scenes have
+    neither the fields nor the stage, and the force pass is compiled without them."""
+
+    stage: ClassVar[str] = "velocity_gradient"
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return (
+            FieldSpec("shear_rate", doc="shear rate of Eq. 12 [1/s] (Cross phases; else 0)"),
+            FieldSpec("mu", doc="dynamic viscosity [Pa s] (Eq. 1 or the phase's constant)"),
+        )
+
+
+@dataclass(frozen=True)
+class CylindricalViscosity(Model):
+    """The cylindrical Laplacian of a 2D slice of a round jet (Eq. 15a, b), axis y = 0: the
+    viscous force gains mu_a eps_y ((1/y) du/dy, (1/y) dv/dy - v/y^2), eps_y of Eq. 14, with
+    du/dy and dv/dy from the velocity-gradient stage."""
+
+    stage: ClassVar[str] = "velocity_gradient"
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return (
+            FieldSpec("dudy", doc="du/dy [1/s] for Eq. 15"),
+            FieldSpec("dvdy", doc="dv/dy [1/s] for Eq. 15"),
+        )
+
+
+@dataclass(frozen=True)
+class SliceCurvature(Model):
+    """The extra surface-tension force of Eq. 14 for the azimuthal curvature of a round jet:
+    f = -eps_x eps_y sigma_a s_a/|y| grad C_a, eps_y = 1 - exp(-y^2/h^2),
+    eps_x = (1 - x/L_c)^0.2 on 0 < x < L_c (1 upstream, 0 downstream), L_c = 6 D_l/sqrt(M);
+    s_a = sign(n_a,y y) makes it the curvature of a's phase (+ for the jet, - for the gas
+    around it). L_c = inf: eps_x = 1 everywhere."""
+
+    stage: ClassVar[str] = "forces"
+    potential_core_length: float = math.inf
+
+
+@dataclass(frozen=True)
+class RadialVelocityCorrection(Model):
+    """Radial-velocity correction of Eq. 16, U_r(y + dy) = U_y(y + dy) (1 - dy/y): along a
+    particle path dv/dt = -eps_y v^2 / y, which keeps y v (the radial mass flux of an
+    axisymmetric source flow) constant; eps_y of Eq. 14 guards the axis."""
+
+    stage: ClassVar[str] = "forces"

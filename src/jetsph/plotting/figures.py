@@ -18,6 +18,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..io import atomic_path
+from ..kernels.rheology import cross_viscosity
+from ..models import L2_CROSS
 
 __all__ = [
     "L2_CROSS",
@@ -31,8 +33,6 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
-# Cross constants of liquid L2 (CMC); tau and m in the order that gives Fig. 2 (SPEC.md).
-L2_CROSS = {"mu0": 0.420, "mu_inf": 0.018, "tau": 6.02e-3, "m": 0.630}
 MM = 1e3
 MS = 1e3
 
@@ -130,13 +130,6 @@ def profile_figure(
     return save_figure(fig, base)
 
 
-def cross_viscosity(
-    shear_rate: np.ndarray, mu0: float, mu_inf: float, tau: float, m: float
-) -> np.ndarray:
-    """Cross model, the paper's Eq. 1: mu = (mu0 - mu_inf) / (1 + (tau gdot)^m) + mu_inf."""
-    return (mu0 - mu_inf) / (1.0 + (tau * np.asarray(shear_rate)) ** m) + mu_inf
-
-
 def cross_curve_figure(
     base: str | os.PathLike[str],
     *,
@@ -146,7 +139,8 @@ def cross_curve_figure(
     m: float = L2_CROSS["m"],
     shear_rate_range: tuple[float, float] = (1.0, 1e6),
 ) -> tuple[Path, Path]:
-    """Viscosity against shear rate on log-log axes (the paper's Fig. 2, liquid L2 by default)."""
+    """Viscosity against shear rate on log-log axes (the paper's Fig. 2, liquid L2 by default),
+    drawn with the solver's own Cross model (kernels.rheology.cross_viscosity, Eq. 1)."""
     shear_rate = np.geomspace(*shear_rate_range, 400)
     fig, (ax,) = _figure()
     ax.loglog(shear_rate, cross_viscosity(shear_rate, mu0, mu_inf, tau, m))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -15,14 +16,19 @@ from ..models import (
     AdamiWalls,
     ArtificialViscosity,
     BodyForce,
+    CrossViscosity,
+    CylindricalViscosity,
     Model,
     NewtonianViscosity,
     ParticleShifting,
+    RadialVelocityCorrection,
+    SliceCurvature,
     SurfaceTensionCSF,
     TaitEOS,
     VelocityDamping,
 )
 from ..particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
+from ..phases import is_cross_phase, zero_shear_viscosity
 
 WALL_KINDS = {"no-slip": WALL_NO_SLIP, "free-slip": WALL_FREE_SLIP}
 WALL_LAYERS = int(SUPPORT_RADIUS)  # wall depth = kernel support (h = dx)
@@ -84,12 +90,16 @@ def surface_tension_coefficient(config: Mapping, a: int, b: int) -> float:
 def common_models(
     config: Mapping, walls: bool, phases_present: set[int] | None = None
 ) -> list[Model]:
-    """EOS always; viscosity when the phase is viscous; body force; walls when present;
-    surface tension when a surface-tension pair has both phases in the scene."""
+    """EOS always; viscosity when a phase is viscous (Cross per particle when a phase is
+    Cross); body force; walls when present; surface tension when a surface-tension pair has
+    both phases in the scene; the 2D-slice corrections that physics.slice_corrections
+    enables (Eq. 14 only with an interface in the scene)."""
     physics = config["physics"]
     models: list[Model] = [TaitEOS(physics["pressure_operator"])]
-    if any(ph["viscosity"] > 0 for ph in config["phases"]):
+    if any(zero_shear_viscosity(ph) > 0 for ph in config["phases"]):
         models.append(NewtonianViscosity(physics["viscous_operator"]))
+    if any(is_cross_phase(ph) for ph in config["phases"]):
+        models.append(CrossViscosity())
     models.append(BodyForce(tuple(physics["body_force"]), physics["body_force_ramp"]))
     if walls:
         models.append(AdamiWalls())
@@ -101,8 +111,27 @@ def common_models(
     relaxation = physics["relaxation"]
     if relaxation["duration"] > 0:
         models.append(VelocityDamping(relaxation["duration"], relaxation["timescale"]))
-    if phases_present and has_interface(config, phases_present):
+    interface = bool(phases_present) and has_interface(config, phases_present)
+    if interface:
         models.append(SurfaceTensionCSF())
+    models.extend(slice_models(physics["slice_corrections"], interface))
+    return models
+
+
+def slice_models(block: Mapping, interface: bool) -> list[Model]:
+    """The corrections of a 2D slice of a round jet (Eq. 14, 15, 16) that `block` enables;
+    L_c = 6 D_l / sqrt(M) when both are given (Lasheras et al. 1998, the paper's ref. 24)."""
+    models: list[Model] = []
+    curvature = block["curvature"]
+    if curvature["enabled"] and interface:
+        length = math.inf
+        if "jet_diameter" in curvature:
+            length = 6.0 * curvature["jet_diameter"] / math.sqrt(curvature["momentum_flux_ratio"])
+        models.append(SliceCurvature(length))
+    if block["cylindrical_viscosity"]["enabled"]:
+        models.append(CylindricalViscosity())
+    if block["radial_velocity"]["enabled"]:
+        models.append(RadialVelocityCorrection())
     return models
 
 

@@ -48,14 +48,15 @@ def channel_schema(scene_type: str, extra: Mapping) -> dict:
     }  # fmt: skip
 
 
-def build_channel(config: Mapping, lid_velocity: float = 0.0) -> SceneSetup:
-    """Walls of type scene.walls at y = 0 (at rest) and y = width (moving at lid_velocity)."""
+def build_channel(config: Mapping, lid_velocity: float = 0.0, y0: float = 0.0) -> SceneSetup:
+    """Walls of type scene.walls at y = y0 (at rest) and y = y0 + width (moving at
+    lid_velocity)."""
     sc = config["scene"]
     L, n = float(sc["width"]), int(sc["particles_across"])
     dx = L / n
     ip = phase_index(config)
     length = sc["length_particles"] * dx
-    domain = Domain((0.0, 0.0), (length, L), (True, False), margin=WALL_LAYERS * dx)
+    domain = Domain((0.0, y0), (length, y0 + L), (True, False), margin=WALL_LAYERS * dx)
     bottom = Wall(sc["walls"])
     top = Wall(sc["walls"], (lid_velocity, 0.0))
     parts = box_particles(

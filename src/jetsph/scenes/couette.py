@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from ..phases import zero_shear_viscosity
 from ..verify.exact import couette_startup
 from .base import SceneSetup
 from .channel import build_channel, channel_schema
@@ -25,7 +26,7 @@ def build(config: Mapping) -> SceneSetup:
     U = float(config["scene"]["wall_velocity"])
     setup = build_channel(config, lid_velocity=U)
     ph = config["phases"][int(setup.particles["phase"][0])]
-    nu = ph["viscosity"] / ph["density"]
+    nu = zero_shear_viscosity(ph) / ph["density"]
     width = float(config["scene"]["width"])
     setup.exact = lambda x, y, t: couette_startup(y, t, width, nu, U)
     setup.info = {"u_max_steady": abs(U)}

@@ -14,6 +14,7 @@ import numpy as np
 
 from ..config import ConfigError
 from ..domain import Domain
+from ..phases import zero_shear_viscosity
 from .base import PHASE_SCHEMA, SceneSetup, box_particles, common_models, phase_index
 
 SCHEMA = {
@@ -68,7 +69,7 @@ def build(config: Mapping) -> SceneSetup:
                 f" initial_pressure: uniform"
             )
         parts["m"] *= (1.0 + p / stiffness) ** (1.0 / ph["gamma"])
-    nu = ph["viscosity"] / ph["density"]
+    nu = zero_shear_viscosity(ph) / ph["density"]
     decay = -2.0 * k * k * nu  # = -8 pi^2 nu / L^2
 
     def exact(x, y, t):

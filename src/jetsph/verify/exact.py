@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..kernels.rheology import cross_viscosity
+
 SERIES_TERMS = 200  # truncation error of both series is below 1e-7 of the maximum here
 
 
@@ -46,3 +48,46 @@ def relative_l2(numeric, exact) -> float:
     """||numeric - exact||_2 / ||exact||_2 over the sample points."""
     numeric, exact = np.asarray(numeric, float), np.asarray(exact, float)
     return float(np.sqrt(np.sum((numeric - exact) ** 2) / np.sum(exact**2)))
+
+
+def hagen_poiseuille(y, radius: float, nu: float, force: float) -> np.ndarray:
+    """Steady pipe flow of radius R, axis y = 0: u = F (R^2 - y^2) / (4 nu)."""
+    y = np.asarray(y, dtype=float)
+    return force * (radius * radius - y * y) / (4.0 * nu)
+
+
+CROSS_GRID = 4001  # nodes over the half-width: the quadrature error is below 1e-7 here
+BISECTIONS = 200
+
+
+def cross_shear_rate(stress, mu0: float, mu_inf: float, tau: float, m: float) -> np.ndarray:
+    """The shear rate g with mu(g) g = stress (Eq. 1), by bisection on log g: mu(g) g grows
+    monotonically (for 0 < m <= 1), from stress/mu0 (mu = mu0) to stress/mu_inf."""
+    stress = np.asarray(stress, dtype=float)
+    out = np.zeros_like(stress)
+    pos = stress > 0
+    lo = np.log(stress[pos] / mu0)
+    hi = np.log(stress[pos] / max(mu_inf, 1e-12 * mu0))
+    for _ in range(BISECTIONS):
+        mid = 0.5 * (lo + hi)
+        g = np.exp(mid)
+        low = cross_viscosity(g, mu0, mu_inf, tau, m) * g < stress[pos]
+        lo = np.where(low, mid, lo)
+        hi = np.where(low, hi, mid)
+    out[pos] = np.exp(0.5 * (lo + hi))
+    return out
+
+
+def cross_channel(
+    s, width: float, force: float, rho: float, mu0: float, mu_inf: float, tau: float, m: float
+) -> np.ndarray:
+    """Steady channel flow of a Cross fluid (Eq. 1) driven by a body force F between walls at
+    s = -width/2 and +width/2 (s from the centreline): the shear stress is tau = rho F |s|,
+    the shear rate solves mu(g) g = tau, and u(s) = integral from |s| to width/2 of g."""
+    half = 0.5 * width
+    grid = np.linspace(0.0, half, CROSS_GRID)
+    rate = cross_shear_rate(rho * abs(force) * grid, mu0, mu_inf, tau, m)
+    # cumulative trapezoid from the wall inwards: u(wall) = 0
+    steps = 0.5 * (rate[1:] + rate[:-1]) * np.diff(grid)
+    u_grid = np.concatenate([np.cumsum(steps[::-1])[::-1], [0.0]])
+    return np.sign(force) * np.interp(np.abs(np.asarray(s, dtype=float)), grid, u_grid)

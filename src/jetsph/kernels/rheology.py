@@ -1,0 +1,114 @@
+"""Velocity-gradient stage (scenes with a Cross phase or the cylindrical viscosity of a 2D
+slice): the SPH velocity gradient (paper Eq. 13), the shear rate of the trace-free strain
+rate (Eq. 11, 12) and the Cross viscosity (Eq. 1) per particle.
+
+  U_a = sum_b V_b (u_b - u_a) (x) grad W_ab                                   (Eq. 13)
+  D = (U + U^T)/2 - tr(U)/N I                                                  (Eq. 11)
+  gdot = sqrt(2 tr(D^2)) = sqrt((du/dx - dv/dy)^2 + (du/dy + dv/dx)^2)   (Eq. 12, N = 2)
+  mu = (mu0 - mu_inf) / (1 + (tau gdot)^m) + mu_inf                           (Eq. 1)
+
+Guard at walls and where the support is cut off (free surface, few neighbours): Eq. 13 is
+multiplied by the inverse of its own moment matrix, M = sum_b V_b (r_b - r_a) (x) grad W_ab,
+which makes it exact for a linear velocity field on any support (the kernel-gradient
+correction of Bonet & Lok 1999); inside a full lattice M = I to 1e-4, so there it is Eq. 13.
+No-slip wall particles take part with the velocity the wall pass gives them (the mirror of
+the fluid, so a shear flow continues linearly into the wall); free-slip wall particles do
+not (their velocity is the fluid's average, no continuation of the field). Where M cannot be
+inverted (nearly collinear or no neighbours: a lone particle or a thread of one row) the
+plain Eq. 13 is kept, which is bounded and tends to zero with the neighbours, so an
+isolated particle gets gdot = 0 and the zero-shear viscosity mu0.
+"""
+
+from numba import njit, prange
+
+from ..particles import FLUID, WALL_NO_SLIP
+from . import FASTMATH
+from .cells import wrap_delta
+from .quintic import f_value
+
+CONDITION = 0.05  # det M / tr(M)^2 below which M is not inverted (isotropic support: 0.25)
+
+
+@njit(cache=True)
+def cross_viscosity(shear_rate, mu0, mu_inf, tau, m):
+    """Cross model, the paper's Eq. 1: mu = (mu0 - mu_inf) / (1 + (tau gdot)^m) + mu_inf.
+    Scalar (in the kernels) or array (figures, exact solutions) shear rate in 1/s."""
+    return (mu0 - mu_inf) / (1.0 + (tau * shear_rate) ** m) + mu_inf
+
+
+@njit(parallel=True, cache=True, fastmath=set(FASTMATH))
+def velocity_gradient_pass(
+    kind, phase, x, y, u, v, vol, nbr, nbr_count, inv_h, period_x, period_y,
+    is_cross, mu_phase, mu0, mu_inf, tau, m, cross, cylindrical,
+    shear_rate, mu, dudy, dvdy,
+):  # fmt: skip
+    """Per fluid particle: the corrected velocity gradient; with `cross`, the shear rate and
+    viscosity (Cross phases, Eq. 1; other phases their constant mu, without any gradient);
+    with `cylindrical`, du/dy and dv/dy for the cylindrical Laplacian (Eq. 15)."""
+    for i in prange(x.shape[0]):
+        if kind[i] != FLUID:
+            continue
+        ph = phase[i]
+        need = cylindrical or (cross and is_cross[ph])
+        if cross:
+            mu[i] = mu_phase[ph]
+            shear_rate[i] = 0.0
+        if not need:
+            continue
+        # G = sum V F (u_b - u_a) r_ba^T and M = sum V F r_ba r_ba^T (grad W_ab = -F r_ba).
+        mxx = 0.0
+        mxy = 0.0
+        myy = 0.0
+        gxx = 0.0
+        gxy = 0.0
+        gyx = 0.0
+        gyy = 0.0
+        for j in range(nbr_count[i]):
+            k = nbr[i, j]
+            if kind[k] != FLUID and kind[k] != WALL_NO_SLIP:
+                continue
+            dx = wrap_delta(x[i] - x[k], period_x)
+            dy = wrap_delta(y[i] - y[k], period_y)
+            w = vol[k] * f_value((dx * dx + dy * dy) ** 0.5, inv_h)
+            du = u[k] - u[i]
+            dv = v[k] - v[i]
+            # grad W_ab = F r_ab with r_ab = r_a - r_b = (dx, dy)
+            gxx += w * du * dx
+            gxy += w * du * dy
+            gyx += w * dv * dx
+            gyy += w * dv * dy
+            mxx -= w * dx * dx
+            mxy -= w * dx * dy
+            myy -= w * dy * dy
+        # U = G M^-1 (U_ij = du_i/dx_j), with M symmetric; plain Eq. 13 where M is singular.
+        trace = mxx + myy
+        det = mxx * myy - mxy * mxy
+        if trace > 0.0 and det > CONDITION * trace * trace:
+            ixx = myy / det
+            ixy = -mxy / det
+            iyy = mxx / det
+            uxx = gxx * ixx + gxy * ixy
+            uxy = gxx * ixy + gxy * iyy
+            uyx = gyx * ixx + gyy * ixy
+            uyy = gyx * ixy + gyy * iyy
+        else:
+            uxx, uxy, uyx, uyy = gxx, gxy, gyx, gyy
+        if cylindrical:
+            dudy[i] = uxy
+            dvdy[i] = uyy
+        if cross and is_cross[ph]:
+            a = uxx - uyy
+            b = uxy + uyx
+            g = (a * a + b * b) ** 0.5
+            shear_rate[i] = g
+            mu[i] = cross_viscosity(g, mu0[ph], mu_inf[ph], tau[ph], m[ph])
+
+
+@njit(cache=True)
+def max_kinematic_viscosity(kind, mu, rho):
+    """max over fluid particles of mu_a / rho_a, for the viscous time-step limit."""
+    out = 0.0
+    for i in range(kind.shape[0]):
+        if kind[i] == FLUID:
+            out = max(out, mu[i] / rho[i])
+    return out
