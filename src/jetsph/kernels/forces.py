@@ -37,7 +37,10 @@ Corrections of a 2D slice of a round jet, axis y = 0, eps_y = 1 - exp(-y^2/h^2):
   Eq. 16      dv_a/dt += -eps_y v_a^2 / y_a   (U_r(y + dy) = U_y (1 - dy/y) along the path)
 The sign(n_y y) of Eq. 14 (n the outward normal of a's phase) makes it the azimuthal
 curvature of a's own phase: +1/|y| for the jet, -1/|y| for the gas around it, so that both
-sides of the interface push the same way, as the two sides of Eq. 8c do.
+sides of the interface push the same way, as the two sides of Eq. 8c do. It is taken at
+the particle itself: averaging it across the interface as kappa~_a is (tried) leaves the
+sheet's jump unchanged at a density ratio of 1000 (6.6 % vs 6.7 % at R = 10 dx), so the
+bias there is the colour gradient's, which the ratio-1000 droplet shares (docs).
 """
 
 import math

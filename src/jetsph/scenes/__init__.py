@@ -10,12 +10,21 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from . import couette, hydrostatic, poiseuille, shear_layer, stratified_layer, taylor_green
+from . import (
+    couette,
+    hydrostatic,
+    liquid_sheet,
+    poiseuille,
+    shear_layer,
+    stratified_layer,
+    taylor_green,
+)
 from .droplet import square_droplet, static_droplet
 
 SCENES: dict[str, Any] = {
     "couette": couette,
     "hydrostatic": hydrostatic,
+    "liquid_sheet": liquid_sheet,
     "poiseuille": poiseuille,
     "shear_layer": shear_layer,
     "square_droplet": square_droplet,

@@ -18,6 +18,7 @@ from ..driver import Simulation
 from ..kernels.interpolation import interpolate_at_particles
 from ..scenes import builtin_config, scene_schemas
 from . import multiphase as mp
+from . import slice as sl
 from .exact import relative_l2
 from .probe_advection import probe_advection
 
@@ -164,6 +165,21 @@ CASES = {
              0.5, 32, (32, 64), (32,), mp.kelvin_helmholtz(2.0, 0.05, case_config)),
         Case("layer_at_rest", "largest crossing of the interface in dx over 20 000 steps",
              0.0, 40, (40,), (), mp.stratified_layer(mp.LAYER_STEPS, case_config)),
+        # Cross viscosity (Eq. 1, 11-13) and the 2D-slice corrections (Eq. 14-16).
+        Case("cross_channel", "relative L2 error of the steady u(y) of liquid L2 (Cross)",
+             0.03, 40, (20, 40), (20,), sl.cross_channel(case_config)),
+        Case("hagen_poiseuille", "relative error of the steady centreline u, F R^2/(4 nu)",
+             0.03, 40, (20, 40, 80), (40,), sl.hagen_poiseuille(True, case_config)),
+        Case("slice_plane_channel", "same without Eq. 15, against F R^2/(2 nu)",
+             0.03, 40, (20, 40), (40,), sl.hagen_poiseuille(False, case_config)),
+        Case("liquid_sheet_ratio1", "relative error of the sheet's jump against sigma/R (Eq. 14)",
+             0.05, 40, (40, 80), (40,), sl.liquid_sheet(True, 1, case_config)),
+        Case("liquid_sheet_ratio1000", "same at density ratio 1000 (tolerance of the droplet's)",
+             0.10, 40, (40, 80), (), sl.liquid_sheet(True, 1000, case_config)),
+        Case("liquid_sheet_off", "|jump| / (sigma/R) of the sheet without Eq. 14 (exact: 0)",
+             1e-6, 40, (40,), (40,), sl.liquid_sheet(False, 1, case_config)),
+        Case("radial_flux", "change of the radial flux y v along tracer paths (Eq. 16)",
+             2e-3, 4, (4,), (4,), sl.radial_flux(True)),
         # Probes: an interface pattern advected at 1 m/s past a row of probes.
         Case("probe_advection", "error of the frequency and velocity found from probe signals",
              0.02, 32, (32, 64), (32,), probe_advection(case_config)),
