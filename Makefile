@@ -14,7 +14,7 @@ $(BIN)/jetsph: pyproject.toml
 venv: $(BIN)/jetsph
 
 demo: venv            ## run every built-in scene at its default config into results/scenes
-	for scene in poiseuille couette taylor_green hydrostatic static_droplet square_droplet shear_layer stratified_layer; do $(BIN)/jetsph run $$scene || exit 1; done
+	for scene in poiseuille couette taylor_green hydrostatic static_droplet square_droplet shear_layer stratified_layer liquid_sheet; do $(BIN)/jetsph run $$scene || exit 1; done
 
 test: venv            ## lint and the test suite
 	$(BIN)/ruff check src tests

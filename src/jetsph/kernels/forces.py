@@ -39,8 +39,8 @@ The sign(n_y y) of Eq. 14 (n the outward normal of a's phase) makes it the azimu
 curvature of a's own phase: +1/|y| for the jet, -1/|y| for the gas around it, so that both
 sides of the interface push the same way, as the two sides of Eq. 8c do. It is taken at
 the particle itself: averaging it across the interface as kappa~_a is (tried) leaves the
-sheet's jump unchanged at a density ratio of 1000 (6.6 % vs 6.7 % at R = 10 dx), so the
-bias there is the colour gradient's, which the ratio-1000 droplet shares (docs).
+sheet's jump unchanged at a density ratio of 1000 (6.6 % vs 6.7 % at R = 10 dx; 3.2 % at
+R = 20 dx), so that error is not the sampling of 1/|y| (docs/numerics.md).
 """
 
 import math
