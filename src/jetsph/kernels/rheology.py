@@ -25,8 +25,7 @@ from ..particles import FLUID, WALL_NO_SLIP
 from . import FASTMATH
 from .cells import wrap_delta
 from .quintic import f_value
-
-CONDITION = 0.05  # det M / tr(M)^2 below which M is not inverted (isotropic support: 0.25)
+from .surface_tension import CONDITION  # det M / tr(M)^2 below which M is not inverted
 
 
 @njit(cache=True)

@@ -71,6 +71,19 @@ def phase_named(config: Mapping, key: str, default: int) -> int:
     return names.index(name)
 
 
+def inner_and_ambient(config: Mapping, inner_key: str, what: str) -> tuple[int, int]:
+    """Indices of the phase named by scene[inner_key] (default: the first) and of
+    scene.ambient_phase around it (default: the second); they must differ."""
+    inside = phase_named(config, inner_key, 0)
+    outside = phase_named(config, "ambient_phase", 1)
+    if inside == outside:
+        raise ConfigError(
+            f"scene.ambient_phase: the {what} and the ambient phase must differ; allowed: any"
+            f" phase but {config['phases'][inside]['name']!r}"
+        )
+    return inside, outside
+
+
 def has_interface(config: Mapping, present: set[int]) -> bool:
     """True when some surface-tension pair has both of its phases among `present`."""
     names = [ph["name"] for ph in config["phases"]]

@@ -27,8 +27,8 @@ from .base import (
     SceneSetup,
     box_particles,
     common_models,
+    inner_and_ambient,
     lattice_volume,
-    phase_named,
     surface_tension_coefficient,
 )
 
@@ -93,13 +93,7 @@ class DropletScene:
                 f" (periodic images would touch); allowed: {self.size_key} <="
                 f" {0.25 * L if self.shape == 'circle' else 0.5 * L:g}"
             )
-        inside = phase_named(config, "droplet_phase", 0)
-        outside = phase_named(config, "ambient_phase", 1)
-        if inside == outside:
-            raise ConfigError(
-                "scene.ambient_phase: the droplet and the ambient phase must differ; allowed:"
-                f" any phase but {config['phases'][inside]['name']!r}"
-            )
+        inside, outside = inner_and_ambient(config, "droplet_phase", "droplet")
         dx = L / n
         domain = Domain((0.0, 0.0), (L, L), (True, True))
         parts = box_particles(domain, dx, 1.0, outside, {})

@@ -17,8 +17,8 @@ from .base import (
     SceneSetup,
     box_particles,
     common_models,
+    inner_and_ambient,
     lattice_volume,
-    phase_named,
     surface_tension_coefficient,
 )
 
@@ -58,13 +58,7 @@ def build(config: Mapping) -> SceneSetup:
             f"scene.half_width: {R!r} leaves less gas than liquid across the periodic box;"
             f" allowed: half_width <= {0.25 * H:g}"
         )
-    inside = phase_named(config, "sheet_phase", 0)
-    outside = phase_named(config, "ambient_phase", 1)
-    if inside == outside:
-        raise ConfigError(
-            "scene.ambient_phase: the sheet and the ambient phase must differ; allowed: any"
-            f" phase but {config['phases'][inside]['name']!r}"
-        )
+    inside, outside = inner_and_ambient(config, "sheet_phase", "sheet")
     dx = H / n
     domain = Domain((0.0, -0.5 * H), (sc["length_particles"] * dx, 0.5 * H), (True, True))
     parts = box_particles(domain, dx, 1.0, outside, {})
