@@ -87,3 +87,43 @@ def test_peers_include_every_rank_holding_a_neighbour():
 def test_an_unknown_method_is_named():
     with pytest.raises(ValueError, match="allowed: \\['rcb', 'slabs'\\]"):
         bisect(np.zeros(3), np.zeros(3), 2, BOUNDS, (0.0, 0.0), method="grid")
+
+
+@pytest.mark.parametrize("side", [30, 150])
+def test_halo_model_counts_the_copies_of_a_square_box_on_a_lattice(side):
+    """H = 4 s sqrt(n) + pi s^2 against the lattice points within s of a box of side^2."""
+    from jetsph.parallel.model import HaloModel
+
+    s = 3.0
+    grid = np.arange(-10, side + 10) + 0.5  # lattice points around the box [0, side]^2
+    x, y = np.meshgrid(grid, grid)
+    gx = np.maximum(np.maximum(-x, x - side), 0.0)
+    gy = np.maximum(np.maximum(-y, y - side), 0.0)
+    outside = (gx > 0) | (gy > 0)
+    counted = np.count_nonzero(outside & (gx * gx + gy * gy < s * s))
+    model = HaloModel(s, 1.0, 1.0, 8.0).halo_copies(side * side)
+    print(f"box of {side}^2: {counted} lattice copies, model {model:.0f}")
+    assert abs(model / counted - 1.0) < 0.03
+
+
+def test_threads_per_rank_never_oversubscribe_the_node(monkeypatch, caplog):
+    from jetsph.parallel import environment as env
+
+    monkeypatch.delenv("JETSPH_THREADS", raising=False)
+    monkeypatch.delenv("SLURM_CPUS_PER_TASK", raising=False)
+    monkeypatch.setattr(env.os, "cpu_count", lambda: 16)
+    monkeypatch.setattr(env.os, "sched_getaffinity", lambda pid: set(range(16)))
+    monkeypatch.setenv("MPI_LOCALNRANKS", "4")
+    assert env.threads_per_rank(8, 64) == 4  # 4 ranks x 4 threads = 16 cores
+    assert "oversubscribe" in caplog.text
+    assert env.threads_per_rank("auto", 64) == 4
+    assert env.threads_per_rank(2, 64) == 2
+    monkeypatch.setenv("JETSPH_THREADS", "3")
+    assert env.threads_per_rank(1, 64) == 3  # the environment overrides the config
+    monkeypatch.delenv("JETSPH_THREADS")
+    monkeypatch.setenv("SLURM_CPUS_PER_TASK", "2")
+    monkeypatch.setattr(env.os, "sched_getaffinity", lambda pid: {0, 1})  # srun bound it
+    assert env.threads_per_rank("auto", 64) == 2
+    monkeypatch.delenv("MPI_LOCALNRANKS")
+    monkeypatch.delenv("SLURM_CPUS_PER_TASK")
+    assert env.threads_per_rank(4, 2) == 2  # numba's pool caps a serial run too

@@ -81,6 +81,14 @@ def cmd_verify(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
+    if args.ranks:
+        from .bench_mpi import run_mpi_benchmark
+
+        side = round(args.particles**0.5)
+        ranks = [int(r) for r in args.ranks.split(",")]
+        for scene in args.scene or ("taylor_green",):
+            run_mpi_benchmark(scene, side, args.steps, ranks)
+        return 0
     from .bench import run_benchmarks
 
     threads = [int(t) for t in args.threads.split(",")]
@@ -139,6 +147,10 @@ def build_parser() -> argparse.ArgumentParser:
         "--scene", action="append", choices=("taylor_green", "square_droplet"),
         help="benchmark only this scene (repeatable; default: taylor_green at --particles and"
         " square_droplet at 6400 and 40000 particles)",
+    )  # fmt: skip
+    p.add_argument(
+        "--ranks", help="comma-separated MPI rank counts: time the decomposition instead (halo"
+        " and migration shares per step, and the halo model for the paper's 5.83 M particles)",
     )  # fmt: skip
     p.set_defaults(func=cmd_bench)
 

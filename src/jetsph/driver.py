@@ -33,6 +33,7 @@ from .io import (
 from .io.probes import PROBE_FILE
 from .kernels.integration import max_speed_and_acceleration
 from .kernels.quintic import SUPPORT_RADIUS
+from .kernels.rheology import max_kinematic_viscosity
 from .parallel import make_sync, threads_per_rank
 from .particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
 from .phases import PhaseTable
@@ -53,6 +54,8 @@ OUTPUT_FIELDS = {
     "mass": ("m",),
     "kind": ("kind",),
     "phase": ("phase",),
+    "shear_rate": ("shear_rate",),
+    "viscosity": ("mu",),
 }
 DEFAULT_CHECKPOINTS = 10
 PROFILE_FILE = "run_profile.json"
@@ -255,13 +258,16 @@ class Simulation:
         """Step until t == t_stop exactly (or max_steps steps), writing due outputs."""
         self.initialise()
         s = self.store
+        cross = self.options.cross
         wall0 = last = time.perf_counter()
         step0, t0 = self.step, self.t
         while self.t < t_stop and (max_steps is None or self.step - step0 < max_steps):
-            self.u_max, a_max = self.sync.max(
-                *max_speed_and_acceleration(s["kind"], s["u"], s["v"], s["ax"], s["ay"])
+            # Cross phases: the viscous limit follows the current viscosity (Eq. 1).
+            nu = max_kinematic_viscosity(s["kind"], s["mu"], s["rho"]) if cross else 0.0
+            self.u_max, a_max, nu = self.sync.max(
+                *max_speed_and_acceleration(s["kind"], s["u"], s["v"], s["ax"], s["ay"]), nu
             )
-            dt = self.control.dt(self.u_max, a_max)
+            dt = self.control.dt(self.u_max, a_max, nu if cross else None)
             target = min(
                 t_stop, self.snapshot_event.time, self.checkpoint_event.time, self.probe_event.time
             )
@@ -292,7 +298,8 @@ class Simulation:
             self.check_health()
         except health.SimulationError as failure:
             if self.config["output"].get("directory"):
-                fields = self.snapshot_fields(list(OUTPUT_FIELDS))
+                present = [k for k, cols in OUTPUT_FIELDS.items() if cols[0] in self.store]
+                fields = self.snapshot_fields(present)
                 if self.sync.is_root:
                     log.error("run stopped: %s", failure)
                     self.directory.mkdir(parents=True, exist_ok=True)
