@@ -36,10 +36,10 @@ STEPS = 500
 TIMEOUT = 300
 
 
-def write_config(directory: Path, scene: str, across: int, steps: int, **blocks) -> Path:
-    """The built-in config of `scene`, small, `steps` steps, outputs at the end only."""
+def write_config(directory: Path, name: str, across: int, steps: int, **blocks) -> Path:
+    """The built-in config of scene `name`, small, `steps` steps, outputs at the end only."""
     out = subprocess.run(
-        [sys.executable, "-m", "jetsph.cli", "validate", scene],
+        [sys.executable, "-m", "jetsph.cli", "validate", name],
         check=True, capture_output=True, text=True,
     )  # fmt: skip
     config = yaml.safe_load(out.stdout)
@@ -129,6 +129,30 @@ def test_a_restart_on_another_rank_count_continues_bitwise(runs, tmp_path):
     run(2, "run", str(config))
     run(3, "run", str(config), "--restart")
     assert_bitwise(last_snapshot(out[1]), last_snapshot(tmp_path / "out"), f"{scene} 2 -> 3")
+
+
+def test_walls_cross_viscosity_and_slice_corrections_agree_bitwise_on_three_ranks(tmp_path):
+    """The passes the two scenes above do not have: wall particles (Adami), the velocity
+    gradient and Cross viscosity of a shear-thinning liquid, Eq. 15 and Eq. 16."""
+    from jetsph.models import L2_CROSS
+
+    liquid = {"name": "l2", "density": 1000.0, "sound_speed": 20.0, "gamma": 7.0,
+              "viscosity_model": "cross", "cross": dict(L2_CROSS)}  # fmt: skip
+    corrections = {"cylindrical_viscosity": {"enabled": True}, "radial_velocity": {"enabled": True}}
+    out = {}
+    for ranks in (1, 3):
+        directory = tmp_path / str(ranks)
+        directory.mkdir()
+        config = write_config(
+            directory, "poiseuille", 16, 300, scene={"centred": True},
+            physics={"body_force": [250.0, 0.0], "slice_corrections": corrections},
+        )  # fmt: skip
+        data = yaml.safe_load(config.read_text())
+        data["phases"] = [liquid]
+        config.write_text(yaml.safe_dump(data))
+        run(ranks, "run", str(config))
+        out[ranks] = last_snapshot(directory / "out")
+    assert_bitwise(out[1], out[3], "Cross channel in the slice, 3 ranks")
 
 
 def test_probes_on_three_ranks_equal_the_serial_ones_to_round_off(tmp_path):

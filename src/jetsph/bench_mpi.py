@@ -3,9 +3,12 @@ with the environment's mpiexec), the share of each step spent in migration, halo
 and field exchanges, the halo fraction, and from those the halo model (parallel/model.py)
 for the paper's 20 um case.
 
-This machine has two vCPUs that give about one core of throughput, so wall-clock speed-up
-cannot be shown here: ranks beyond two share cores, and a rank's time in the sync calls
-includes its wait for the others. The model is fitted to the two-rank run.
+The time of the sync points is split into their local work (selecting, packing, unpacking,
+locating copies: it grows with the halo) and the time inside MPI calls (transfer and the
+wait for the slowest peer). This machine has two vCPUs that give about one core of
+throughput, so wall-clock speed-up cannot be shown here, and the MPI time is mostly waiting
+(ranks share cores): the model takes compute and local work per copy from the two-rank run
+and a network's latency and bandwidth for the transfer.
 """
 
 from __future__ import annotations
@@ -58,15 +61,15 @@ def summarise(profile: dict) -> dict:
     if not ranks:
         out["compute_s"] = wall / (steps * profile["particles"])
         return out
-    for part in SYNC_PARTS:
+    for part in (*SYNC_PARTS, "wait_s"):
         out[part.replace("_s", "_share")] = sum(r[part] for r in ranks) / len(ranks) / wall
-    sync = sum(sum(r[p] for p in SYNC_PARTS) for r in ranks) / len(ranks)
+    local = sum(sum(r[p] for p in SYNC_PARTS) for r in ranks) / len(ranks)
+    wait = sum(r["wait_s"] for r in ranks) / len(ranks)
     copies = sum(r["halo_mean"] for r in ranks) / len(ranks)
     owned = profile["particles"] / len(ranks)
     out["halo_fraction"] = copies / owned
-    out["sync_share"] = sync / wall
-    out["compute_s"] = (wall - sync) / (steps * (owned + copies))
-    out["copy_s"] = sync / (steps * copies)
+    out["compute_s"] = (wall - local - wait) / (steps * (owned + copies))
+    out["copy_s"] = local / (steps * copies)
     return out
 
 

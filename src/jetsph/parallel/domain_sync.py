@@ -66,7 +66,8 @@ class DomainSync:
         self._send: dict[int, np.ndarray] = {}
         self._recv: dict[int, np.ndarray] = {}
         self.total = 0  # particles over all ranks, checked after every migration
-        self.seconds = {"migration": 0.0, "halo": 0.0, "exchange": 0.0}
+        # Local work of the sync points, and the time inside MPI calls (transfer + waiting).
+        self.seconds = {"migration": 0.0, "halo": 0.0, "exchange": 0.0, "wait": 0.0}
         self.halo_count = 0
         self._halo_sum = 0
         self.migrated = 0  # particles received from other ranks' boxes
@@ -99,7 +100,7 @@ class DomainSync:
     # -- per step -------------------------------------------------------------------------
     def redistribute(self, store: ParticleStore) -> None:
         """Drop the halo copies, rebalance if due, migrate, and fetch new halo copies."""
-        t0 = self._mpi.Wtime()
+        t0, wait0 = self._mpi.Wtime(), self.seconds["wait"]
         _compact(store, store["owner"] == self.rank)
         self._calls += 1
         rebalance = self._calls % self.rebalance_interval == 0 and self._unbalanced(store.n)
@@ -107,29 +108,53 @@ class DomainSync:
             self._decompose(store["x"], store["y"], replicated=False)
             self.rebalances += 1
             log.debug("rank %d: rebalanced, %d peers", self.rank, len(self.peers))
-        dest = self.decomposition.owner_of(store["x"], store["y"])
-        leaving = dest != self.rank
-        leavers = {int(r): np.flatnonzero(dest == r) for r in np.unique(dest[leaving])}
+        x, y = store["x"], store["y"]
+        leaving = np.flatnonzero(~self._inside(x, y))
+        dest = self.decomposition.owner_of(x[leaving], y[leaving])
+        leavers = {int(r): leaving[dest == r] for r in np.unique(dest)}
         # Particles move less than a support per step, so they go to peers, except after a
         # rebalance (or a box thinner than a step): then every rank may send to every rank.
-        far = rebalance or self.comm.allreduce(
-            not set(leavers) <= set(self.peers), op=self._mpi.LOR
+        far = rebalance or self._waiting(
+            self.comm.allreduce, not set(leavers) <= set(self.peers), op=self._mpi.LOR
         )
         arrived = self._route(store, leavers, everywhere=far)
-        _compact(store, ~leaving)
+        keep = np.ones(store.n, dtype=bool)
+        keep[leaving] = False
+        _compact(store, keep)
         _append(store, arrived, self.rank)
         self.migrated += arrived.shape[0]
-        t1 = self._mpi.Wtime()
-        self.seconds["migration"] += t1 - t0
-        d = self.decomposition
-        x, y = store["x"], store["y"]
-        halo = {r: np.flatnonzero(d.gap2(r, x, y) < self.reach**2) for r in self.peers}
-        copies = self._route(store, halo, everywhere=False)
+        t1, wait1 = self._mpi.Wtime(), self.seconds["wait"]
+        self.seconds["migration"] += (t1 - t0) - (wait1 - wait0)
+        copies = self._route(store, self._halo_sends(store, np.ones(store.n, dtype=bool)), False)
         n_own = store.n
         _append(store, copies, None)
         self.halo_count = store.n - n_own
         self._halo_sum += self.halo_count
-        self.seconds["halo"] += self._mpi.Wtime() - t1
+        self.seconds["halo"] += (self._mpi.Wtime() - t1) - (self.seconds["wait"] - wait1)
+
+    def _inside(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Points in this rank's box (below a cut is the lower box, as in owner_of)."""
+        b = self.decomposition.boxes[self.rank]
+        return (x >= b[0]) & (x < b[1]) & (y >= b[2]) & (y < b[3])
+
+    def _halo_sends(self, store: ParticleStore, own: np.ndarray) -> dict[int, np.ndarray]:
+        """The slots of own particles each peer needs as copies, in slot order. Only the
+        band within a support of the box's edges is tested against the peers' boxes."""
+        b, reach = self.decomposition.boxes[self.rank], self.reach
+        x, y = store["x"], store["y"]
+        near_edge = (x - b[0] < reach) | (b[1] - x < reach) | (y - b[2] < reach)
+        band = np.flatnonzero(own & (near_edge | (b[3] - y < reach)))
+        bx, by = x[band], y[band]
+        d = self.decomposition
+        return {r: band[d.gap2(r, bx, by) < reach * reach] for r in self.peers}
+
+    def _waiting(self, call, *args, **kwargs):
+        """Run an MPI call, counting its time as waiting (transfer plus the wait for the
+        slowest peer), apart from the local work of the sync points."""
+        t0 = self._mpi.Wtime()
+        out = call(*args, **kwargs)
+        self.seconds["wait"] += self._mpi.Wtime() - t0
+        return out
 
     def _unbalanced(self, n: int) -> bool:
         most = self.comm.allreduce(n, op=self._mpi.MAX)
@@ -156,12 +181,12 @@ class DomainSync:
         requests = [comm.Irecv(counts[r], source=r, tag=1) for r in self.peers]
         sizes = [np.array([packed[r].shape[0] if r in packed else 0]) for r in self.peers]
         requests += [comm.Isend(n, dest=r, tag=1) for r, n in zip(self.peers, sizes, strict=True)]
-        mpi.Request.Waitall(requests)
+        self._waiting(mpi.Request.Waitall, requests)
         inbox = {r: np.empty((int(counts[r][0]), width)) for r in self.peers}
         requests = [comm.Irecv(inbox[r], source=r, tag=2) for r in self.peers]
         empty = np.empty((0, width))
         requests += [comm.Isend(packed.get(r, empty), dest=r, tag=2) for r in self.peers]
-        mpi.Request.Waitall(requests)
+        self._waiting(mpi.Request.Waitall, requests)
         return np.concatenate([inbox[r] for r in self.peers] or [empty])
 
     def _alltoallv(self, packed: Mapping[int, np.ndarray], width: int) -> np.ndarray:
@@ -170,35 +195,39 @@ class DomainSync:
             counts[r] = rows.shape[0]
         flat = np.concatenate([packed[r] for r in sorted(packed)] or [np.empty((0, width))])
         incoming = np.empty(self.size, dtype=np.int64)
-        self.comm.Alltoall(counts, incoming)
+        self._waiting(self.comm.Alltoall, counts, incoming)
         received = np.empty((int(incoming.sum()), width))
         displ = np.concatenate(([0], np.cumsum(counts)[:-1])) * width
         rdispl = np.concatenate(([0], np.cumsum(incoming)[:-1])) * width
         dtype = self._mpi.DOUBLE
-        self.comm.Alltoallv(
-            [flat, (counts * width, displ), dtype], [received, (incoming * width, rdispl), dtype]
-        )
+        self._waiting(
+            self.comm.Alltoallv,
+            [flat, (counts * width, displ), dtype], [received, (incoming * width, rdispl), dtype],
+        )  # fmt: skip
         return received
 
     def index_halo(self, store: ParticleStore) -> None:
         """After the sort: the slots of the copies from each peer and of the particles sent
         to each peer, both in global-id order (so that the two sides agree)."""
+        t0 = self._mpi.Wtime()
         owner, gid = store["owner"], store["gid"]
-        x, y = store["x"], store["y"]
         own = owner == self.rank
-        d = self.decomposition
-        for r in self.peers:
-            recv = np.flatnonzero(owner == r)
-            self._recv[r] = recv[np.argsort(gid[recv], kind="stable")]
-            send = np.flatnonzero(own & (d.gap2(r, x, y) < self.reach**2))
+        copies = np.flatnonzero(~own)
+        copies = copies[np.lexsort((gid[copies], owner[copies]))]
+        first = np.searchsorted(owner[copies], self.peers, side="left")
+        last = np.searchsorted(owner[copies], self.peers, side="right")
+        for r, lo, hi in zip(self.peers, first, last, strict=True):
+            self._recv[r] = copies[lo:hi]
+        for r, send in self._halo_sends(store, own).items():
             self._send[r] = send[np.argsort(gid[send], kind="stable")]
+        self.seconds["halo"] += self._mpi.Wtime() - t0
 
     def exchange(self, store: ParticleStore, fields: Iterable[str]) -> None:
         """Refresh `fields` of the halo copies from their owners (peers only)."""
         fields = tuple(fields)
         if not fields:
             return
-        t0 = self._mpi.Wtime()
+        t0, wait0 = self._mpi.Wtime(), self.seconds["wait"]
         requests, inbox = [], {}
         for r in self.peers:
             buf = np.empty((len(fields), self._recv[r].size))
@@ -212,11 +241,12 @@ class DomainSync:
                 np.take(store[name], idx, out=buf[f])
             outbox.append(buf)
             requests.append(self.comm.Isend(buf, dest=r, tag=7))
-        self._mpi.Request.Waitall(requests)
+        self._waiting(self._mpi.Request.Waitall, requests)
         for r, buf in inbox.items():
             for f, name in enumerate(fields):
                 store[name][self._recv[r]] = buf[f]
-        self.seconds["exchange"] += self._mpi.Wtime() - t0
+        elapsed = self._mpi.Wtime() - t0
+        self.seconds["exchange"] += elapsed - (self.seconds["wait"] - wait0)
 
     # -- whole-run views ------------------------------------------------------------------
     def owned(self, store: ParticleStore) -> np.ndarray:
