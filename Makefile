@@ -8,7 +8,7 @@ BIN := $(VENV)/bin
 $(BIN)/jetsph: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[test]"
+	$(BIN)/python -m pip install --quiet -e ".[test,workflow]"
 	touch $@
 
 venv: $(BIN)/jetsph

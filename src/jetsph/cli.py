@@ -72,7 +72,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
 
     cases = args.cases.split(",") if args.cases else None
     ladder = [int(n) for n in args.ladder.split(",")] if args.ladder else None
-    rows = run_verification(cases, ladder, Path(args.csv), quick=args.quick)
+    rows = run_verification(cases, ladder, Path(args.csv), quick=args.quick, threads=args.threads)
     failed = [r for r in rows if r["passed"] is False]
     return 1 if failed else 0
 
@@ -124,6 +124,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ladder", help="comma-separated resolutions overriding each case's ladder")
     p.add_argument("--csv", default="results/verification.csv", help="where to write the CSV")
     p.add_argument("--quick", action="store_true", help="the small sizes of the test suite")
+    p.add_argument("--threads", type=positive_int, help="numba threads per run (default: 1)")
     p.set_defaults(func=cmd_verify)
 
     p = sub.add_parser("bench", help="particle-steps per second and memory per particle")

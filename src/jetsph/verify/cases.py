@@ -7,7 +7,9 @@ from __future__ import annotations
 import copy
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,6 +25,17 @@ from .probe_advection import probe_advection
 
 MORRIS_TIMES = (0.0225, 0.1125, 0.225)  # Morris, Fox & Zhu (1997), Fig. 3 and 4
 STEADY_TIME = 1.0  # L^2/nu = 1 s: the slowest mode has decayed to e^{-pi^2} = 5e-5
+_THREADS: ContextVar[int | None] = ContextVar("verify_threads", default=None)
+
+
+@contextmanager
+def numba_threads(threads: int | None) -> Iterator[None]:
+    """Run the cases inside on `threads` numba threads (None: each scene's default)."""
+    token = _THREADS.set(threads)
+    try:
+        yield
+    finally:
+        _THREADS.reset(token)
 
 
 def case_config(scene: str, resolution: int, directory: Path, **scene_overrides) -> dict:
@@ -35,6 +48,8 @@ def case_config(scene: str, resolution: int, directory: Path, **scene_overrides)
     config["output"].pop("snapshot_interval", None)
     config["output"]["checkpoint_interval"] = math.inf  # verification runs are not restarted
     config["run"]["progress_interval"] = 0.0
+    if _THREADS.get() is not None:
+        config["run"]["threads"] = _THREADS.get()
     return config
 
 

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..io import atomic_write_text
-from .cases import CASES
+from .cases import CASES, numba_threads
 
 log = logging.getLogger(__name__)
 
@@ -48,9 +48,14 @@ def observed_order(coarse: dict, fine: dict) -> float:
 
 
 def run_verification(
-    cases: Sequence[str] | None, ladder: Sequence[int] | None, csv_path: Path, quick: bool
+    cases: Sequence[str] | None,
+    ladder: Sequence[int] | None,
+    csv_path: Path,
+    quick: bool,
+    threads: int | None = None,
 ) -> list[dict]:
-    """Run each case at each resolution of its ladder (or `ladder`) and write the CSV."""
+    """Run each case at each resolution of its ladder (or `ladder`) and write the CSV,
+    on `threads` numba threads (None: each scene's default)."""
     names = list(cases or CASES)
     unknown = [n for n in names if n not in CASES]
     if unknown:
@@ -60,7 +65,8 @@ def run_verification(
         case = CASES[name]
         previous = None
         for resolution in ladder or (case.quick if quick else case.ladder):
-            row = run_case(name, resolution)
+            with numba_threads(threads):
+                row = run_case(name, resolution)
             row["observed_order"] = observed_order(previous, row) if previous else ""
             previous = row
             rows.append(row)

@@ -1,0 +1,57 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: the campaign config (config/config.yaml); see config/README.md
+type: object
+additionalProperties: false
+required: [scale, campaigns]
+properties:
+  scale:
+    description: which ladder of every case runs
+    type: string
+    enum: [smoke, demo, full]
+  launcher:
+    type: object
+    additionalProperties: false
+    default: {mpi: mpiexec}
+    properties:
+      mpi:
+        description: MPI launcher for runs with ranks > 1, used as '<mpi> -n <ranks> jetsph ...'
+        type: string
+        minLength: 1
+        default: mpiexec
+  campaigns:
+    description: campaign name -> its block
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [type, cases]
+      properties:
+        type:
+          description: what a run of this campaign is (verification - a jetsph verify case)
+          type: string
+          enum: [verification]
+        enabled: {type: boolean, default: true}
+        ranks: {description: MPI ranks per run, type: integer, minimum: 1, default: 1}
+        threads: {description: numba threads per rank, type: integer, minimum: 1, default: 1}
+        cases:
+          description: case name -> its resolution ladder per scale
+          type: object
+          minProperties: 1
+          additionalProperties:
+            type: object
+            additionalProperties: false
+            required: [smoke, demo, full]
+            properties:
+              smoke: {$ref: "#/$defs/ladder"}
+              demo: {$ref: "#/$defs/ladder"}
+              full: {$ref: "#/$defs/ladder"}
+              ranks: {description: overrides the campaign's ranks, type: integer, minimum: 1}
+              threads: {description: overrides the campaign's threads, type: integer, minimum: 1}
+$defs:
+  ladder:
+    description: resolutions of one scale, each an integer >= 1, no repeats (may be empty)
+    type: array
+    uniqueItems: true
+    items: {type: integer, minimum: 1}

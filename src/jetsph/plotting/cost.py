@@ -1,0 +1,83 @@
+"""Accuracy against cost: a verification case's error against wall time over its resolution
+ladder (log-log, rungs labelled, observed orders written on the segments), and one summary
+chart of every case with the error scaled by its tolerance."""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .figures import _figure, save_figure
+
+__all__ = ["cost_accuracy_figure", "cost_accuracy_summary"]
+
+FLOOR = 1e-12  # errors of exactly zero are drawn here (as open markers) on a log axis
+
+
+def _shown(error: pd.Series) -> np.ndarray:
+    return np.where(error > 0, error, FLOOR)
+
+
+def cost_accuracy_figure(
+    table: pd.DataFrame, base: str | os.PathLike[str], *, order: float = math.nan
+) -> tuple[Path, Path]:
+    """One case (rows sorted by resolution, with `observed_order`): error against wall
+    time, log-log; the tolerance as a dashed line; `order` (the fitted order) in the title."""
+    fig, (ax,) = _figure()
+    t = table.sort_values("resolution")
+    err = _shown(t["error"])
+    ax.loglog(t["wall_time_s"], err, "o-", color="C0")
+    zero = t["error"] <= 0
+    if zero.any():
+        ax.loglog(t["wall_time_s"][zero], err[zero], "o", mfc="white", color="C3",
+                  label="error 0 (drawn at 1e-12)")  # fmt: skip
+    for wall, e, n in zip(t["wall_time_s"], err, t["resolution"], strict=True):
+        ax.annotate(f"n = {int(n)}", (wall, e), textcoords="offset points", xytext=(5, 5),
+                    fontsize=8)  # fmt: skip
+    rows = t.to_dict("records")
+    for coarse, fine in zip(rows, rows[1:], strict=False):
+        p = fine.get("observed_order")
+        if p is None or not np.isfinite(p):
+            continue
+        x = math.sqrt(coarse["wall_time_s"] * fine["wall_time_s"])
+        y = math.sqrt(max(coarse["error"], FLOOR) * max(fine["error"], FLOOR))
+        ax.annotate(f"p = {p:.2f}", (x, y), textcoords="offset points", xytext=(-10, -14),
+                    fontsize=8, color="C1")  # fmt: skip
+    tol = float(t["tolerance"].iloc[0])
+    if tol > 0:
+        ax.axhline(tol, ls="--", color="0.5", label=f"tolerance {tol:g}")
+    fitted = f"fitted order {order:.2f}" if np.isfinite(order) else "no fitted order"
+    ax.set_title(f"{t['case'].iloc[0]}: {fitted}", fontsize=10)
+    ax.set_xlabel("wall time [s]")
+    ax.set_ylabel("error")
+    ax.text(0.01, 0.01, str(t["metric"].iloc[0]), transform=ax.transAxes, fontsize=7,
+            color="0.3")  # fmt: skip
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, loc="upper right")
+    return save_figure(fig, base)
+
+
+def cost_accuracy_summary(
+    tables: Mapping[str, pd.DataFrame], base: str | os.PathLike[str]
+) -> tuple[Path, Path]:
+    """Every case on one chart: error / tolerance against wall time (log-log), one line per
+    case over its ladder; below 1 the case meets its tolerance."""
+    fig, (ax,) = _figure(height=4.8)
+    for i, (case, table) in enumerate(tables.items()):
+        t = table.sort_values("resolution")
+        tol = t["tolerance"].where(t["tolerance"] > 0, 1.0)  # tolerance 0: the raw error
+        marker = "osD^v<>ph*"[i % 10]
+        ax.loglog(t["wall_time_s"], _shown(t["error"] / tol), marker=marker, ls="-",
+                  label=case)  # fmt: skip
+    ax.axhline(1.0, ls="--", color="0.4")
+    ax.set_xlabel("wall time [s]")
+    ax.set_ylabel("error / tolerance")
+    ax.set_title("verification: accuracy against cost over each resolution ladder", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, ncol=2, loc="lower left")
+    return save_figure(fig, base)

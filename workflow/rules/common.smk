@@ -1,0 +1,111 @@
+"""Config validation, the run table (what runs, from config only) and every path pattern."""
+
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
+
+validate(config, workflow.source_path("../../config/schema.yaml"))
+
+# Every path of the campaign, in one place. {campaign}, {case} and {resolution} are
+# wildcards; a run is one case at one resolution.
+PATHS = {
+    "run_config": "results/{campaign}/runs/{case}/n{resolution}/run.yaml",
+    "run_row": "results/{campaign}/runs/{case}/n{resolution}/row.csv",
+    "case_table": "results/{campaign}/cases/{case}.csv",
+    "case_figure": "results/{campaign}/figures/{case}.png",
+    "summary_figure": "results/{campaign}/figures/summary.png",
+    "campaign_table": "results/{campaign}/{campaign}.csv",
+    "summary_table": "results/{campaign}/summary.csv",
+}
+ENV = "../envs/jetsph.yaml"  # the software of every rule (--sdm conda)
+
+
+def log_path(stage, name="{campaign}"):
+    """logs/<stage>/<name>.log: one log per rule and job."""
+    return f"logs/{stage}/{name}.log"
+
+
+wildcard_constraints:
+    campaign="[A-Za-z0-9_-]+",
+    case="[A-Za-z0-9_]+",
+    resolution="[0-9]+",
+
+
+def _verification_cases():
+    from jetsph.verify.cases import CASES
+
+    return CASES
+
+
+def _check_cases(name, block):
+    """A config that names a case the package does not have fails here, with the list."""
+    known = _verification_cases()
+    unknown = sorted(set(block["cases"]) - set(known))
+    if unknown:
+        raise WorkflowError(
+            f"config: campaign {name!r} has unknown verification case(s) {unknown}; "
+            f"known cases: {sorted(known)} (see config/README.md)"
+        )
+
+
+SCALE = config["scale"]
+CAMPAIGNS = {n: b for n, b in config["campaigns"].items() if b.get("enabled", True)}
+for _name, _block in CAMPAIGNS.items():
+    _check_cases(_name, _block)
+
+
+def ladder(campaign, case):
+    """The resolutions of `case` at the configured scale."""
+    return CAMPAIGNS[campaign]["cases"][case][SCALE]
+
+
+def run_block(wildcards):
+    """Everything that defines one run: the resolve rule's params, so a run reruns exactly
+    when its own block changes (not when another case, the scale or the launcher does)."""
+    block = CAMPAIGNS[wildcards.campaign]
+    case = block["cases"][wildcards.case]
+    return {
+        "campaign": wildcards.campaign,
+        "type": block["type"],
+        "case": wildcards.case,
+        "resolution": int(wildcards.resolution),
+        "ranks": case.get("ranks", block["ranks"]),
+        "threads": case.get("threads", block["threads"]),
+    }
+
+
+def mpi_launcher(wildcards):
+    """The MPI launcher of a run with ranks > 1; empty (no MPI) for one rank."""
+    return config["launcher"]["mpi"] if run_block(wildcards)["ranks"] > 1 else ""
+
+
+def case_rows(wildcards):
+    """The one-row CSVs of every rung of a case at this scale."""
+    return expand(
+        PATHS["run_row"], campaign=wildcards.campaign, case=wildcards.case,
+        resolution=ladder(wildcards.campaign, wildcards.case),
+    )
+
+
+def campaign_cases(campaign):
+    """The cases of a campaign that have at least one rung at this scale."""
+    return [c for c in CAMPAIGNS[campaign]["cases"] if ladder(campaign, c)]
+
+
+def case_tables(wildcards):
+    return expand(
+        PATHS["case_table"], campaign=wildcards.campaign, case=campaign_cases(wildcards.campaign)
+    )
+
+
+def campaign_targets():
+    """What `snakemake` builds: per campaign the case figures, the summary chart, tables."""
+    targets = []
+    for name in CAMPAIGNS:
+        cases = campaign_cases(name)
+        targets += expand(PATHS["case_figure"], campaign=name, case=cases)
+        if cases:
+            targets += [
+                PATHS[key].format(campaign=name)
+                for key in ("summary_figure", "campaign_table", "summary_table")
+            ]
+    return targets
