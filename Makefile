@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 
-.PHONY: venv demo test lint verify bench clean
+.PHONY: venv demo scenes test lint verify bench clean
 
 $(BIN)/jetsph: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -13,7 +13,11 @@ $(BIN)/jetsph: pyproject.toml
 
 venv: $(BIN)/jetsph
 
-demo: venv            ## run every built-in scene at its default config into results/scenes
+demo: venv            ## the default campaign (snakemake --cores 2) and its HTML report
+	$(BIN)/snakemake --cores 2
+	$(BIN)/snakemake --report results/report.html
+
+scenes: venv          ## run every built-in scene at its default config into results/scenes
 	for scene in poiseuille couette taylor_green hydrostatic static_droplet square_droplet shear_layer stratified_layer; do $(BIN)/jetsph run $$scene || exit 1; done
 
 test: venv            ## lint and the test suite

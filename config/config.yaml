@@ -6,10 +6,11 @@
 # full: the full ladders (a cluster: workflow/profiles/slurm).
 scale: demo
 
-# How a run with ranks > 1 is started: "<mpi> -n <ranks> jetsph ...". The SLURM profile
-# sets srun. Runs with ranks = 1 start jetsph directly.
+# How a run with ranks > 1 is started: "<mpi> -n <ranks> jetsph ...". auto: srun inside a
+# SLURM allocation (the SLURM profile), mpiexec elsewhere. Runs with ranks = 1 start jetsph
+# directly.
 launcher:
-  mpi: mpiexec
+  mpi: auto
 
 campaigns:
   verification:

@@ -11,13 +11,15 @@ properties:
   launcher:
     type: object
     additionalProperties: false
-    default: {mpi: mpiexec}
+    default: {mpi: auto}
     properties:
       mpi:
-        description: MPI launcher for runs with ranks > 1, used as '<mpi> -n <ranks> jetsph ...'
+        description: >-
+          MPI launcher for runs with ranks > 1, used as '<mpi> -n <ranks> jetsph ...';
+          auto - srun inside a SLURM allocation, mpiexec elsewhere
         type: string
         minLength: 1
-        default: mpiexec
+        default: auto
   campaigns:
     description: campaign name -> its block
     type: object

@@ -1,9 +1,18 @@
 """Config validation, the run table (what runs, from config only) and every path pattern."""
 
+import os
+import shutil
+import sys
+
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 validate(config, workflow.source_path("../../config/schema.yaml"))
+
+# The jobs call `jetsph` from PATH. Where the environment that runs Snakemake is not
+# activated (.venv/bin/snakemake), its bin directory goes first on the jobs' PATH.
+if shutil.which("jetsph") is None:
+    shell.prefix(f"set -euo pipefail; export PATH={os.path.dirname(sys.executable)}:$PATH; ")
 
 # Every path of the campaign, in one place. {campaign}, {case} and {resolution} are
 # wildcards; a run is one case at one resolution.

@@ -1,5 +1,5 @@
-"""Stage 2: one run. ranks > 1 starts it through the MPI launcher (config launcher.mpi
-locally, srun in the SLURM profile); one rank runs jetsph directly. A rung that misses its
+"""Stage 2: one run. ranks > 1 starts it through the MPI launcher (config launcher.mpi;
+auto: srun inside a SLURM allocation, mpiexec elsewhere); one rank runs jetsph directly. A rung that misses its
 tolerance is a result (charted and tabled as FAIL), not a failed job: exit code 1 of
 `jetsph verify` is accepted, bad input (2) and an unstable run (3) fail the job."""
 

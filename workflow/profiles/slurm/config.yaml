@@ -7,10 +7,8 @@ printshellcmds: true
 rerun-incomplete: true
 keep-going: true
 rerun-triggers: [mtime, params, input]
-# MPI runs (ranks > 1) start as "srun -n <ranks> jetsph ..." inside their allocation;
-# the plugin submits them with --ntasks=<ranks> and --cpus-per-task=<threads>.
-config:
-  - "launcher={'mpi': 'srun'}"
+# MPI runs (ranks > 1) are submitted with --ntasks=<ranks> --cpus-per-task=<threads> and
+# start as "srun -n <ranks> jetsph ..." inside their allocation (launcher.mpi: auto).
 default-resources:
   slurm_account: "YOUR_ACCOUNT"
   slurm_partition: "YOUR_PARTITION"

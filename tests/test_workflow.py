@@ -1,0 +1,195 @@
+"""The Snakemake campaign: lint, dry runs of the full scale and of the SLURM profile, clear
+config errors, and the smoke scale end to end (every rule, a kill and resume, the report)
+in a temporary copy of the workflow."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+pytest.importorskip("snakemake", reason="the workflow extra: pip install -e '.[workflow]'")
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+CASES = CONFIG["campaigns"]["verification"]["cases"]
+
+
+def copy_workflow(dest: Path, config: dict | None = None) -> Path:
+    """The workflow files in `dest` (its own .snakemake and results), optionally with
+    `config` as config/config.yaml."""
+    for name in ("Snakefile", "workflow", "config"):
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy(src, dest / name)
+    (dest / "profiles").symlink_to("workflow/profiles")
+    if config is not None:
+        (dest / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+    return dest
+
+
+def env() -> dict:
+    bin_dir = os.path.dirname(sys.executable)  # jetsph and snakemake of this environment
+    return {**os.environ, "PATH": os.pathsep.join([bin_dir, os.environ.get("PATH", "")])}
+
+
+def snakemake(cwd: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    proc = subprocess.run(
+        [sys.executable, "-m", "snakemake", *args], cwd=cwd, env=env(),
+        capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    if check:
+        assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    return proc
+
+
+def job_count(output: str, rule: str) -> int:
+    """The count of `rule` in Snakemake's job stats table (0 when absent)."""
+    for line in output.splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[0] == rule:
+            return int(parts[1])
+    return 0
+
+
+def small_config(cases: dict, scale: str = "smoke") -> dict:
+    config = yaml.safe_load(yaml.safe_dump(CONFIG))
+    config["scale"] = scale
+    config["campaigns"]["verification"]["cases"] = cases
+    return config
+
+
+def test_lint_clean(tmp_path):
+    proc = snakemake(copy_workflow(tmp_path), "--lint")
+    assert "Congratulations" in proc.stdout + proc.stderr
+
+
+def test_dry_run_full_scale_has_every_rung(tmp_path):
+    out = snakemake(copy_workflow(tmp_path), "-n", "--config", "scale=full").stdout
+    assert job_count(out, "simulate_verification") == sum(len(c["full"]) for c in CASES.values())
+    assert job_count(out, "figure_case") == len(CASES)
+    for rule in ("resolve_run", "analyse_case", "figure_summary", "tables"):
+        assert job_count(out, rule) >= 1
+
+
+def test_slurm_profile_renders_mpi_submissions(tmp_path):
+    wf = copy_workflow(tmp_path)
+    ranks = tmp_path / "ranks.yaml"
+    ranks.write_text(yaml.safe_dump({"campaigns": {"verification": {"ranks": 4, "threads": 2}}}))
+    out = snakemake(
+        wf, "--profile", "workflow/profiles/slurm", "--dry-run", "--configfile", str(ranks),
+        "--config", "scale=full",
+    ).stdout  # fmt: skip
+    assert "executor: slurm" not in out  # the profile was read, not printed
+    sim = [b for b in out.split("\n\n") if "rule simulate_verification:" in b]
+    assert len(sim) == sum(len(c["full"]) for c in CASES.values())
+    for block in sim:
+        assert "tasks=4" in block and "cpus_per_task=2" in block and "mpi=auto" in block
+        assert "slurm_account=YOUR_ACCOUNT" in block and "slurm_partition=YOUR_PARTITION" in block
+        assert "workflow/scripts/launch 4 'auto' jetsph verify" in block
+        assert "--threads 2" in block
+    # One rank: no MPI resource (the plugin submits a plain --ntasks=1 job).
+    out = snakemake(wf, "--profile", "workflow/profiles/slurm", "--dry-run").stdout
+    sim = [b for b in out.split("\n\n") if "rule simulate_verification:" in b]
+    assert sim and all("tasks=1" in b and "mpi=auto" not in b for b in sim)
+
+
+def test_launcher_runs_one_rank_directly_and_more_through_mpi(tmp_path):
+    launch = str(ROOT / "workflow" / "scripts" / "launch")
+    one = subprocess.run([launch, "1", "mpiexec", "echo", "hi"], capture_output=True, text=True)
+    assert one.stdout == "hi\n"
+    four = subprocess.run([launch, "4", "echo mpi", "jetsph"], capture_output=True, text=True)
+    assert four.stdout == "mpi -n 4 jetsph\n"
+    fake = tmp_path / "srun"  # auto inside a SLURM allocation: srun
+    fake.write_text('#!/bin/sh\necho srun "$@"\n')
+    fake.chmod(0o755)
+    slurm = {**os.environ, "SLURM_JOB_ID": "1", "PATH": f"{tmp_path}:{os.environ['PATH']}"}
+    auto = subprocess.run(
+        [launch, "2", "auto", "jetsph"], capture_output=True, text=True, env=slurm
+    )
+    assert auto.stdout == "srun -n 2 jetsph\n"
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda c: c.update(scale="huge"), "'huge' is not one of ['smoke', 'demo', 'full']"),
+        (
+            lambda c: c["campaigns"]["verification"]["cases"].update(
+                nope={"smoke": [1], "demo": [1], "full": [1]}
+            ),
+            "unknown verification case(s) ['nope']",
+        ),
+        (
+            lambda c: c["campaigns"]["verification"]["cases"]["poiseuille"].update(demo=[0]),
+            "0 is less than the minimum of 1",
+        ),
+    ],
+    ids=["bad-scale", "unknown-case", "bad-resolution"],
+)
+def test_config_errors_are_clear(tmp_path, edit, message):
+    config = yaml.safe_load(yaml.safe_dump(CONFIG))
+    edit(config)
+    proc = snakemake(copy_workflow(tmp_path, config), "-n", check=False)
+    assert proc.returncode != 0
+    assert message in proc.stdout + proc.stderr
+
+
+def test_smoke_campaign_end_to_end_resumes_and_reruns_only_what_changed(tmp_path):
+    """Every rule on two cases; a campaign stopped mid-way finishes without redoing its
+    finished runs; adding a rung in config yields only that run and its case's charts."""
+    cases = {
+        "poiseuille": {"smoke": [10, 20], "demo": [10], "full": [10]},
+        "hydrostatic": {"smoke": [10], "demo": [10], "full": [10]},
+    }
+    wf = copy_workflow(tmp_path, small_config(cases))
+    rows = wf / "results" / "verification" / "runs"
+    first = rows / "poiseuille" / "n10" / "row.csv"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "snakemake", "--cores", "2"], cwd=wf, env=env(),
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+    )  # fmt: skip
+    deadline = time.monotonic() + 300
+    while not first.exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert first.exists(), "the first run did not finish"
+    stopped = proc.poll() is None
+    if stopped:
+        proc.send_signal(signal.SIGTERM)  # Snakemake stops its running jobs and exits
+    proc.wait(timeout=120)
+    done = {p: p.stat().st_mtime_ns for p in rows.glob("*/n*/row.csv")}
+
+    snakemake(wf, "--cores", "2")
+    for path, mtime in done.items():
+        assert path.stat().st_mtime_ns == mtime, f"{path} was redone"
+    results = wf / "results" / "verification"
+    for name in ("poiseuille", "hydrostatic", "summary"):
+        assert (results / "figures" / f"{name}.png").stat().st_size > 0
+        assert (results / "figures" / f"{name}.pdf").stat().st_size > 0
+    runs = (results / "verification.csv").read_text().splitlines()
+    assert len(runs) == 1 + 3 and runs[0].startswith("scale,case,resolution")
+    summary = (results / "summary.csv").read_text()
+    assert "poiseuille" in summary and "hydrostatic" in summary
+    for stage in ("resolve", "simulate", "analyse", "figures", "tables"):
+        assert list((wf / "logs" / stage).rglob("*.log")), f"no {stage} log"
+    assert "Nothing to be done" in snakemake(wf, "--cores", "2", "-n").stdout
+
+    report = snakemake(wf, "--report", "results/report.html")
+    assert report.returncode == 0 and (wf / "results" / "report.html").stat().st_size > 0
+
+    # A new rung of one case: its run, its case table and figure, the summaries; no other run.
+    cases["poiseuille"]["smoke"] = [10, 20, 30]
+    (wf / "config" / "config.yaml").write_text(yaml.safe_dump(small_config(cases)))
+    out = snakemake(wf, "-n").stdout
+    assert job_count(out, "resolve_run") == 1 and job_count(out, "simulate_verification") == 1
+    assert job_count(out, "analyse_case") == 1 and job_count(out, "figure_case") == 1
+    assert "poiseuille/n30/run.yaml" in out
