@@ -33,3 +33,17 @@ campaigns:
       kelvin_helmholtz_stable: {smoke: [32],    demo: [32, 64],         full: [32, 64]}
       layer_at_rest:          {smoke: [40],     demo: [40],             full: [40]}
       probe_advection:        {smoke: [32],     demo: [32],             full: [32, 64]}
+
+  # Scene runs (the atomizer cases A-E join here): `jetsph run` of a scene's config with the
+  # blocks of `set` merged over it and `resolution_key` (default scene.particles_across) set
+  # from the ladder; an interrupted run continues from its latest checkpoint. Off here.
+  scenes:
+    type: scenes
+    enabled: false
+    cases:
+      couette:
+        scene: couette
+        set: {time: {end: 0.5}, output: {checkpoint_interval: 0.05, snapshot_interval: 0.25}}
+        smoke: [10]
+        demo: [20]
+        full: [40]

@@ -31,9 +31,11 @@ properties:
       required: [type, cases]
       properties:
         type:
-          description: what a run of this campaign is (verification - a jetsph verify case)
+          description: >-
+            what a run of this campaign is - verification (a case of jetsph verify) or
+            scenes (jetsph run of a scene config; restarts from its checkpoints)
           type: string
-          enum: [verification]
+          enum: [verification, scenes]
         enabled: {type: boolean, default: true}
         ranks: {description: MPI ranks per run, type: integer, minimum: 1, default: 1}
         threads: {description: numba threads per rank, type: integer, minimum: 1, default: 1}
@@ -49,6 +51,19 @@ properties:
               smoke: {$ref: "#/$defs/ladder"}
               demo: {$ref: "#/$defs/ladder"}
               full: {$ref: "#/$defs/ladder"}
+              scene:
+                description: (scenes) a built-in scene name or a run config file
+                type: string
+                minLength: 1
+              set:
+                description: (scenes) config blocks merged over the scene's config
+                type: object
+                additionalProperties: {type: object}
+              resolution_key:
+                description: (scenes) the config key the ladder sets, block.key
+                type: string
+                pattern: "^[a-z_]+\\.[a-z_]+$"
+                default: scene.particles_across
               ranks: {description: overrides the campaign's ranks, type: integer, minimum: 1}
               threads: {description: overrides the campaign's threads, type: integer, minimum: 1}
 $defs:

@@ -41,7 +41,11 @@ def test_zero_error_and_single_rung_have_no_order():
 def test_summary_reads_verdicts_back_from_csv(tmp_path):
     path = tmp_path / "demo.csv"
     ladder_table(rows({10: 0.04, 20: 0.03, 40: 0.01}, passed=("", False, True))).to_csv(path)
-    s = ladder_summary(pd.read_csv(path))
+    read = pd.read_csv(path)
+    assert ladder_table(read)["passed"].tolist() == ["", False, True]
+    ones = read.assign(passed=[math.nan, 1.0, 1.0])  # True beside blanks reads back as 1.0
+    assert ladder_table(ones)["passed"].tolist() == ["", True, True]
+    s = ladder_summary(read)
     assert s["finest_resolution"] == 40 and s["finest_verdict"] == "pass"
     assert s["failed_rungs"] == 1 and s["rungs"] == 3 and s["resolutions"] == "10 20 40"
 

@@ -5,6 +5,7 @@ in a temporary copy of the workflow."""
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -66,6 +67,36 @@ def small_config(cases: dict, scale: str = "smoke") -> dict:
     config["scale"] = scale
     config["campaigns"]["verification"]["cases"] = cases
     return config
+
+
+def kill_when(wf: Path, ready) -> str:
+    """Start `snakemake --cores 2` in `wf` and kill it with all its jobs (SIGKILL to the
+    process group, as a lost machine would) once `ready(log text)` holds; return the log."""
+    log = wf / "snakemake.log"
+    with log.open("w") as out:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "snakemake", "--cores", "2"], cwd=wf, env=env(),
+            stdout=out, stderr=subprocess.STDOUT, start_new_session=True,
+        )  # fmt: skip
+        deadline = time.monotonic() + 300
+        while not ready(log.read_text()) and proc.poll() is None:
+            assert time.monotonic() < deadline, "the campaign did not get there in 5 min"
+            time.sleep(0.1)
+        assert proc.poll() is None, "the campaign finished before it could be killed"
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=60)
+    return log.read_text()
+
+
+def finished_outputs(log: str, rule: str) -> list[str]:
+    """The outputs of the jobs of `rule` that Snakemake's log reports finished."""
+    outputs = {}
+    for block in log.split("\n\n"):
+        lines = dict(line.strip().split(": ", 1) for line in block.splitlines() if ": " in line)
+        if f"rule {rule}:" in block and "jobid" in lines:
+            outputs[lines["jobid"]] = lines["output"]
+    done = re.findall(rf"Finished jobid: (\d+) \(Rule: {rule}\)", log)
+    return [outputs[j] for j in done]
 
 
 def test_lint_clean(tmp_path):
@@ -152,22 +183,13 @@ def test_smoke_campaign_end_to_end_resumes_and_reruns_only_what_changed(tmp_path
         "hydrostatic": {"smoke": [10], "demo": [10], "full": [10]},
     }
     wf = copy_workflow(tmp_path, small_config(cases))
-    rows = wf / "results" / "verification" / "runs"
-    first = rows / "poiseuille" / "n10" / "row.csv"
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "snakemake", "--cores", "2"], cwd=wf, env=env(),
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
-    )  # fmt: skip
-    deadline = time.monotonic() + 300
-    while not first.exists() and proc.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.2)
-    assert first.exists(), "the first run did not finish"
-    stopped = proc.poll() is None
-    if stopped:
-        proc.send_signal(signal.SIGTERM)  # Snakemake stops its running jobs and exits
-    proc.wait(timeout=120)
-    done = {p: p.stat().st_mtime_ns for p in rows.glob("*/n*/row.csv")}
+    log = kill_when(wf, lambda log: finished_outputs(log, "simulate_verification"))
+    done = {
+        wf / p: (wf / p).stat().st_mtime_ns for p in finished_outputs(log, "simulate_verification")
+    }
+    assert len(done) < 3, "every run finished before the kill"
 
+    snakemake(wf, "--unlock")  # a hard kill leaves Snakemake's lock behind
     snakemake(wf, "--cores", "2")
     for path, mtime in done.items():
         assert path.stat().st_mtime_ns == mtime, f"{path} was redone"
@@ -193,3 +215,29 @@ def test_smoke_campaign_end_to_end_resumes_and_reruns_only_what_changed(tmp_path
     assert job_count(out, "resolve_run") == 1 and job_count(out, "simulate_verification") == 1
     assert job_count(out, "analyse_case") == 1 and job_count(out, "figure_case") == 1
     assert "poiseuille/n30/run.yaml" in out
+
+
+def test_killed_scene_run_continues_from_its_checkpoint(tmp_path):
+    """A scene campaign killed mid-run: the rerun continues the run from its latest
+    checkpoint (same resolved config), and a changed config starts it from t = 0."""
+    config = small_config({}, scale="smoke")
+    del config["campaigns"]["verification"]
+    scenes = config["campaigns"]["scenes"]
+    scenes["enabled"] = True
+    scenes["cases"]["couette"]["set"]["time"] = {"end": 4.0}
+    scenes["cases"]["couette"]["smoke"] = [20]
+    wf = copy_workflow(tmp_path, config)
+    run = wf / "results" / "scenes" / "runs" / "couette" / "n20"
+    kill_when(wf, lambda _: (run / "output" / "checkpoint_00000321.h5").exists())
+    assert not (run / "done.txt").exists()
+    snakemake(wf, "--unlock")
+    snakemake(wf, "--cores", "2")
+    log = (wf / "logs" / "simulate" / "scenes" / "couette_n20.log").read_text()
+    assert "continuing from a checkpoint" in log and "restarted from" in log
+    assert (run / "done.txt").exists()
+
+    scenes["cases"]["couette"]["set"]["time"] = {"end": 0.1}
+    (wf / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+    snakemake(wf, "--cores", "2")
+    log = (wf / "logs" / "simulate" / "scenes" / "couette_n20.log").read_text()
+    assert "restarted from" not in log and "done:" in log

@@ -19,6 +19,8 @@ if shutil.which("jetsph") is None:
 PATHS = {
     "run_config": "results/{campaign}/runs/{case}/n{resolution}/run.yaml",
     "run_row": "results/{campaign}/runs/{case}/n{resolution}/row.csv",
+    "run_output": "results/{campaign}/runs/{case}/n{resolution}/output",
+    "run_done": "results/{campaign}/runs/{case}/n{resolution}/done.txt",
     "case_table": "results/{campaign}/cases/{case}.csv",
     "case_figure": "results/{campaign}/figures/{case}.png",
     "summary_figure": "results/{campaign}/figures/summary.png",
@@ -46,7 +48,16 @@ def _verification_cases():
 
 
 def _check_cases(name, block):
-    """A config that names a case the package does not have fails here, with the list."""
+    """A config that names a case the package does not have, or a scene case without its
+    scene, fails here with what is allowed."""
+    if block["type"] == "scenes":
+        missing = sorted(c for c, b in block["cases"].items() if "scene" not in b)
+        if missing:
+            raise WorkflowError(
+                f"config: campaign {name!r} (type scenes): case(s) {missing} have no 'scene' "
+                "(a built-in scene name, see `jetsph scenes`, or a run config file)"
+            )
+        return
     known = _verification_cases()
     unknown = sorted(set(block["cases"]) - set(known))
     if unknown:
@@ -72,7 +83,7 @@ def run_block(wildcards):
     when its own block changes (not when another case, the scale or the launcher does)."""
     block = CAMPAIGNS[wildcards.campaign]
     case = block["cases"][wildcards.case]
-    return {
+    run = {
         "campaign": wildcards.campaign,
         "type": block["type"],
         "case": wildcards.case,
@@ -80,6 +91,14 @@ def run_block(wildcards):
         "ranks": case.get("ranks", block["ranks"]),
         "threads": case.get("threads", block["threads"]),
     }
+    if block["type"] == "scenes":
+        run.update(
+            scene=case["scene"],
+            set=case.get("set", {}),
+            resolution_key=case["resolution_key"],
+            output=PATHS["run_output"].format(**run),
+        )
+    return run
 
 
 def mpi_launcher(wildcards):
@@ -109,8 +128,14 @@ def case_tables(wildcards):
 def campaign_targets():
     """What `snakemake` builds: per campaign the case figures, the summary chart, tables."""
     targets = []
-    for name in CAMPAIGNS:
+    for name, block in CAMPAIGNS.items():
         cases = campaign_cases(name)
+        if block["type"] == "scenes":  # their analysis comes with the atomizer campaign
+            for case in cases:
+                targets += expand(
+                    PATHS["run_done"], campaign=name, case=case, resolution=ladder(name, case)
+                )
+            continue
         targets += expand(PATHS["case_figure"], campaign=name, case=cases)
         if cases:
             targets += [

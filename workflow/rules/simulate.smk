@@ -23,3 +23,27 @@ rule simulate_verification:
         " jetsph verify --cases {wildcards.case} --ladder {wildcards.resolution}"
         " --threads {resources.cpus_per_task} --csv {output.row} > {log} 2>&1"
         " || [ $? -eq 1 ]"
+
+
+rule simulate_scene:
+    """A scene run (`jetsph run`) in the run's output directory. If that directory holds a
+    checkpoint of this very config (an interrupted run), it continues from it (--restart);
+    a changed config starts from t = 0."""
+    conda:
+        ENV
+    input:
+        PATHS["run_config"],
+    output:
+        PATHS["run_done"],
+    params:
+        directory=PATHS["run_output"],
+    log:
+        log_path("simulate", "{campaign}/{case}_n{resolution}"),
+    threads: lambda wc: run_block(wc)["ranks"] * run_block(wc)["threads"]
+    resources:
+        tasks=lambda wc: run_block(wc)["ranks"],
+        cpus_per_task=lambda wc: run_block(wc)["threads"],
+        mpi=mpi_launcher,
+    shell:
+        "workflow/scripts/run_scene {input} {params.directory} {output}"
+        " {resources.tasks} '{resources.mpi}' > {log} 2>&1"

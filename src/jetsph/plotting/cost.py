@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from matplotlib import colormaps
 
 from .figures import _figure, save_figure
 
@@ -66,18 +67,26 @@ def cost_accuracy_summary(
     tables: Mapping[str, pd.DataFrame], base: str | os.PathLike[str]
 ) -> tuple[Path, Path]:
     """Every case on one chart: error / tolerance against wall time (log-log), one line per
-    case over its ladder; below 1 the case meets its tolerance."""
-    fig, (ax,) = _figure(height=4.8)
+    case over its ladder; below 1 the case meets its tolerance. Rungs with an error of zero
+    cannot sit on a log axis: they are listed under the chart instead."""
+    fig, (ax,) = _figure(height=4.2)
+    fig.set_figwidth(8.4)
+    colours = colormaps["tab20"]
+    exact = []
     for i, (case, table) in enumerate(tables.items()):
         t = table.sort_values("resolution")
+        exact += [f"{case} (n = {int(n)})" for n in t["resolution"][t["error"] <= 0]]
+        t = t[t["error"] > 0]
         tol = t["tolerance"].where(t["tolerance"] > 0, 1.0)  # tolerance 0: the raw error
-        marker = "osD^v<>ph*"[i % 10]
-        ax.loglog(t["wall_time_s"], _shown(t["error"] / tol), marker=marker, ls="-",
-                  label=case)  # fmt: skip
+        ax.loglog(t["wall_time_s"], t["error"] / tol, marker="osD^v<>ph*X"[i % 11], ls="-",
+                  color=colours(i % 20), label=case)  # fmt: skip
     ax.axhline(1.0, ls="--", color="0.4")
-    ax.set_xlabel("wall time [s]")
+    if exact:
+        ax.set_xlabel("wall time [s]\n" + "error 0: " + ", ".join(exact))
+    if not exact:
+        ax.set_xlabel("wall time [s]")
     ax.set_ylabel("error / tolerance")
     ax.set_title("verification: accuracy against cost over each resolution ladder", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, ncol=2, loc="lower left")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return save_figure(fig, base)

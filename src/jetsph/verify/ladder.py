@@ -22,6 +22,7 @@ def ladder_table(rows: pd.DataFrame) -> pd.DataFrame:
     for coarse, fine in zip(records, records[1:], strict=False):
         orders.append(observed_order(coarse, fine))
     table["observed_order"] = orders
+    table["passed"] = pd.Series([_passed(p) for p in table["passed"]], dtype=object)
     leading = [c for c in LEADING_COLUMNS if c in table.columns]
     return table[leading + [c for c in table.columns if c not in leading]]
 
@@ -36,9 +37,18 @@ def fitted_order(table: pd.DataFrame) -> float:
     return float(-slope)
 
 
+def _passed(value) -> bool | str:
+    """A `passed` cell as read back from CSV (True/False, 1.0/0.0 beside blanks, "True")
+    as the runner writes it: True, False or "" (below the resolution that is claimed)."""
+    if isinstance(value, str):
+        return {"True": True, "False": False}.get(value, "")
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""
+    return bool(value)
+
+
 def _verdict(passed) -> str:
-    """The `passed` column as read back from CSV: True, False or empty (not claimed)."""
-    return {"True": "pass", "False": "FAIL"}.get(str(passed), "not claimed")
+    return {True: "pass", False: "FAIL"}.get(_passed(passed), "not claimed")
 
 
 def ladder_summary(table: pd.DataFrame) -> dict:
