@@ -106,6 +106,20 @@ def mpi_launcher(wildcards):
     return config["launcher"]["mpi"] if run_block(wildcards)["ranks"] > 1 else ""
 
 
+def run_threads(wildcards):
+    """Cores a run takes: ranks x threads per rank."""
+    return run_block(wildcards)["ranks"] * run_block(wildcards)["threads"]
+
+
+# A simulate job's resources: MPI tasks and threads per task (what the SLURM plugin
+# submits as --ntasks and --cpus-per-task), and the launcher (set only for ranks > 1).
+RUN_RESOURCES = {
+    "tasks": lambda wc: run_block(wc)["ranks"],
+    "cpus_per_task": lambda wc: run_block(wc)["threads"],
+    "mpi": mpi_launcher,
+}
+
+
 def case_rows(wildcards):
     """The one-row CSVs of every rung of a case at this scale."""
     return expand(

@@ -13,11 +13,9 @@ rule simulate_verification:
         row=PATHS["run_row"],
     log:
         log_path("simulate", "{campaign}/{case}_n{resolution}"),
-    threads: lambda wc: run_block(wc)["ranks"] * run_block(wc)["threads"]
+    threads: run_threads
     resources:
-        tasks=lambda wc: run_block(wc)["ranks"],
-        cpus_per_task=lambda wc: run_block(wc)["threads"],
-        mpi=mpi_launcher,
+        **RUN_RESOURCES,
     shell:
         "workflow/scripts/launch {resources.tasks} '{resources.mpi}'"
         " jetsph verify --cases {wildcards.case} --ladder {wildcards.resolution}"
@@ -39,11 +37,9 @@ rule simulate_scene:
         directory=PATHS["run_output"],
     log:
         log_path("simulate", "{campaign}/{case}_n{resolution}"),
-    threads: lambda wc: run_block(wc)["ranks"] * run_block(wc)["threads"]
+    threads: run_threads
     resources:
-        tasks=lambda wc: run_block(wc)["ranks"],
-        cpus_per_task=lambda wc: run_block(wc)["threads"],
-        mpi=mpi_launcher,
+        **RUN_RESOURCES,
     shell:
         "workflow/scripts/run_scene {input} {params.directory} {output}"
         " {resources.tasks} '{resources.mpi}' > {log} 2>&1"
