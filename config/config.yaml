@@ -26,7 +26,7 @@ campaigns:
       taylor_green:           {smoke: [25],     demo: [25, 50, 100],    full: [25, 50, 100]}
       hydrostatic:            {smoke: [10, 20], demo: [10, 20, 40],     full: [10, 20, 40]}
       laplace_ratio1:         {smoke: [40],     demo: [40, 80],         full: [40, 80]}
-      laplace_ratio1000:      {smoke: [40],     demo: [40],             full: [40, 80]}
+      laplace_ratio1000:      {smoke: [40],     demo: [40, 80],         full: [40, 80]}
       square_droplet_ratio1:  {smoke: [40],     demo: [40, 80],         full: [40, 80]}
       square_droplet_ratio1000: {smoke: [40],   demo: [40],             full: [40]}
       kelvin_helmholtz:       {smoke: [32],     demo: [32, 64],         full: [32, 64, 128]}

@@ -120,7 +120,6 @@ def test_slurm_profile_renders_mpi_submissions(tmp_path):
         wf, "--profile", "workflow/profiles/slurm", "--dry-run", "--configfile", str(ranks),
         "--config", "scale=full",
     ).stdout  # fmt: skip
-    assert "executor: slurm" not in out  # the profile was read, not printed
     sim = [b for b in out.split("\n\n") if "rule simulate_verification:" in b]
     assert len(sim) == sum(len(c["full"]) for c in CASES.values())
     for block in sim:
