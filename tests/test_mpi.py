@@ -209,8 +209,10 @@ def descendants(pid: int) -> list[int]:
 
 
 def test_a_rank_that_dies_ends_the_run_instead_of_hanging(tmp_path):
-    config = write_config(tmp_path, "taylor_green", 24, 10**6)
-    proc = subprocess.Popen(launch(2, "run", str(config)), stderr=subprocess.PIPE, text=True)
+    # Long enough to be running when a rank is killed (the run alone would take hours).
+    config = write_config(tmp_path, "taylor_green", 24, 10**7, time={"end": 1.0e4})
+    log = (tmp_path / "stderr").open("w")
+    proc = subprocess.Popen(launch(2, "run", str(config)), stderr=log)
     try:
         deadline = time.monotonic() + 60
         ranks = []
@@ -220,6 +222,7 @@ def test_a_rank_that_dies_ends_the_run_instead_of_hanging(tmp_path):
                      if b"jetsph.cli" in Path(f"/proc/{p}/cmdline").read_bytes()]  # fmt: skip
         assert len(ranks) == 2, "the two ranks did not start"
         time.sleep(3)  # let them get into the time loop
+        assert proc.poll() is None, "the run ended before a rank could be killed"
         os.kill(ranks[-1], signal.SIGKILL)
         code = proc.wait(timeout=60)
     finally:
