@@ -89,6 +89,12 @@ def cmd_bench(args: argparse.Namespace) -> int:
         for scene in args.scene or ("taylor_green",):
             run_mpi_benchmark(scene, side, args.steps, ranks)
         return 0
+    if args.curve:
+        from .bench import CURVE_SIZES, run_cost_curve
+
+        scenes = tuple(args.scene or ("taylor_green", "square_droplet"))
+        run_cost_curve(scenes, CURVE_SIZES, Path(args.out))
+        return 0
     from .bench import run_benchmarks
 
     threads = [int(t) for t in args.threads.split(",")]
@@ -153,6 +159,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--ranks", help="comma-separated MPI rank counts: time the decomposition instead (halo"
         " and migration shares per step, and the halo model for the paper's 5.83 M particles)",
     )  # fmt: skip
+    p.add_argument(
+        "--curve", action="store_true", help="cost per particle-step against N (1e4 to 1e6),"
+        " one thread, with the profile by pass: CSV and figure in --out",
+    )  # fmt: skip
+    p.add_argument("--out", default="results/bench", help="where --curve writes")
     p.set_defaults(func=cmd_bench)
 
     from .analysis.cli import add_parsers

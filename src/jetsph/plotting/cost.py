@@ -15,7 +15,7 @@ from matplotlib import colormaps
 
 from .figures import _figure, save_figure
 
-__all__ = ["cost_accuracy_figure", "cost_accuracy_summary"]
+__all__ = ["cost_accuracy_figure", "cost_accuracy_summary", "cost_curve_figure"]
 
 FLOOR = 1e-12  # errors of exactly zero are drawn here (as open markers) on a log axis
 
@@ -89,4 +89,20 @@ def cost_accuracy_summary(
     ax.set_title("verification: accuracy against cost over each resolution ladder", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    return save_figure(fig, base)
+
+
+def cost_curve_figure(rows: list[Mapping], base: str | os.PathLike[str]) -> tuple[Path, Path]:
+    """Cost per particle-step against the particle count (log x), one line per scene: flat
+    is what cell-sorted neighbour passes promise."""
+    fig, (ax,) = _figure()
+    for k, scene in enumerate(dict.fromkeys(r["scene"] for r in rows)):
+        mine = sorted((r for r in rows if r["scene"] == scene), key=lambda r: r["particles"])
+        ax.semilogx([r["particles"] for r in mine], [r["us_per_particle_step"] for r in mine],
+                    "o-", color=f"C{k}", label=scene)  # fmt: skip
+    ax.set_xlabel("particles")
+    ax.set_ylabel("wall time per particle-step [us], one thread")
+    ax.set_ylim(bottom=0.0)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
     return save_figure(fig, base)
