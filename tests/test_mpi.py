@@ -231,3 +231,10 @@ def test_a_rank_that_dies_ends_the_run_instead_of_hanging(tmp_path):
             pytest.fail("the run hung after a rank died")
     print(f"mpiexec exited with {code} after a rank was killed")
     assert code != 0
+
+
+def test_verification_refuses_several_ranks_on_every_rank():
+    """Its cases measure the error on the particles of one process: on two ranks each would
+    see half of them. Every rank says so and leaves with the bad-input code."""
+    done = run(2, "verify", "--cases", "poiseuille", "--ladder", "10", expect=2)
+    assert "allowed: 1 rank" in done.stderr

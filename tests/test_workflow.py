@@ -121,24 +121,28 @@ def test_dry_run_full_scale_has_every_rung(tmp_path):
 
 
 def test_slurm_profile_renders_mpi_submissions(tmp_path):
+    """MPI runs are scene runs (verification cases measure in one process): 4 ranks x 2
+    threads each become --ntasks=4 --cpus-per-task=2 and an srun launch."""
     wf = copy_workflow(tmp_path)
     ranks = tmp_path / "ranks.yaml"
-    ranks.write_text(yaml.safe_dump({"campaigns": {"verification": {"ranks": 4, "threads": 2}}}))
+    scenes = {"enabled": True, "ranks": 4, "threads": 2}
+    ranks.write_text(yaml.safe_dump({"campaigns": {"scenes": scenes}}))
     out = snakemake(
         wf, "--profile", "workflow/profiles/slurm", "--dry-run", "--configfile", str(ranks),
         "--config", "scale=full",
     ).stdout  # fmt: skip
-    sim = [b for b in out.split("\n\n") if "rule simulate_verification:" in b]
-    assert len(sim) == sum(len(c["full"]) for c in CASES.values())
+    scene_cases = CONFIG["campaigns"]["scenes"]["cases"]
+    sim = [b for b in out.split("\n\n") if "rule simulate_scene:" in b]
+    assert len(sim) == sum(len(c["full"]) for c in scene_cases.values())
     for block in sim:
         assert "tasks=4" in block and "cpus_per_task=2" in block and "mpi=auto" in block
         assert "slurm_account=YOUR_ACCOUNT" in block and "slurm_partition=YOUR_PARTITION" in block
-        assert "workflow/scripts/launch 4 'auto' jetsph verify" in block
-        assert "--threads 2" in block
+        assert " 4 'auto' > " in block  # run_scene ... RANKS MPI: launched as srun -n 4
     # One rank: no MPI resource (the plugin submits a plain --ntasks=1 job).
     out = snakemake(wf, "--profile", "workflow/profiles/slurm", "--dry-run").stdout
     sim = [b for b in out.split("\n\n") if "rule simulate_verification:" in b]
-    assert sim and all("tasks=1" in b and "mpi=auto" not in b for b in sim)
+    assert len(sim) == sum(len(c["demo"]) for c in CASES.values())
+    assert all("tasks=1" in b and "mpi=auto" not in b for b in sim)
 
 
 def test_launcher_runs_one_rank_directly_and_more_through_mpi(tmp_path):
@@ -171,8 +175,12 @@ def test_launcher_runs_one_rank_directly_and_more_through_mpi(tmp_path):
             lambda c: c["campaigns"]["verification"]["cases"]["poiseuille"].update(demo=[0]),
             "0 is less than the minimum of 1",
         ),
+        (
+            lambda c: c["campaigns"]["verification"].update(ranks=2),
+            "ranks > 1 for ['couette',",
+        ),
     ],
-    ids=["bad-scale", "unknown-case", "bad-resolution"],
+    ids=["bad-scale", "unknown-case", "bad-resolution", "verification-on-ranks"],
 )
 def test_config_errors_are_clear(tmp_path, edit, message):
     config = yaml.safe_load(yaml.safe_dump(CONFIG))

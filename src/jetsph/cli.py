@@ -73,6 +73,12 @@ def cmd_scenes(args: argparse.Namespace) -> int:
 def cmd_verify(args: argparse.Namespace) -> int:
     from .verify.runner import run_verification
 
+    if launched_ranks() > 1:
+        raise ConfigError(
+            "ranks: a verification case measures its error in one process; allowed: 1 rank"
+            " (MPI runs: jetsph run)"
+        )
+
     cases = args.cases.split(",") if args.cases else None
     ladder = [int(n) for n in args.ladder.split(",")] if args.ladder else None
     rows = run_verification(cases, ladder, Path(args.csv), quick=args.quick, threads=args.threads)

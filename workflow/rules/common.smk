@@ -58,6 +58,12 @@ def _check_cases(name, block):
                 "(a built-in scene name, see `jetsph scenes`, or a run config file)"
             )
         return
+    multi = sorted(c for c, b in block["cases"].items() if b.get("ranks", block["ranks"]) > 1)
+    if multi:
+        raise WorkflowError(
+            f"config: campaign {name!r} (type verification): ranks > 1 for {multi}; allowed: 1 "
+            "(a verification case measures its error in one process; MPI runs: type scenes)"
+        )
     known = _verification_cases()
     unknown = sorted(set(block["cases"]) - set(known))
     if unknown:
