@@ -46,7 +46,10 @@ def write_config(directory: Path, name: str, across: int, steps: int, **blocks) 
     config["scene"]["particles_across"] = across
     config["time"]["max_steps"] = steps
     config["output"] = {"directory": str(directory / "out"), "checkpoint_interval": 1.0e3}
-    config["run"].update(progress_interval=0, decomposition={"rebalance_interval": 50})
+    # Re-cut often (every 50 steps at 1 % imbalance) so that rebalancing is exercised too.
+    config["run"].update(
+        progress_interval=0, decomposition={"rebalance_interval": 50, "imbalance": 0.01}
+    )
     for block, values in blocks.items():
         config.setdefault(block, {}).update(values)
     path = directory / "config.yaml"
@@ -107,8 +110,11 @@ def test_particle_count_and_mass_are_conserved_across_migrations(runs):
         owned = [r["owned"] for r in stats]
         print(f"{scene} {ranks} ranks: {migrated} migrations, owned {owned}, halo", end=" ")
         print([round(r["halo_mean"]) for r in stats])
+        rebalances = stats[0]["rebalances"]
+        print(f"{scene} {ranks} ranks: {rebalances} rebalances")
         if scene == "taylor_green":  # the droplet's particles hardly move in 500 steps
             assert migrated > 0, "the particles crossed no rank boundary: nothing was tested"
+            assert rebalances > 0, "the vortex never unbalanced the counts: no re-cut tested"
         assert sum(owned) == profile["particles"]
     # Each global id once, with its mass unchanged to the bit (the run checks the count at
     # every health check too).
