@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 
-.PHONY: venv demo scenes test lint verify bench clean
+.PHONY: venv demo scenes test lint verify bench bench-peer clean
 
 $(BIN)/jetsph: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -30,6 +30,10 @@ verify: venv          ## the verification suite over the full resolution ladders
 
 bench: venv           ## particle-steps per second and memory per particle
 	$(BIN)/jetsph bench
+
+bench-peer: venv      ## the same cases in PySPH and jetsph per core (docs/performance.md)
+	$(BIN)/python -m pip install --quiet -e ".[peer]"
+	$(BIN)/jetsph bench --peer
 
 clean:
 	rm -rf results .pytest_cache .ruff_cache .hypothesis

@@ -16,6 +16,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 
 from .config import load_config, validate_config
 from .driver import Simulation
@@ -29,14 +30,35 @@ BENCH_SCENES = ("taylor_green", "square_droplet")
 DROPLET_SIZES = (6400, 40000)  # the square droplet sizes of the multiphase benchmark
 
 
-def measure(scene: str, side: int, steps: int, threads: int) -> dict:
-    """Time `steps` steps of a scene with side x side particles on `threads` threads."""
+def bench_config(
+    scene: str,
+    side: int,
+    threads: int,
+    directory: str,
+    edit: Callable[[dict], dict] | None = None,
+) -> dict:
+    """The validated built-in config of `scene` at side x side particles, writing into
+    `directory`, on `threads` threads; `edit` may change the loaded config first."""
+    config = load_config(builtin_config(scene), scene_schemas())
+    config["scene"]["particles_across"] = side
+    config["output"] = {"directory": directory}
+    config["run"].update(threads=threads, progress_interval=0.0)
+    if edit is not None:
+        config = edit(config)
+    return validate_config(config, scene_schemas())
+
+
+def measure(
+    scene: str,
+    side: int,
+    steps: int,
+    threads: int,
+    edit: Callable[[dict], dict] | None = None,
+) -> dict:
+    """Time `steps` steps of a scene with side x side particles on `threads` threads (after
+    WARMUP_STEPS untimed ones); `edit` changes the config (see bench_config)."""
     with tempfile.TemporaryDirectory() as tmp:
-        config = load_config(builtin_config(scene), scene_schemas())
-        config["scene"]["particles_across"] = side
-        config["output"] = {"directory": tmp}
-        config["run"].update(threads=threads, progress_interval=0.0)
-        sim = Simulation(validate_config(config, scene_schemas()))
+        sim = Simulation(bench_config(scene, side, threads, tmp, edit))
         sim.advance_to(math.inf, max_steps=WARMUP_STEPS)
         profile0 = sim.stepper.profile()
         t0 = time.perf_counter()

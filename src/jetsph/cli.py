@@ -81,6 +81,17 @@ def cmd_verify(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
+    if args.peer:
+        from .bench_peer import PEER_CASES, run_peer_benchmark
+
+        sides = [int(n) for n in args.peer_sides.split(",")]
+        csv_path = Path(args.csv or "results/bench_peer.csv")
+        text, ok = run_peer_benchmark(
+            sides, args.peer_particle_steps, args.repeats, csv_path,
+            tuple(args.scene or PEER_CASES), check=not args.no_check,
+        )  # fmt: skip
+        sys.stdout.write(text + "\n")
+        return 0 if ok else 1
     if args.ranks:
         from .bench_mpi import run_mpi_benchmark
 
@@ -153,6 +164,20 @@ def build_parser() -> argparse.ArgumentParser:
         "--ranks", help="comma-separated MPI rank counts: time the decomposition instead (halo"
         " and migration shares per step, and the halo model for the paper's 5.83 M particles)",
     )  # fmt: skip
+    p.add_argument(
+        "--peer", action="store_true", help="compare with PySPH (the 'peer' extra) per core on"
+        " the same Taylor-Green and square droplet (docs/performance.md)",
+    )  # fmt: skip
+    p.add_argument(
+        "--peer-sides", default="100,200", help="--peer: comma-separated particles across"
+    )
+    p.add_argument(
+        "--peer-particle-steps", type=float, default=2e6,
+        help="--peer: particle-steps per timed run (steps = this / particles, at least 10)",
+    )  # fmt: skip
+    p.add_argument("--repeats", type=positive_int, default=3, help="--peer: repetitions")
+    p.add_argument("--csv", help="--peer: results CSV [results/bench_peer.csv] (+ .json)")
+    p.add_argument("--no-check", action="store_true", help="--peer: skip the physics checks")
     p.set_defaults(func=cmd_bench)
 
     from .analysis.cli import add_parsers
