@@ -46,6 +46,9 @@ log = logging.getLogger(__name__)
 
 PEER_CASES = ("taylor_green", "square_droplet")
 GOALS = {"taylor_green": 3.0, "square_droplet": 5.0}  # jetsph / PySPH per core (issue 8)
+# jetsph variants per case: "" is the built-in config (the headline), "noav" the droplet
+# without artificial viscosity (closer to PySPH's equations).
+JETSPH_VARIANTS = {"taylor_green": ("",), "square_droplet": ("", "noav")}
 # PySPH schemes per case, the reference (the one that passes the physics check) first.
 PYSPH_SCHEMES = {"taylor_green": ("edac", "tvf"), "square_droplet": ("adami",)}
 # PySPH's fastest serial neighbour option measured here: one neighbour list per step, reused
@@ -65,24 +68,37 @@ def pysph_available() -> bool:
     return importlib.util.find_spec("pysph") is not None
 
 
-def jetsph_edit(case: str) -> Callable[[dict], dict] | None:
+def jetsph_edit(case: str, variant: str = "") -> Callable[[dict], dict] | None:
     """The config edit that makes jetsph's built-in scene the peer case: density ratio 1 for
-    the droplet (the ambient phase takes the droplet's density, sound speed and viscosity)."""
-    if case == "square_droplet":
-        return lambda config: _ratio(config, 1)
-    return None
+    the droplet (the ambient phase takes the droplet's density, sound speed and viscosity);
+    variant "noav" also turns the artificial viscosity off (PySPH's droplet has none)."""
+    if variant not in JETSPH_VARIANTS.get(case, ("",)):
+        raise ValueError(f"jetsph variant {variant!r} for {case!r}; allowed: {JETSPH_VARIANTS}")
+    if case != "square_droplet":
+        return None
+
+    def edit(config: dict) -> dict:
+        config = _ratio(config, 1)
+        if variant == "noav":
+            config["physics"]["artificial_viscosity"] = 0.0
+        return config
+
+    return edit
 
 
-def measure_jetsph(case: str, side: int, steps: int) -> dict:
+def measure_jetsph(case: str, side: int, steps: int, variant: str = "") -> dict:
     """jetsph's particle-steps per second on one thread (bench.measure)."""
-    r = measure(case, side, steps, 1, jetsph_edit(case))
-    return {**_row(case, "jetsph", side, r["particles"], steps, r["wall_s"]),
+    r = measure(case, side, steps, 1, jetsph_edit(case, variant))
+    code = f"jetsph-{variant}" if variant else "jetsph"
+    return {**_row(case, code, side, r["particles"], steps, r["wall_s"]),
             "profile_s": r["profile_s"]}  # fmt: skip
 
 
-def codes_of(case: str) -> list[str]:
-    """jetsph and the PySPH variants of a case ("pysph-<scheme>")."""
-    return ["jetsph"] + [f"pysph-{scheme}" for scheme in PYSPH_SCHEMES[case]]
+def codes_of(case: str, with_pysph: bool = True) -> list[str]:
+    """The jetsph variants ("jetsph", "jetsph-<variant>") and, `with_pysph`, the PySPH ones
+    ("pysph-<scheme>") of a case."""
+    jet = [f"jetsph-{v}" if v else "jetsph" for v in JETSPH_VARIANTS.get(case, ("",))]
+    return jet + ([f"pysph-{scheme}" for scheme in PYSPH_SCHEMES[case]] if with_pysph else [])
 
 
 def measure_pysph(case: str, side: int, steps: int, scheme: str) -> dict:
@@ -228,10 +244,10 @@ def _pysph_droplet_class():
 # --- physics check: both codes run the intended case -------------------------------------
 
 
-def check_jetsph(case: str, side: int, t_end: float) -> dict:
+def check_jetsph(case: str, side: int, t_end: float, variant: str = "") -> dict:
     """jetsph to t_end: Taylor-Green kinetic energy ratio, droplet radius spread."""
     with tempfile.TemporaryDirectory() as tmp:
-        sim = Simulation(bench_config(case, side, 1, tmp, jetsph_edit(case)))
+        sim = Simulation(bench_config(case, side, 1, tmp, jetsph_edit(case, variant)))
         sim.initialise()
         s = sim.store
         if case == "taylor_green":
@@ -249,7 +265,8 @@ def check_jetsph(case: str, side: int, t_end: float) -> dict:
             sim.advance_to(t_end)
             out = {"spread_start": start, "spread_end": spread()}
         out["u_max"] = float(np.hypot(s["u"], s["v"]).max())
-        return {"case": case, "code": "jetsph", "side": side, "t": sim.t, "steps": sim.step,
+        code = f"jetsph-{variant}" if variant else "jetsph"
+        return {"case": case, "code": code, "side": side, "t": sim.t, "steps": sim.step,
                 **out}  # fmt: skip
 
 
@@ -338,7 +355,7 @@ def run_peer(
     reverses every repetition, so that all see the same machine load."""
     rows = []
     for case in cases:
-        codes = codes_of(case) if with_pysph else ["jetsph"]
+        codes = codes_of(case, with_pysph)
         for side in sides:
             steps = steps_for(side * side, particle_steps)
             for rep in range(repeats):
@@ -359,7 +376,7 @@ def run_checks(
     """Each code to CHECK_TIME (times `scale`) at CHECK_SIDE, judged by judge_checks."""
     checks = []
     for case in cases:
-        for code in codes_of(case) if with_pysph else ["jetsph"]:
+        for code in codes_of(case, with_pysph):
             checks.append(_child("check", code, case, CHECK_SIDE[case], scale * CHECK_TIME[case]))
             log.info("check %s %s done", case, code)
     return judge_checks(checks)
@@ -374,10 +391,12 @@ def summarise(rows: list[dict]) -> list[dict]:
         rates: dict[str, list[float]] = {}
         for r in sel:
             rates.setdefault(r["code"], []).append(r["particle_steps_per_s"])
-        jet = rates.get("jetsph")
-        for code in [c for c in rates if c != "jetsph"] or ["-"]:
+        jets = [c for c in rates if c.startswith("jetsph")] or ["-"]
+        peers = [c for c in rates if c.startswith("pysph")] or ["-"]
+        for jcode, code in ((j, p) for j in jets for p in peers):
             s: dict = {"case": case, "side": side, "particles": sel[0]["particles"],
-                       "pysph": code}  # fmt: skip
+                       "jetsph": jcode, "pysph": code}  # fmt: skip
+            jet = rates.get(jcode)
             if jet:
                 s.update(jetsph_best=max(jet), jetsph_median=statistics.median(jet))
             if code in rates:
@@ -427,7 +446,7 @@ def report(summary: list[dict], checks: list[dict], before: dict, after: dict) -
         f" {_load(before)} before, {_load(after)} after; " + ", ".join(
             f"{k} {v}" for k, v in before.items() if k not in ("cpu", "cpus", "load_1_5_15")
         ),
-        f"{'case':<15} {'particles':>9} {'PySPH scheme':<12} {'jetsph best/med':>16}"
+        f"{'case':<15} {'particles':>9} {'jetsph':<11} {'PySPH':<11} {'jetsph best/med':>16}"
         f" {'PySPH best/med':>16} {'ratio best/med':>15}  goal",
     ]  # fmt: skip
     for s in summary:
@@ -437,7 +456,8 @@ def report(summary: list[dict], checks: list[dict], before: dict, after: dict) -
         goal = (f"{s['goal']:.0f}x {'met' if s['met'] else 'missed'}" if "goal" in s
                 else "")  # fmt: skip
         lines.append(
-            f"{s['case']:<15} {s['particles']:>9} {s['pysph']:<12} {j:>16} {p:>16}"
+            f"{s['case']:<15} {s['particles']:>9} {s['jetsph']:<11} {s['pysph']:<11} {j:>16}"
+            f" {p:>16}"
             f" {ratio:>15}  {goal}"
         )
     lines.append("(M particle-steps/s per core; best = fastest repetition, med = median)")
@@ -477,8 +497,8 @@ def run_peer_benchmark(
     write_results(csv_path, rows, {"machine_before": before, "machine_after": after,
                                    "summary": summary, "checks": checks})  # fmt: skip
     log.info("wrote %s and %s", csv_path, csv_path.with_suffix(".json"))
-    references = {"jetsph"} | {f"pysph-{s[0]}" for s in PYSPH_SCHEMES.values()}
-    ok = all(c["passed"] for c in checks if c["code"] in references)
+    references = {f"pysph-{s[0]}" for s in PYSPH_SCHEMES.values()}
+    ok = all(c["passed"] for c in checks if c["code"] in references or c["code"][0] == "j")
     return report(summary, checks, before, after), ok
 
 
@@ -497,13 +517,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     (CODE jetsph or pysph-<scheme>; N timed steps, or the end time of a check)."""
     kind, code, case, side_text, n = argv if argv is not None else sys.argv[1:6]
     side = int(side_text)
-    scheme = code.removeprefix("pysph-")
+    jet = code.startswith("jetsph")
+    variant = code.removeprefix("jetsph").removeprefix("-") if jet else code.removeprefix("pysph-")
     if kind == "time":
-        result = (measure_jetsph(case, side, int(float(n))) if code == "jetsph"
-                  else measure_pysph(case, side, int(float(n)), scheme))  # fmt: skip
+        result = (measure_jetsph(case, side, int(float(n)), variant) if jet
+                  else measure_pysph(case, side, int(float(n)), variant))  # fmt: skip
     else:
-        result = (check_jetsph(case, side, float(n)) if code == "jetsph"
-                  else check_pysph(case, side, float(n), scheme))  # fmt: skip
+        result = (check_jetsph(case, side, float(n), variant) if jet
+                  else check_pysph(case, side, float(n), variant))  # fmt: skip
     sys.stdout.write(json.dumps(result) + "\n")
     return 0
 
