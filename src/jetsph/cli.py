@@ -87,6 +87,17 @@ def cmd_verify(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
+    if args.peer:
+        from .bench_peer import PEER_CASES, run_peer_benchmark
+
+        sides = [int(n) for n in args.peer_sides.split(",")]
+        csv_path = Path(args.csv or "results/bench_peer.csv")
+        text, ok = run_peer_benchmark(
+            sides, args.peer_particle_steps, args.repeats, csv_path,
+            tuple(args.scene or PEER_CASES), check=not args.no_check,
+        )  # fmt: skip
+        sys.stdout.write(text + "\n")
+        return 0 if ok else 1
     if args.ranks:
         from .bench_mpi import run_mpi_benchmark
 
@@ -170,6 +181,20 @@ def build_parser() -> argparse.ArgumentParser:
         " one thread, with the profile by pass: CSV and figure in --out",
     )  # fmt: skip
     p.add_argument("--out", default="results/bench", help="where --curve writes")
+    p.add_argument(
+        "--peer", action="store_true", help="compare with PySPH (the 'peer' extra) per core on"
+        " the same Taylor-Green and square droplet (docs/performance.md)",
+    )  # fmt: skip
+    p.add_argument(
+        "--peer-sides", default="100,200", help="--peer: comma-separated particles across"
+    )
+    p.add_argument(
+        "--peer-particle-steps", type=float, default=2e6,
+        help="--peer: particle-steps per timed run (steps = this / particles, at least 10)",
+    )  # fmt: skip
+    p.add_argument("--repeats", type=positive_int, default=3, help="--peer: repetitions")
+    p.add_argument("--csv", help="--peer: results CSV [results/bench_peer.csv] (+ .json)")
+    p.add_argument("--no-check", action="store_true", help="--peer: skip the physics checks")
     p.set_defaults(func=cmd_bench)
 
     from .analysis.cli import add_parsers
