@@ -101,7 +101,8 @@ def make_force_pass(
             pa = p[i]
             rhoa = rho[i]
             mua = mu_p[i] if cross else mu[phase[i]]
-            nua = mua / rhoa
+            inv_va = 1.0 / vol[i]
+            ca = sound_speed[phase[i]]
             fx = 0.0
             fy = 0.0
             cx = 0.0
@@ -123,26 +124,28 @@ def make_force_pass(
                 r2 = dx * dx + dy * dy
                 F = f_value(r2**0.5, inv_h)
                 vb = vol[k]
+                rhob = rho[k]
+                # One reciprocal per pair serves the pressure, viscosity and damping terms.
+                inv_rho_sum = 1.0 / (rhoa + rhob)
                 if weighted_pressure:
-                    va = vol[i]
-                    rhob = rho[k]
-                    s = -(va * va + vb * vb) / va * (rhob * pa + rhoa * p[k]) / (rhoa + rhob) * F
+                    # (va^2 + vb^2) / va (rhob pa + rhoa pb) / (rhoa + rhob), Hu & Adams 2006
+                    s = -(vol[i] + vb * vb * inv_va) * (rhob * pa + rhoa * p[k]) * inv_rho_sum * F
                 else:
                     s = -vb * (pa + p[k]) * F
                 if artificial_viscosity:
-                    du_dot_dr = (u[i] - u[k]) * dx + (v[i] - v[k]) * dy
-                    if du_dot_dr < 0.0:  # approaching pairs only (Monaghan 1992)
-                        rhob = rho[k]
-                        c_ab = 0.5 * (sound_speed[phase[i]] + sound_speed[phase[k]])
-                        s += (
-                            alpha * c_ab / inv_h * du_dot_dr / (r2 + eps2)
-                            * 2.0 * rhoa * rhob / (rhoa + rhob) * vb * F
-                        )  # fmt: skip
+                    # Approaching pairs only (Monaghan 1992), without a branch: the sign of
+                    # u_ab . r_ab is unpredictable, and min() costs less than a mispredict.
+                    du_dot_dr = min((u[i] - u[k]) * dx + (v[i] - v[k]) * dy, 0.0)
+                    c_ab = 0.5 * (ca + sound_speed[phase[k]])
+                    s += (
+                        alpha * c_ab / inv_h * du_dot_dr / (r2 + eps2)
+                        * 2.0 * rhoa * rhob * inv_rho_sum * vb * F
+                    )  # fmt: skip
                 # Free-slip walls exert no shear (Adami et al. 2012).
                 if viscous and (not has_walls or kind[k] != WALL_FREE_SLIP):
-                    rhob = rho[k]
                     mub = (mu_p[k] if kind[k] == FLUID else mua) if cross else mu[phase[k]]
-                    mu_ab = rhoa * rhob / (rhoa + rhob) * (nua + mub / rhob)
+                    # rhoa rhob / (rhoa + rhob) (nu_a + nu_b) of Eq. 10, with one division
+                    mu_ab = (rhob * mua + rhoa * mub) * inv_rho_sum
                     if monaghan:
                         du_dot_dr = (u[i] - u[k]) * dx + (v[i] - v[k]) * dy
                         s += K * vb * mu_ab * du_dot_dr / (r2 + eta2) * F
