@@ -1,9 +1,10 @@
 # One-command set-up: `make demo` runs the default job, `make test` the test suite.
 PYTHON ?= python3
 VENV ?= .venv
+SCALE ?= demo
 BIN := $(VENV)/bin
 
-.PHONY: venv demo scenes test lint verify bench clean
+.PHONY: venv demo scenes test lint verify bench stability clean
 
 $(BIN)/jetsph: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -27,6 +28,10 @@ test: venv            ## lint and the test suite
 
 verify: venv          ## the verification suite over the full resolution ladders
 	$(BIN)/jetsph verify --csv results/verification.csv
+
+stability: venv       ## the stability map alone (docs/stability.md); SCALE=smoke for the 2-min one
+	$(BIN)/snakemake --cores 2 --configfile config/config.yaml config/stability.yaml --config scale=$(SCALE)
+	$(BIN)/snakemake --configfile config/config.yaml config/stability.yaml --config scale=$(SCALE) --report results/stability/report.html
 
 bench: venv           ## particle-steps per second and memory per particle
 	$(BIN)/jetsph bench

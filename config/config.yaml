@@ -54,3 +54,57 @@ campaigns:
         smoke: [10]
         demo: [20]
         full: [40]
+
+  # The stability map (docs/stability.md): each point is one small liquid/gas scene with
+  # knobs set, run for at most `steps` steps / `end` s and classified stable, or by its
+  # failure and the detector that caught it. One heat map per map, one CSV of all points.
+  # Off by default (the demo map takes about 10 min here); on for one command:
+  #   make stability   (or: snakemake --cores 2 --config 'campaigns={stability: {enabled: true}}')
+  stability:
+    type: stability
+    enabled: false
+    threads: 1
+    bases:
+      kh:        # Kelvin-Helmholtz layer, 32 particles per wavelength (2048 particles)
+        scene: shear_layer
+        heavy_phase: upper
+        set: {scene: {particles_across: 32}}
+        steps: 3000
+        end: 2.0
+      layer:     # liquid under gas between walls, ratio 1000, 20 particles over the height
+        scene: stratified_layer
+        heavy_phase: liquid
+        set: {scene: {particles_across: 20}}
+        steps: 6000
+        end: 1.0
+      droplet:   # square droplet relaxing, ratio 1000, 24 across
+        scene: square_droplet
+        heavy_phase: liquid
+        set: {scene: {particles_across: 24}}
+        steps: 3000
+        end: 2.0
+      sheet:     # liquid sheet around the axis of the 2D slice, ratio 1000, 24 across
+        scene: liquid_sheet
+        heavy_phase: liquid
+        set: {scene: {particles_across: 24}}
+        steps: 3000
+        end: 1.0
+    knobs:       # values per scale (the knobs and their units: docs/stability.md)
+      density_ratio:        {smoke: [1, 1000], demo: [1, 10, 100, 1000], full: [1, 3, 10, 30, 100, 300, 1000]}
+      weber:                {smoke: [0.1, 25], demo: [0.1, 0.3, 1, 25], full: [0.03, 0.1, 0.3, 1, 3, 25, 100]}
+      sound_speed_factor:   {smoke: [0.25, 1], demo: [0.1, 0.25, 0.5, 1], full: [0.1, 0.25, 0.5, 1, 2]}
+      background_pressure:  {smoke: [0], demo: [0, 0.002, 0.02, 0.2], full: [0, 0.002, 0.02, 0.2, 1]}
+      cfl:                  {smoke: [0.25], demo: [0.25, 1.0], full: [0.1, 0.25, 0.5, 1.0]}
+      viscous_factor:       {smoke: [0.125], demo: [0.125, 0.25, 0.5], full: [0.0625, 0.125, 0.25, 0.5]}
+      capillary_factor:     {smoke: [1.0], demo: [0.25, 0.5, 1.0], full: [0.125, 0.25, 0.5, 1.0]}
+      viscosity_ratio:      {smoke: [0.001], demo: [0.001, 0.1, 1], full: [0.0001, 0.001, 0.01, 0.1, 1]}
+      artificial_viscosity: {smoke: [0, 0.2], demo: [0, 0.05, 0.2], full: [0, 0.05, 0.1, 0.2, 0.5]}
+      slice_corrections:    {smoke: [none, all], demo: [none, curvature, cylindrical_viscosity, radial_velocity, all], full: [none, curvature, cylindrical_viscosity, radial_velocity, all]}
+    maps:        # pairs of knobs on a base; the other knobs at the base's values or `fixed`
+      kh_ratio_weber:       {base: kh, knobs: [density_ratio, weber]}
+      kh_sound_speed_cfl:   {base: kh, knobs: [sound_speed_factor, cfl]}
+      kh_weber_capillary:   {base: kh, knobs: [weber, capillary_factor]}
+      layer_ratio_viscosity: {base: layer, knobs: [density_ratio, artificial_viscosity]}
+      layer_background_sound: {base: layer, knobs: [background_pressure, sound_speed_factor]}
+      droplet_viscosity:    {base: droplet, knobs: [viscosity_ratio, viscous_factor]}
+      sheet_slice_ratio:    {base: sheet, knobs: [slice_corrections, density_ratio]}

@@ -28,17 +28,67 @@ properties:
     additionalProperties:
       type: object
       additionalProperties: false
-      required: [type, cases]
+      required: [type]
+      # verification and scenes campaigns list cases; a stability campaign bases, knobs, maps
+      if: {properties: {type: {const: stability}}}
+      then: {required: [bases, knobs, maps]}
+      else: {required: [cases]}
       properties:
         type:
           description: >-
-            what a run of this campaign is - verification (a case of jetsph verify) or
-            scenes (jetsph run of a scene config; restarts from its checkpoints)
+            what a run of this campaign is - verification (a case of jetsph verify),
+            scenes (jetsph run of a scene config; restarts from its checkpoints) or
+            stability (one bounded run per point of a map of knobs, classified stable or
+            by the failure and its detector; docs/stability.md)
           type: string
-          enum: [verification, scenes]
+          enum: [verification, scenes, stability]
         enabled: {type: boolean, default: true}
         ranks: {description: MPI ranks per run, type: integer, minimum: 1, default: 1}
         threads: {description: numba threads per rank, type: integer, minimum: 1, default: 1}
+        bases:
+          description: (stability) base name -> a small scene and its step and time budget
+          type: object
+          minProperties: 1
+          additionalProperties:
+            type: object
+            additionalProperties: false
+            required: [scene, steps, end]
+            properties:
+              scene: {description: a built-in scene name or a run config file, type: string, minLength: 1}
+              heavy_phase: {description: the reference (liquid) phase; default the first, type: string}
+              set:
+                description: config blocks merged over the scene's config
+                type: object
+                additionalProperties: {type: object}
+              steps: {description: step budget of a point, type: integer, minimum: 1}
+              end: {description: simulated-time budget of a point in s, type: number, exclusiveMinimum: 0}
+        knobs:
+          description: >-
+            (stability) knob name -> its values per scale (the knobs:
+            jetsph.stability.knobs.KNOBS, docs/stability.md)
+          type: object
+          minProperties: 1
+          additionalProperties:
+            type: object
+            additionalProperties: false
+            required: [smoke, demo, full]
+            properties:
+              smoke: {$ref: "#/$defs/values"}
+              demo: {$ref: "#/$defs/values"}
+              full: {$ref: "#/$defs/values"}
+        maps:
+          description: (stability) map name -> its base, its two knobs and fixed knob values
+          type: object
+          minProperties: 1
+          propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+          additionalProperties:
+            type: object
+            additionalProperties: false
+            required: [base, knobs]
+            properties:
+              base: {type: string}
+              knobs: {type: array, minItems: 2, maxItems: 2, items: {type: string}}
+              fixed: {type: object}
         cases:
           description: case name -> its resolution ladder per scale
           type: object
@@ -67,6 +117,11 @@ properties:
               ranks: {description: overrides the campaign's ranks, type: integer, minimum: 1}
               threads: {description: overrides the campaign's threads, type: integer, minimum: 1}
 $defs:
+  values:
+    description: knob values of one scale, numbers or names, no repeats (may be empty)
+    type: array
+    uniqueItems: true
+    items: {type: [number, string]}
   ladder:
     description: resolutions of one scale, each an integer >= 1, no repeats (may be empty)
     type: array

@@ -118,6 +118,7 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "decomposition": {"method": "rcb", "rebalance_interval": 100, "imbalance": 0.05},
         "progress_interval": 2.0,
         "max_density_deviation": 0.2,
+        "max_mach": 0.3,
         "check_interval": 1,
     }
     assert config["scene"]["length"] == 1.0

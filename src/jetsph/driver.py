@@ -118,6 +118,7 @@ class Simulation:
             capillary_pairs=tuple(self.phases.capillary_pairs()), fixed_dt=tc.get("dt"),
         )  # fmt: skip
         self.max_dev = run["max_density_deviation"]
+        self.max_mach = run["max_mach"]
         self.check_interval = run["check_interval"]
         self.progress_interval = run["progress_interval"]
         out = config["output"]
@@ -245,7 +246,14 @@ class Simulation:
         self.sync.check_count(self.store)
         try:
             health.check(
-                self.store, self.phases, self.max_dev, (lo, hi), self.step, self.t, self.u_max
+                self.store,
+                self.phases,
+                self.max_dev,
+                (lo, hi),
+                self.step,
+                self.t,
+                self.u_max,
+                self.max_mach,
             )
             failure = None
         except health.SimulationError as exc:

@@ -2,21 +2,39 @@
 
 from __future__ import annotations
 
-from .kernels.integration import DENSITY_RUNAWAY, HEALTHY, LEFT_DOMAIN, NOT_FINITE, health_scan
+import math
+
+from .kernels.integration import (
+    DENSITY_RUNAWAY,
+    HEALTHY,
+    LEFT_DOMAIN,
+    MACH_EXCEEDED,
+    NOT_FINITE,
+    health_scan,
+)
 from .particles import KIND_NAMES, ParticleStore
 from .phases import PhaseTable
+
+#: Health code -> the name a SimulationError carries as `kind` (and the stability map shows).
+HEALTH_KINDS = {
+    NOT_FINITE: "not_finite",
+    LEFT_DOMAIN: "left_domain",
+    DENSITY_RUNAWAY: "density_runaway",
+    MACH_EXCEEDED: "mach_exceeded",
+}
 
 
 class SimulationError(RuntimeError):
     """The run went unstable; the message is the diagnosis."""
 
-    def __init__(self, diagnosis: str, step: int, time: float):
+    def __init__(self, diagnosis: str, step: int, time: float, kind: str = "unknown"):
         super().__init__(diagnosis)
         self.step = step
         self.time = time
+        self.kind = kind  # what was detected: a name of HEALTH_KINDS
 
     def __reduce__(self):  # pickled to share one rank's diagnosis with the others
-        return type(self), (str(self), self.step, self.time)
+        return type(self), (str(self), self.step, self.time, self.kind)
 
 
 def check(
@@ -27,20 +45,21 @@ def check(
     step: int,
     t: float,
     u_max: float,
+    max_mach: float = 0.3,
 ) -> None:
     """Raise SimulationError naming the first unhealthy particle and the likely cause."""
     s = store
     (lo_x, lo_y), (hi_x, hi_y) = bounds
     code, i = health_scan(
         s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["ax"], s["ay"], s["rho"],
-        phases.rho0, max_density_deviation, lo_x, lo_y, hi_x, hi_y,
+        phases.rho0, phases.sound_speed, max_density_deviation, max_mach, lo_x, lo_y, hi_x, hi_y,
     )  # fmt: skip
     if code == HEALTHY:
         return
     ph = int(s["phase"][i])
-    kind = KIND_NAMES[int(s["kind"][i])]
+    particle_kind = KIND_NAMES[int(s["kind"][i])]
     where = (
-        f"step {step}, t = {t:.6g} s: particle {int(s['gid'][i])} ({kind}, phase "
+        f"step {step}, t = {t:.6g} s: particle {int(s['gid'][i])} ({particle_kind}, phase "
         f"{phases.names[ph]!r}) at ({s['x'][i]:.6g}, {s['y'][i]:.6g}) m"
     )
     c = phases.sound_speed[ph]
@@ -52,13 +71,14 @@ def check(
             " a light layer between a wall and a liquid needs physics.artificial_viscosity"
             " (about 0.2; docs/numerics.md, 'Liquid and gas')"
         )
+    kind = HEALTH_KINDS[code]
     if code == NOT_FINITE:
         fields = {k: s[k][i] for k in ("x", "y", "u", "v", "ax", "ay", "rho")}
         bad = ", ".join(f"{k} = {val!r}" for k, val in fields.items())
         raise SimulationError(
             f"{where}: non-finite state ({bad}). The time step is probably too large for the"
             f" forces (lower time.cfl / time.force_factor); {mach}.",
-            step, t,
+            step, t, kind,
         )  # fmt: skip
     if code == DENSITY_RUNAWAY:
         ratio = s["rho"][i] / phases.rho0[ph]
@@ -67,13 +87,25 @@ def check(
             f" rho0 = {phases.rho0[ph]:.6g} (limit run.max_density_deviation ="
             f" {100 * max_density_deviation:.0f}%). Compression beyond the weakly-compressible"
             f" range: raise the sound speed or lower the time step; {mach}.",
-            step, t,
+            step, t, kind,
         )  # fmt: skip
     if code == LEFT_DOMAIN:
         raise SimulationError(
             f"{where}: the particle left the fluid region [{lo_x:.6g}, {hi_x:.6g}] x"
             f" [{lo_y:.6g}, {hi_y:.6g}] m (through a wall or out of the box). Walls too thin"
             f" or time step too large; {mach}.",
-            step, t,
+            step, t, kind,
+        )  # fmt: skip
+    if code == MACH_EXCEEDED:
+        speed = float(math.hypot(s["u"][i], s["v"][i]))
+        raise SimulationError(
+            f"{where}: speed {speed:.4g} m/s is Mach {speed / c:.3g} against c = {c:.4g} m/s of"
+            f" its phase (limit run.max_mach = {max_mach:g}): the flow has left the"
+            f" weakly-compressible range, its densities and pressures no longer follow the"
+            f" incompressible flow (a silent failure: velocities grow beyond physical ones). Raise"
+            f" the phase's sound_speed (keep rho0 c^2 / gamma common, docs/numerics.md) to >= 10"
+            f" times the largest physical speed; at large surface tension (a low Weber number)"
+            f" also the capillary speed sqrt(sigma / (rho dx)).",
+            step, t, kind,
         )  # fmt: skip
     raise AssertionError(f"unknown health code {code}")

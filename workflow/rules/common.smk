@@ -26,6 +26,12 @@ PATHS = {
     "summary_figure": "results/{campaign}/figures/summary.png",
     "campaign_table": "results/{campaign}/{campaign}.csv",
     "summary_table": "results/{campaign}/summary.csv",
+    # stability campaigns: one run per point of a map of two knobs
+    "point_config": "results/{campaign}/points/{map}/{point}/point.yaml",
+    "point_row": "results/{campaign}/points/{map}/{point}/outcome.csv",
+    "point_output": "results/{campaign}/points/{map}/{point}/output",
+    "map_figure": "results/{campaign}/maps/{map}.png",
+    "stability_table": "results/{campaign}/stability.csv",
 }
 ENV = "../envs/jetsph.yaml"  # the software of every rule (--sdm conda)
 
@@ -39,6 +45,8 @@ wildcard_constraints:
     campaign="[A-Za-z0-9_-]+",
     case="[A-Za-z0-9_]+",
     resolution="[0-9]+",
+    map="[A-Za-z0-9_]+",
+    point="[A-Za-z0-9_.+-]+",
 
 
 def _verification_cases():
@@ -49,7 +57,16 @@ def _verification_cases():
 
 def _check_cases(name, block):
     """A config that names a case the package does not have, or a scene case without its
-    scene, fails here with what is allowed."""
+    scene, or a stability campaign with an unknown knob, fails here with what is allowed."""
+    if block["type"] == "stability":
+        from jetsph.config import ConfigError
+        from jetsph.stability import check_campaign
+
+        try:
+            check_campaign(name, block)
+        except ConfigError as exc:
+            raise WorkflowError(f"config: {exc}") from None
+        return
     if block["type"] == "scenes":
         missing = sorted(c for c, b in block["cases"].items() if "scene" not in b)
         if missing:
@@ -120,6 +137,38 @@ RUN_RESOURCES = {
 }
 
 
+def stability_points(campaign):
+    """The points of a stability campaign at this scale (jetsph.stability.campaign_points)."""
+    from jetsph.stability import campaign_points
+
+    return campaign_points(CAMPAIGNS[campaign], SCALE)
+
+
+def point_block(wildcards):
+    """Everything that defines one point: its base block, knob settings and threads (the
+    resolve rule's params: a point reruns exactly when these change)."""
+    block = CAMPAIGNS[wildcards.campaign]
+    for p in stability_points(wildcards.campaign):
+        if p.map == wildcards.map and p.name == wildcards.point:
+            return {
+                "campaign": wildcards.campaign, "map": p.map, "point": p.name,
+                "base": block["bases"][p.base], "settings": p.settings, "x": p.x, "y": p.y,
+                "threads": block["threads"],
+                "output": PATHS["point_output"].format(**wildcards),
+            }
+    raise WorkflowError(f"no point {wildcards.point} in map {wildcards.map}")
+
+
+def point_rows(wildcards, map_name=None):
+    """The outcome rows of the points of one map (map_name, or the wildcard), or of all."""
+    wanted = map_name or getattr(wildcards, "map", None)
+    return [
+        PATHS["point_row"].format(campaign=wildcards.campaign, map=p.map, point=p.name)
+        for p in stability_points(wildcards.campaign)
+        if wanted is None or p.map == wanted
+    ]
+
+
 def case_rows(wildcards):
     """The one-row CSVs of every rung of a case at this scale."""
     return expand(
@@ -143,6 +192,11 @@ def campaign_targets():
     """What `snakemake` builds: per campaign the case figures, the summary chart, tables."""
     targets = []
     for name, block in CAMPAIGNS.items():
+        if block["type"] == "stability":  # a heat map per map, one table of every point
+            maps = sorted({p.map for p in stability_points(name)})
+            targets += expand(PATHS["map_figure"], campaign=name, map=maps)
+            targets.append(PATHS["stability_table"].format(campaign=name))
+            continue
         cases = campaign_cases(name)
         if block["type"] == "scenes":  # their analysis comes with the atomizer campaign
             for case in cases:

@@ -511,6 +511,15 @@ RUN_SCHEMA: dict[str, Any] = {
                         "0 < max_density_deviation <= 1"
                     ),
                 },
+                "max_mach": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "default": 0.3,
+                    "description": (
+                        "the run stops when a fluid particle's |u| / c of its phase exceeds"
+                        " this (weakly compressible: c >= 10 max|u| is the design rule), > 0"
+                    ),
+                },
                 "check_interval": {
                     "type": "integer",
                     "minimum": 1,

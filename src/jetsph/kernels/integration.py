@@ -80,17 +80,25 @@ HEALTHY = 0
 NOT_FINITE = 1
 DENSITY_RUNAWAY = 2
 LEFT_DOMAIN = 3
+MACH_EXCEEDED = 4
 
 
 @njit(cache=True)
-def health_scan(kind, phase, x, y, u, v, ax, ay, rho, rho0, max_dev, lo_x, lo_y, hi_x, hi_y):
+def health_scan(
+    kind, phase, x, y, u, v, ax, ay, rho, rho0, sound_speed, max_dev, max_mach,
+    lo_x, lo_y, hi_x, hi_y,
+):  # fmt: skip
     """First unhealthy fluid particle as (code, index), or (HEALTHY, -1).
 
     Checked in this order, so that the root cause is named: not finite (any of x, y, u, v,
     ax, ay, rho is NaN or infinite); left the domain (outside [lo, hi], the fluid region:
     through a wall or out of the grid in a non-periodic direction); density runaway
-    (|rho/rho0 - 1| > max_dev).
+    (|rho/rho0 - 1| > max_dev). Only when no particle fails those: the fastest particle
+    beyond the weakly-compressible range, |u| / c_phase > max_mach (a silent failure
+    otherwise: the Tait equation of state, Eq. 9, keeps the density near rho0 only for
+    Mach numbers well below 1, and a run past it goes on with compressible, wrong results).
     """
+    mach2, fastest = max_mach * max_mach, -1
     for i in range(x.shape[0]):
         if kind[i] != FLUID:
             continue
@@ -104,4 +112,10 @@ def health_scan(kind, phase, x, y, u, v, ax, ay, rho, rho0, max_dev, lo_x, lo_y,
             return LEFT_DOMAIN, i
         if abs(rho[i] / rho0[phase[i]] - 1.0) > max_dev:
             return DENSITY_RUNAWAY, i
+        c = sound_speed[phase[i]]
+        m2 = (u[i] * u[i] + v[i] * v[i]) / (c * c)
+        if m2 > mach2:
+            mach2, fastest = m2, i
+    if fastest >= 0:
+        return MACH_EXCEEDED, fastest
     return HEALTHY, -1

@@ -1,0 +1,170 @@
+"""The stability map: knobs onto configs, the classification of a bounded run (stable, each
+failure kind the map finds, caught by the solver's own detector; the audit that would see a
+silent one), clear errors for a bad campaign block, and the campaign through the workflow."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import yaml
+
+from jetsph.config import ConfigError
+from jetsph.stability import KNOBS, campaign_points, check_campaign, point_config, run_point
+from jetsph.stability.knobs import stiffness
+
+KH = {"scene": "shear_layer", "heavy_phase": "upper", "steps": 200, "end": 2.0,
+      "set": {"scene": {"particles_across": 16}}}  # fmt: skip
+LAYER = {"scene": "stratified_layer", "heavy_phase": "liquid", "steps": 6000, "end": 1.0,
+         "set": {"scene": {"particles_across": 16}}}  # fmt: skip
+
+
+def campaign(**maps) -> dict:
+    return {
+        "type": "stability",
+        "bases": {"kh": KH},
+        "knobs": {"density_ratio": {"smoke": [1, 1000], "demo": [1], "full": [1]},
+                  "weber": {"smoke": [25], "demo": [25], "full": [25]}},
+        "maps": maps or {"m": {"base": "kh", "knobs": ["density_ratio", "weber"]}},
+    }  # fmt: skip
+
+
+def test_unknown_knob_is_an_error_naming_the_allowed_knobs():
+    block = campaign()
+    block["knobs"]["gravity"] = {"smoke": [1], "demo": [1], "full": [1]}
+    with pytest.raises(ConfigError) as err:
+        check_campaign("stab", block)
+    assert "campaigns.stab.knobs: unknown knob 'gravity'" in str(err.value)
+    for name in KNOBS:
+        assert name in str(err.value)
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda b: b["knobs"]["density_ratio"].update(smoke=[0.5]),
+         "knobs.density_ratio.smoke: 0.5 is not allowed; allowed: a number 1 <= value <= 10000"),
+        (lambda b: b["knobs"].update(cfl={"smoke": [2.0], "demo": [], "full": []}),
+         "knobs.cfl.smoke: 2.0 is not allowed; allowed: a number 0 < value <= 1"),
+        (lambda b: b["maps"]["m"].update(knobs=["density_ratio"]),
+         "maps.m.knobs: ['density_ratio']; allowed: two different knobs"),
+        (lambda b: b["maps"]["m"].update(base="nope"), "maps.m.base: 'nope'; allowed: ['kh']"),
+    ],
+    ids=["range", "schema-range", "one-knob", "unknown-base"],
+)  # fmt: skip
+def test_bad_campaign_blocks_name_the_field_and_what_is_allowed(edit, message):
+    block = campaign()
+    edit(block)
+    with pytest.raises(ConfigError, match="") as err:
+        check_campaign("stab", block)
+    assert message in str(err.value)
+
+
+def test_points_and_their_configs(tmp_path):
+    """One point per value pair, named by its knobs; the knobs land in the config: the light
+    phase at rho_heavy / ratio with the heavy phase's Tait stiffness and its own kinematic
+    viscosity, sigma from the Weber number, the step budget."""
+    block = campaign()
+    check_campaign("stab", block)
+    points = campaign_points(block, "smoke")
+    assert [p.name for p in points] == ["density_ratio-1_weber-25", "density_ratio-1000_weber-25"]
+    config = point_config(KH, points[1].settings, str(tmp_path))
+    heavy, light = config["phases"]
+    assert light["density"] == pytest.approx(heavy["density"] / 1000)
+    assert stiffness(light) == pytest.approx(stiffness(heavy))
+    assert light["viscosity"] / light["density"] == pytest.approx(1e-4)
+    sigma = config["physics"]["surface_tension"][0]["coefficient"]
+    assert sigma == pytest.approx(light["density"] * 1.0**2 * 1.0 / 25)
+    assert config["time"]["max_steps"] == 200 and config["output"]["directory"] == str(tmp_path)
+    both = point_config(
+        LAYER, {"background_pressure": 0.01, "slice_corrections": "radial_velocity"}, "o"
+    )
+    assert both["physics"]["background_pressure"] == pytest.approx(
+        0.01 * max(map(stiffness, both["phases"]))
+    )
+    on = {k: v["enabled"] for k, v in both["physics"]["slice_corrections"].items()}
+    assert on == {"curvature": False, "cylindrical_viscosity": False, "radial_velocity": True}
+
+
+def test_stable_point(tmp_path):
+    """The Kelvin-Helmholtz layer at its default settings: 200 steps, no failure."""
+    r = run_point(point_config(KH, {"density_ratio": 1000, "weber": 25}, str(tmp_path)))
+    assert (r.outcome, r.detected_by, r.step) == ("stable", "", 200)
+    assert r.max_mach < 0.1 and r.isolated == 0.0 and r.energy < 1.0
+
+
+def test_low_sound_speed_is_caught_by_the_mach_detector(tmp_path):
+    """c at 0.1 of the layer's (Mach 0.5 at the start): the map's silent failure (the run went
+    on with velocities 70 % above the physical ones and densities within 20 %) that the
+    solver's Mach detector now stops at the first check, with its diagnosis."""
+    r = run_point(point_config(KH, {"sound_speed_factor": 0.1}, str(tmp_path)))
+    assert (r.outcome, r.detected_by, r.step) == ("mach_exceeded", "solver", 0)
+    assert "run.max_mach = 0.3" in r.diagnosis and "Raise the phase's sound_speed" in r.diagnosis
+    assert (tmp_path / "failure.txt").read_text().strip() == r.diagnosis
+
+
+def test_the_audit_sees_a_failure_the_solver_is_told_to_miss(tmp_path):
+    """The same point with the solver's Mach limit out of the way: the audit's own measure
+    names it silent_mach (what the map showed before the detector existed)."""
+    config = point_config(KH, {"sound_speed_factor": 0.1}, str(tmp_path))
+    config["run"]["max_mach"] = 100.0
+    r = run_point(config, audit_interval=20)
+    assert (r.outcome, r.detected_by, r.step) == ("silent_mach", "audit", 20)
+
+
+def test_low_weber_number_is_caught_by_the_mach_detector(tmp_path):
+    """We = 0.1 (sigma 250 times the cut-off): the capillary currents pass Mach 0.3 at the
+    map's step 504 (32 per wavelength); at 16 per wavelength a few hundred steps."""
+    base = {**KH, "steps": 1000}
+    r = run_point(point_config(base, {"weber": 0.1}, str(tmp_path)))
+    assert (r.outcome, r.detected_by) == ("mach_exceeded", "solver"), r.diagnosis
+    assert 0 < r.step < 1000
+
+
+def test_gas_layer_without_artificial_viscosity_is_caught_leaving_the_domain(tmp_path):
+    """Ratio 1000, alpha = 0: the gas layer between the wall and the liquid goes unstable
+    (docs/numerics.md) and a gas particle goes through the wall: left_domain, with the
+    diagnosis naming the cure."""
+    r = run_point(point_config(LAYER, {"artificial_viscosity": 0.0}, str(tmp_path)))
+    assert (r.outcome, r.detected_by) == ("left_domain", "solver"), r.diagnosis
+    assert "physics.artificial_viscosity" in r.diagnosis and r.step < 6000
+
+
+def test_density_runaway_and_not_finite_are_classified(tmp_path):
+    """The other two solver kinds, by their health codes: a tight density limit, and a
+    fixed time step far beyond the acoustic limit (the state goes non-finite)."""
+    config = point_config(KH, {}, str(tmp_path / "a"))
+    config["run"]["max_density_deviation"] = 1e-4
+    r = run_point(config)
+    assert (r.outcome, r.detected_by) == ("density_runaway", "solver")
+    config = point_config(KH, {}, str(tmp_path / "b"))
+    config["time"]["dt"] = 0.05  # 70 x the acoustic limit
+    config["run"]["max_mach"] = 1e9
+    config["run"]["max_density_deviation"] = 1.0
+    r = run_point(config)
+    assert r.detected_by == "solver" and r.outcome in ("not_finite", "left_domain"), r.diagnosis
+    assert math.isfinite(r.time)
+
+
+def test_stability_campaign_through_the_workflow(tmp_path):
+    """Two points of one map end to end (resolve, simulate, table, heat map); a new knob value
+    adds only its point."""
+    pytest.importorskip("snakemake")
+    from test_workflow import CONFIG, copy_workflow, job_count, snakemake
+
+    config = yaml.safe_load(yaml.safe_dump(CONFIG))
+    config["scale"] = "smoke"
+    config["campaigns"] = {"stab": {**campaign(), "threads": 1}}
+    config["campaigns"]["stab"]["bases"]["kh"] = {**KH, "steps": 20}
+    config["campaigns"]["stab"]["knobs"]["weber"]["smoke"] = [25]
+    wf = copy_workflow(tmp_path, config)
+    snakemake(wf, "--cores", "2")
+    table = (wf / "results" / "stab" / "stability.csv").read_text().splitlines()
+    assert len(table) == 3 and table[0].startswith("scale,map,point")
+    assert all(",stable," in line for line in table[1:])
+    for ext in ("png", "pdf"):
+        assert (wf / "results" / "stab" / "maps" / f"m.{ext}").stat().st_size > 0
+    config["campaigns"]["stab"]["knobs"]["weber"]["smoke"] = [25, 0.3]
+    (wf / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+    out = snakemake(wf, "-n").stdout
+    assert job_count(out, "simulate_point") == 2 and "weber-0.3" in out

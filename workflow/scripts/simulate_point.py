@@ -1,0 +1,14 @@
+"""Run one stability point and write its outcome row (a failure is a result)."""
+
+import pandas as pd
+import yaml
+from common import log_to
+
+from jetsph.stability import run_point
+from jetsph.stability.runner import outcome_row
+
+log = log_to(snakemake)  # noqa: F821
+with open(snakemake.input[0]) as f:  # noqa: F821
+    point = yaml.safe_load(f)
+result = run_point(point["config"])
+pd.DataFrame([outcome_row(point, result)]).to_csv(snakemake.output[0], index=False)  # noqa: F821
