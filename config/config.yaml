@@ -90,16 +90,16 @@ campaigns:
         steps: 3000
         end: 1.0
     knobs:       # values per scale (the knobs and their units: docs/stability.md)
-      density_ratio:        {smoke: [1, 1000], demo: [1, 10, 100, 1000], full: [1, 3, 10, 30, 100, 300, 1000]}
-      weber:                {smoke: [0.1, 25], demo: [0.1, 0.3, 1, 25], full: [0.03, 0.1, 0.3, 1, 3, 25, 100]}
-      sound_speed_factor:   {smoke: [0.25, 1], demo: [0.1, 0.25, 0.5, 1], full: [0.1, 0.25, 0.5, 1, 2]}
-      background_pressure:  {smoke: [0], demo: [0, 0.002, 0.02, 0.2], full: [0, 0.002, 0.02, 0.2, 1]}
+      density_ratio:        {smoke: [1, 1000], demo: [1, 100, 1000], full: [1, 3, 10, 30, 100, 300, 1000]}
+      weber:                {smoke: [0.1], demo: [0.1, 0.3, 25], full: [0.03, 0.1, 0.3, 1, 3, 25, 100]}
+      sound_speed_factor:   {smoke: [1], demo: [0.1, 0.25, 1], full: [0.1, 0.25, 0.5, 1, 2]}
+      background_pressure:  {smoke: [0], demo: [0, 0.02, 0.2], full: [0, 0.002, 0.02, 0.2, 1]}
       cfl:                  {smoke: [0.25], demo: [0.25, 1.0], full: [0.1, 0.25, 0.5, 1.0]}
       viscous_factor:       {smoke: [0.125], demo: [0.125, 0.25, 0.5], full: [0.0625, 0.125, 0.25, 0.5]}
       capillary_factor:     {smoke: [1.0], demo: [0.25, 0.5, 1.0], full: [0.125, 0.25, 0.5, 1.0]}
       viscosity_ratio:      {smoke: [0.001], demo: [0.001, 0.1, 1], full: [0.0001, 0.001, 0.01, 0.1, 1]}
-      artificial_viscosity: {smoke: [0, 0.2], demo: [0, 0.05, 0.2], full: [0, 0.05, 0.1, 0.2, 0.5]}
-      slice_corrections:    {smoke: [none, all], demo: [none, curvature, cylindrical_viscosity, radial_velocity, all], full: [none, curvature, cylindrical_viscosity, radial_velocity, all]}
+      artificial_viscosity: {smoke: [0.2], demo: [0, 0.05, 0.2], full: [0, 0.05, 0.1, 0.2, 0.5]}
+      slice_corrections:    {smoke: [all], demo: [none, curvature, cylindrical_viscosity, radial_velocity, all], full: [none, curvature, cylindrical_viscosity, radial_velocity, all]}
     maps:        # pairs of knobs on a base; the other knobs at the base's values or `fixed`
       kh_ratio_weber:       {base: kh, knobs: [density_ratio, weber]}
       kh_sound_speed_cfl:   {base: kh, knobs: [sound_speed_factor, cfl]}

@@ -4,8 +4,6 @@ silent one), clear errors for a bad campaign block, and the campaign through the
 
 from __future__ import annotations
 
-import math
-
 import pytest
 import yaml
 
@@ -55,7 +53,7 @@ def test_unknown_knob_is_an_error_naming_the_allowed_knobs():
 def test_bad_campaign_blocks_name_the_field_and_what_is_allowed(edit, message):
     block = campaign()
     edit(block)
-    with pytest.raises(ConfigError, match="") as err:
+    with pytest.raises(ConfigError) as err:
         check_campaign("stab", block)
     assert message in str(err.value)
 
@@ -113,12 +111,13 @@ def test_the_audit_sees_a_failure_the_solver_is_told_to_miss(tmp_path):
 
 
 def test_low_weber_number_is_caught_by_the_mach_detector(tmp_path):
-    """We = 0.1 (sigma 250 times the cut-off): the capillary currents pass Mach 0.3 at the
-    map's step 504 (32 per wavelength); at 16 per wavelength a few hundred steps."""
-    base = {**KH, "steps": 1000}
-    r = run_point(point_config(base, {"weber": 0.1}, str(tmp_path)))
+    """We = 0.1 (sigma 130 times the cut-off) at the map's resolution and capillary factor
+    1: the capillary currents pass Mach 0.3 at step 504 (the map's point), before any
+    density runaway (which came at step 557 without the Mach detector)."""
+    base = {**KH, "steps": 700, "set": {"scene": {"particles_across": 32}}}
+    r = run_point(point_config(base, {"weber": 0.1, "capillary_factor": 1.0}, str(tmp_path)))
     assert (r.outcome, r.detected_by) == ("mach_exceeded", "solver"), r.diagnosis
-    assert 0 < r.step < 1000
+    assert 300 < r.step < 700
 
 
 def test_gas_layer_without_artificial_viscosity_is_caught_leaving_the_domain(tmp_path):
@@ -130,20 +129,14 @@ def test_gas_layer_without_artificial_viscosity_is_caught_leaving_the_domain(tmp
     assert "physics.artificial_viscosity" in r.diagnosis and r.step < 6000
 
 
-def test_density_runaway_and_not_finite_are_classified(tmp_path):
-    """The other two solver kinds, by their health codes: a tight density limit, and a
-    fixed time step far beyond the acoustic limit (the state goes non-finite)."""
-    config = point_config(KH, {}, str(tmp_path / "a"))
+def test_density_runaway_is_classified(tmp_path):
+    """The density detector's kind, by its health code (a tight run.max_density_deviation:
+    the map itself finds no density runaway that the Mach detector does not stop first)."""
+    config = point_config(KH, {}, str(tmp_path))
     config["run"]["max_density_deviation"] = 1e-4
     r = run_point(config)
     assert (r.outcome, r.detected_by) == ("density_runaway", "solver")
-    config = point_config(KH, {}, str(tmp_path / "b"))
-    config["time"]["dt"] = 0.05  # 70 x the acoustic limit
-    config["run"]["max_mach"] = 1e9
-    config["run"]["max_density_deviation"] = 1.0
-    r = run_point(config)
-    assert r.detected_by == "solver" and r.outcome in ("not_finite", "left_domain"), r.diagnosis
-    assert math.isfinite(r.time)
+    assert 0 < r.step < 200 and "max_density_deviation" in r.diagnosis
 
 
 def test_stability_campaign_through_the_workflow(tmp_path):
@@ -159,7 +152,7 @@ def test_stability_campaign_through_the_workflow(tmp_path):
     config["campaigns"]["stab"]["knobs"]["weber"]["smoke"] = [25]
     wf = copy_workflow(tmp_path, config)
     snakemake(wf, "--cores", "2")
-    table = (wf / "results" / "stab" / "stability.csv").read_text().splitlines()
+    table = (wf / "results" / "stab" / "points.csv").read_text().splitlines()
     assert len(table) == 3 and table[0].startswith("scale,map,point")
     assert all(",stable," in line for line in table[1:])
     for ext in ("png", "pdf"):

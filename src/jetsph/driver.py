@@ -286,7 +286,7 @@ class Simulation:
             self.t = target if land else self.t + dt
             self.step += 1
             if land or self.step % self.check_interval == 0:
-                self._checked_or_fail()
+                self.checked_or_fail()
             if self.probe_event.due(self.t):
                 self.probe_event.k += 1
                 self.probes.sample(self.t)
@@ -301,7 +301,8 @@ class Simulation:
                 last = now
                 self._progress(now - wall0, self.step - step0, t0, t_stop, dt)
 
-    def _checked_or_fail(self) -> None:
+    def checked_or_fail(self) -> None:
+        """check_health; on a failure also write failure.txt and the failing state."""
         try:
             self.check_health()
         except health.SimulationError as failure:
@@ -365,7 +366,7 @@ class Simulation:
             self.initialise()
             if self.probes is not None:
                 self.probes.sample(self.t)
-            self._checked_or_fail()
+            self.checked_or_fail()
             if self.snapshot_event.interval is not None:
                 self.write_snapshot()
         wall0 = time.perf_counter()

@@ -31,7 +31,7 @@ PATHS = {
     "point_row": "results/{campaign}/points/{map}/{point}/outcome.csv",
     "point_output": "results/{campaign}/points/{map}/{point}/output",
     "map_figure": "results/{campaign}/maps/{map}.png",
-    "stability_table": "results/{campaign}/stability.csv",
+    "stability_table": "results/{campaign}/points.csv",
 }
 ENV = "../envs/jetsph.yaml"  # the software of every rule (--sdm conda)
 

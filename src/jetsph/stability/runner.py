@@ -4,14 +4,16 @@ A point is *stable* when its run reaches its budget (time.max_steps steps or tim
 whichever comes first) with
 
 - no health failure of the solver (jetsph.health: non-finite state, a particle through a
-  wall, density beyond run.max_density_deviation, Mach number beyond run.max_mach,
-  interface break-up beyond run.max_isolated), checked at every step, and
-- a clean audit: every `audit_interval` steps and at the end the runner looks again with
-  its own, looser criteria (AUDIT), so that a failure the solver misses shows up in the map
-  as `silent_<kind>` instead of as stable.
+  wall, density beyond run.max_density_deviation, Mach number beyond run.max_mach),
+  checked at every step (run.check_interval), and
+- a clean audit: every `audit_interval` steps the runner measures the run itself (AUDIT:
+  Mach number, kinetic energy against what the scene can release, particles torn out of
+  their phase), so that a failure the solver misses shows up in the map as `silent_<kind>`
+  instead of as stable.
 
-The audit is the witness that the solver's detectors cover what the map finds; in the
-measured maps (docs/stability.md) it never fires.
+The audit is the witness that the solver's detectors cover what the map finds: the first
+runs of the map passed the health check at Mach numbers up to 0.86 (low sound speed, low
+Weber number), for which the solver now has its Mach detector (docs/stability.md).
 """
 
 from __future__ import annotations
@@ -44,7 +46,6 @@ AUDIT = {
     "isolated": 0.01,
 }
 OUTCOME_STABLE = "stable"
-AUDIT_KINDS = tuple(f"silent_{kind}" for kind in AUDIT)
 
 
 @dataclass
@@ -92,7 +93,8 @@ def isolated_share(sim: Simulation) -> float:
     nbr, count = ns.nbr[:n], ns.nbr_count[:n]
     phase, fluid = s["phase"][:n], s["kind"][:n] == FLUID
     listed = np.arange(nbr.shape[1])[None, :] < count[:, None]
-    own = (phase[nbr] == phase[:, None]) & listed & (nbr != np.arange(n)[:, None])
+    nbr = np.where(listed, nbr, np.arange(n)[:, None])  # unused slots: the particle itself
+    own = (phase[nbr] == phase[:, None]) & (nbr != np.arange(n)[:, None])
     alone = fluid & ~own.any(axis=1)
     shares = [alone[phase == p].sum() / max(1, (fluid & (phase == p)).sum()) for p in
               np.unique(phase[fluid])]  # fmt: skip
@@ -135,7 +137,7 @@ def run_point(config: dict, audit_interval: int = 200) -> PointResult:
     bound = max(energy_bound(sim), 1e-300)
     outcome, by, diagnosis = OUTCOME_STABLE, "", ""
     try:
-        sim.check_health()
+        sim.checked_or_fail()
         while sim.t < end and sim.step < budget_steps:
             sim.advance_to(end, min(audit_interval, budget_steps - sim.step))
             measures = audit(sim, bound)
