@@ -58,8 +58,11 @@ campaigns:
   # The stability map (docs/stability.md): each point is one small liquid/gas scene with
   # knobs set, run for at most `steps` steps / `end` s and classified stable, or by its
   # failure and the detector that caught it. One heat map per map, one CSV of all points.
-  # Off by default (the demo map takes about 10 min here); on for one command:
-  #   make stability   (or: snakemake --cores 2 --config 'campaigns={stability: {enabled: true}}')
+  # Off by default, so that the default campaign stays at about 8 min (the demo map alone
+  # took 10.4 min here, the smoke map 1.5 min); on, with the others off, for one command:
+  #   make stability [SCALE=smoke]
+  #   snakemake --cores 2 --configfile config/config.yaml config/stability.yaml
+  # (--config cannot switch it: Snakemake passes nested values as strings).
   stability:
     type: stability
     enabled: false

@@ -161,3 +161,18 @@ def test_stability_campaign_through_the_workflow(tmp_path):
     (wf / "config" / "config.yaml").write_text(yaml.safe_dump(config))
     out = snakemake(wf, "-n").stdout
     assert job_count(out, "simulate_point") == 2 and "weber-0.3" in out
+
+
+def test_workflow_config_error_for_an_unknown_knob(tmp_path):
+    """The campaign stops before any job with the knob's place and the allowed knobs."""
+    pytest.importorskip("snakemake")
+    from test_workflow import CONFIG, copy_workflow, snakemake
+
+    config = yaml.safe_load(yaml.safe_dump(CONFIG))
+    config["campaigns"]["stability"]["enabled"] = True
+    config["campaigns"]["stability"]["maps"]["kh_ratio_weber"]["knobs"] = ["ratio", "weber"]
+    proc = snakemake(copy_workflow(tmp_path, config), "-n", check=False)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "campaigns.stability.maps.kh_ratio_weber.knobs: unknown knob 'ratio'" in out
+    assert "allowed knobs: density_ratio, viscosity_ratio" in out
