@@ -33,7 +33,7 @@ class Knob:
     exclusive_minimum: bool = False
     choices: tuple[str, ...] = ()
 
-    def check(self, name: str, value: object) -> str | None:
+    def check(self, value: object) -> str | None:
         """Why `value` is not a value of this knob (None when it is)."""
         if self.choices:
             return None if value in self.choices else f"one of {list(self.choices)}"

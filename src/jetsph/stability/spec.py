@@ -60,7 +60,7 @@ def check_campaign(name: str, block: Mapping) -> None:
         spec = knob_named(knob, f"{where}.knobs")
         for scale in SCALES:
             for value in values.get(scale, []):
-                bad = spec.check(knob, value)
+                bad = spec.check(value)
                 if bad:
                     raise ConfigError(
                         f"{where}.knobs.{knob}.{scale}: {value!r} is not allowed; allowed: {bad}"
@@ -81,7 +81,7 @@ def check_campaign(name: str, block: Mapping) -> None:
                     f"{at}.knobs: {knob!r} has no values; allowed: {list(block['knobs'])}"
                 )
         for knob, value in spec.get("fixed", {}).items():
-            bad = knob_named(knob, f"{at}.fixed").check(knob, value)
+            bad = knob_named(knob, f"{at}.fixed").check(value)
             if bad or knob in pair:
                 raise ConfigError(
                     f"{at}.fixed.{knob}: {value!r}; allowed: {bad or 'a knob not mapped'}"
