@@ -118,6 +118,7 @@ class Simulation:
             capillary_pairs=tuple(self.phases.capillary_pairs()), fixed_dt=tc.get("dt"),
         )  # fmt: skip
         self.max_dev = run["max_density_deviation"]
+        self.max_mach = run["max_mach"]
         self.check_interval = run["check_interval"]
         self.progress_interval = run["progress_interval"]
         out = config["output"]
@@ -245,7 +246,14 @@ class Simulation:
         self.sync.check_count(self.store)
         try:
             health.check(
-                self.store, self.phases, self.max_dev, (lo, hi), self.step, self.t, self.u_max
+                self.store,
+                self.phases,
+                self.max_dev,
+                (lo, hi),
+                self.step,
+                self.t,
+                self.u_max,
+                self.max_mach,
             )
             failure = None
         except health.SimulationError as exc:
@@ -278,7 +286,7 @@ class Simulation:
             self.t = target if land else self.t + dt
             self.step += 1
             if land or self.step % self.check_interval == 0:
-                self._checked_or_fail()
+                self.checked_or_fail()
             if self.probe_event.due(self.t):
                 self.probe_event.k += 1
                 self.probes.sample(self.t)
@@ -293,7 +301,8 @@ class Simulation:
                 last = now
                 self._progress(now - wall0, self.step - step0, t0, t_stop, dt)
 
-    def _checked_or_fail(self) -> None:
+    def checked_or_fail(self) -> None:
+        """check_health; on a failure also write failure.txt and the failing state."""
         try:
             self.check_health()
         except health.SimulationError as failure:
@@ -357,7 +366,7 @@ class Simulation:
             self.initialise()
             if self.probes is not None:
                 self.probes.sample(self.t)
-            self._checked_or_fail()
+            self.checked_or_fail()
             if self.snapshot_event.interval is not None:
                 self.write_snapshot()
         wall0 = time.perf_counter()
