@@ -243,7 +243,8 @@ def test_killed_scene_run_continues_from_its_checkpoint(tmp_path):
     scenes["cases"]["couette"]["smoke"] = [20]
     wf = copy_workflow(tmp_path, config)
     run = wf / "results" / "scenes" / "runs" / "couette" / "n20"
-    kill_when(wf, lambda _: (run / "output" / "checkpoint_00000321.h5").exists())
+    # Killed at its first checkpoint (checkpoints rotate: waiting for one by name can miss it).
+    kill_when(wf, lambda _: any((run / "output").glob("checkpoint_*.h5")))
     assert not (run / "done.txt").exists()
     snakemake(wf, "--unlock")
     snakemake(wf, "--cores", "2")
