@@ -14,7 +14,7 @@ from jetsph.driver import Simulation
 from jetsph.integrator import TimeStepControl
 from jetsph.kernels.surface_tension import curvature_pass
 from jetsph.neighbours import NeighbourSearch
-from jetsph.particles import CORE_FIELDS, FieldSpec, ParticleStore
+from jetsph.particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
 
 
 def _half_plane_store(n: int = 16):
@@ -89,7 +89,7 @@ def test_colour_gradient_of_a_flat_interface_at_density_ratio_1000(make_config):
     sim.initialise()
     s, dx = sim.store, sim.setup.dx
     width = sim.setup.domain.hi[0] - sim.setup.domain.lo[0]
-    fluid = s["kind"] == 0
+    fluid = s["kind"] == FLUID
     total = {}
     for ph in (0, 1):
         m = fluid & (s["phase"] == ph)

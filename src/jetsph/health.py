@@ -12,7 +12,7 @@ from .kernels.integration import (
     NOT_FINITE,
     health_scan,
 )
-from .particles import KIND_NAMES, ParticleStore
+from .particles import ParticleStore, kind_name
 from .phases import PhaseTable
 
 #: Health code -> the name a SimulationError carries as `kind` (and the stability map shows).
@@ -57,7 +57,7 @@ def check(
     if code == HEALTHY:
         return
     ph = int(s["phase"][i])
-    particle_kind = KIND_NAMES[int(s["kind"][i])]
+    particle_kind = kind_name(int(s["kind"][i]))
     where = (
         f"step {step}, t = {t:.6g} s: particle {int(s['gid'][i])} ({particle_kind}, phase "
         f"{phases.names[ph]!r}) at ({s['x'][i]:.6g}, {s['y'][i]:.6g}) m"

@@ -1,4 +1,4 @@
-"""Particle storage as a struct of arrays, with kind and phase tags.
+"""Particle storage as a struct of arrays, with capability and phase tags.
 
 Only the fields that the scene's models ask for are allocated (PySDM's builder idea): the
 store is built from a set of FieldSpec. Every field is a buffer of `capacity` entries of which
@@ -13,12 +13,34 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# Particle kinds: fluid particles move; wall particles are fixed and get their fields
-# from the wall pass (Adami, Hu & Adams 2012).
-FLUID = 0
-WALL_NO_SLIP = 1
-WALL_FREE_SLIP = 2
+# Particle capabilities: the `kind` field is a set of bits saying what a particle does, and
+# kernels test those (kernels/capabilities.py), never a particle's name. Fluid particles
+# carry fluid state (density by Eq. 6, seen by walls, interfaces and probes), move and are
+# accelerated by the force pass; wall particles are fixed and get their fields from the wall
+# pass (Adami, Hu & Adams 2012); no-slip walls also exert viscous shear.
+FLUID_STATE = 1  # density by summation (Eq. 6); a neighbour that walls and interfaces see
+MOVES = 2  # position advanced with its velocity (drift)
+ACCELERATES = 4  # velocity advanced with the force pass's acceleration (kick)
+WALL = 8  # pressure, density and velocity from the wall pass
+NO_SLIP = 16  # exerts viscous shear (with the wall's mirrored velocity)
+BUFFER = 32  # belongs to an inflow or outflow buffer, which creates or removes it
+FLUID = FLUID_STATE | MOVES | ACCELERATES
+WALL_NO_SLIP = WALL | NO_SLIP
+WALL_FREE_SLIP = WALL
 KIND_NAMES = {FLUID: "fluid", WALL_NO_SLIP: "no-slip wall", WALL_FREE_SLIP: "free-slip wall"}
+
+
+def kind_name(kind: int) -> str:
+    """A readable name of a capability set (for diagnoses)."""
+    if kind in KIND_NAMES:
+        return KIND_NAMES[kind]
+    bits = ("fluid state", "moves", "accelerates", "wall", "no-slip", "buffer")
+    return "+".join(b for i, b in enumerate(bits) if kind & (1 << i)) or "inert"
+
+
+def fluid_mask(kind: np.ndarray) -> np.ndarray:
+    """Particles that carry fluid state (numpy mask)."""
+    return (kind & FLUID_STATE) != 0
 
 
 @dataclass(frozen=True)
@@ -29,6 +51,7 @@ class FieldSpec:
     dtype: str = "float64"
     state: bool = False  # saved in checkpoints (the rest is recomputed each step)
     doc: str = ""
+    fill: float = 0  # value of a new slot
 
 
 # Fields every scene has: state of the integrator plus what the first passes compute.
@@ -40,7 +63,9 @@ CORE_FIELDS = (
     FieldSpec("ax", state=True, doc="acceleration x [m/s^2] of the last force pass"),
     FieldSpec("ay", state=True, doc="acceleration y [m/s^2]"),
     FieldSpec("m", state=True, doc="mass per unit depth [kg/m]"),
-    FieldSpec("kind", "int8", state=True, doc="FLUID, WALL_NO_SLIP or WALL_FREE_SLIP"),
+    FieldSpec(
+        "kind", "int8", state=True, doc="capability bits (FLUID, WALL_NO_SLIP, ...)", fill=FLUID
+    ),
     FieldSpec("phase", "int8", state=True, doc="index into the phase table"),
     FieldSpec("gid", "int64", state=True, doc="global id: the particle's index at the start"),
     FieldSpec("rho", doc="density [kg/m^3] (Eq. 6; walls: from the wall pressure)"),
@@ -60,7 +85,7 @@ class ParticleStore:
             self.specs[spec.name] = spec
         self.n = int(n)
         self._buffers: dict[str, np.ndarray] = {
-            name: np.zeros(self.n, dtype=spec.dtype) for name, spec in self.specs.items()
+            name: np.full(self.n, spec.fill, dtype=spec.dtype) for name, spec in self.specs.items()
         }
         # One reorder buffer per dtype, reused by every field (no allocation per step).
         self._scratch = {
@@ -93,7 +118,7 @@ class ParticleStore:
         if n > self.capacity:
             capacity = max(n, self.capacity + self.capacity // 4)
             for name, old in self._buffers.items():
-                new = np.zeros(capacity, dtype=old.dtype)
+                new = np.full(capacity, self.specs[name].fill, dtype=old.dtype)
                 new[: self.n] = old[: self.n]
                 self._buffers[name] = new
             self._scratch = {dt: np.empty(capacity, dtype=dt) for dt in self._scratch}

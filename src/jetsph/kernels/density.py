@@ -2,8 +2,8 @@
 
 from numba import njit, prange
 
-from ..particles import FLUID
 from . import FASTMATH
+from .capabilities import has_fluid_state
 from .cells import wrap_delta
 from .eos import tait_pressure
 from .quintic import w_value
@@ -21,7 +21,7 @@ def density_pass(
     inv_h2 = inv_h * inv_h
     w_self = w_value(0.0, inv_h2)
     for i in prange(x.shape[0]):
-        if kind[i] != FLUID:
+        if not has_fluid_state(kind[i]):
             continue
         s = w_self
         for j in range(nbr_count[i]):

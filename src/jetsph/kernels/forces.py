@@ -48,8 +48,8 @@ from functools import cache
 
 from numba import njit, prange
 
-from ..particles import FLUID, WALL_FREE_SLIP
 from . import FASTMATH
+from .capabilities import accelerates, exerts_shear, has_fluid_state
 from .cells import wrap_delta
 from .quintic import f_value, w_value
 
@@ -96,7 +96,7 @@ def make_force_pass(
         inv_h2 = inv_h * inv_h
         inv_w_dx = 1.0 / w_value(1.0, inv_h2)  # h = dx
         for i in prange(x.shape[0]):
-            if kind[i] != FLUID:
+            if not accelerates(kind[i]):
                 continue
             pa = p[i]
             rhoa = rho[i]
@@ -142,8 +142,8 @@ def make_force_pass(
                         * 2.0 * rhoa * rhob * inv_rho_sum * vb * F
                     )  # fmt: skip
                 # Free-slip walls exert no shear (Adami et al. 2012).
-                if viscous and (not has_walls or kind[k] != WALL_FREE_SLIP):
-                    mub = (mu_p[k] if kind[k] == FLUID else mua) if cross else mu[phase[k]]
+                if viscous and (not has_walls or exerts_shear(kind[k])):
+                    mub = (mu_p[k] if has_fluid_state(kind[k]) else mua) if cross else mu[phase[k]]
                     # rhoa rhob / (rhoa + rhob) (nu_a + nu_b) of Eq. 10, with one division
                     mu_ab = (rhob * mua + rhoa * mub) * inv_rho_sum
                     if monaghan:
@@ -162,7 +162,7 @@ def make_force_pass(
                 if (
                     surface_tension
                     and curved
-                    and kind[k] == FLUID
+                    and has_fluid_state(kind[k])
                     and (nx[k] != 0.0 or ny[k] != 0.0)
                     and (phase[k] == pha or phase[k] == q)  # noqa: PLR1714 (numba)
                 ):

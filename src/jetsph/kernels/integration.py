@@ -5,19 +5,21 @@ import math
 import numpy as np
 from numba import njit
 
-from ..particles import FLUID
+from .capabilities import accelerates, has_fluid_state, moves
 from .cells import wrap_coordinate
 
 
 @njit(cache=True)
 def kick_drift(kind, x, y, u, v, ax, ay, dt, origin_x, origin_y, period_x, period_y):
-    """u += dt/2 a, then x += dt u, for fluid particles; wrap periodic coordinates."""
+    """u += dt/2 a for accelerated particles, then x += dt u for moving ones; wrap periodic
+    coordinates."""
     half = 0.5 * dt
     for i in range(x.shape[0]):
-        if kind[i] != FLUID:
+        if not moves(kind[i]):
             continue
-        u[i] += half * ax[i]
-        v[i] += half * ay[i]
+        if accelerates(kind[i]):
+            u[i] += half * ax[i]
+            v[i] += half * ay[i]
         x[i] = wrap_coordinate(x[i] + dt * u[i], origin_x, period_x)
         y[i] = wrap_coordinate(y[i] + dt * v[i], origin_y, period_y)
 
@@ -30,7 +32,7 @@ def shift_particles(kind, x, y, u, v, gc, coeff, max_shift, origin_x, origin_y, 
     gc holds grad C in columns 0-1 and grad u (du/dx, du/dy, dv/dx, dv/dy) in columns 2-5.
     """
     for i in range(x.shape[0]):
-        if kind[i] != FLUID:
+        if not accelerates(kind[i]):
             continue
         sx = -coeff * gc[i, 0]
         sy = -coeff * gc[i, 1]
@@ -46,31 +48,33 @@ def shift_particles(kind, x, y, u, v, gc, coeff, max_shift, origin_x, origin_y, 
 
 @njit(cache=True)
 def damp_velocities(kind, u, v, factor):
-    """u <- factor u for fluid particles (the damped start)."""
+    """u <- factor u for accelerated particles (the damped start)."""
     for i in range(u.shape[0]):
-        if kind[i] == FLUID:
+        if accelerates(kind[i]):
             u[i] *= factor
             v[i] *= factor
 
 
 @njit(cache=True)
 def kick(kind, u, v, ax, ay, dt):
-    """Second half kick: u += dt/2 a for fluid particles."""
+    """Second half kick: u += dt/2 a for accelerated particles."""
     half = 0.5 * dt
     for i in range(u.shape[0]):
-        if kind[i] == FLUID:
+        if accelerates(kind[i]):
             u[i] += half * ax[i]
             v[i] += half * ay[i]
 
 
 @njit(cache=True)
 def max_speed_and_acceleration(kind, u, v, ax, ay):
-    """(max |u|, max |a|) over fluid particles, for the time-step limits."""
+    """(max |u| over moving particles, max |a| over accelerated ones), for the time-step
+    limits."""
     u2 = 0.0
     a2 = 0.0
     for i in range(u.shape[0]):
-        if kind[i] == FLUID:
+        if moves(kind[i]):
             u2 = max(u2, u[i] * u[i] + v[i] * v[i])
+        if accelerates(kind[i]):
             a2 = max(a2, ax[i] * ax[i] + ay[i] * ay[i])
     return math.sqrt(u2), math.sqrt(a2)
 
@@ -100,7 +104,7 @@ def health_scan(
     """
     mach2, fastest = max_mach * max_mach, -1
     for i in range(x.shape[0]):
-        if kind[i] != FLUID:
+        if not has_fluid_state(kind[i]):
             continue
         if not (
             np.isfinite(x[i]) and np.isfinite(y[i]) and np.isfinite(u[i])

@@ -9,7 +9,7 @@ that ranks of a decomposed run can add theirs before dividing.
 
 from numba import njit, prange
 
-from ..particles import FLUID
+from .capabilities import has_fluid_state
 from .cells import CELL_REACH, wrap_delta
 from .quintic import w_value
 
@@ -49,7 +49,7 @@ def probe_sums(
                     continue
                 cell = gy * nx + gx
                 for k in range(cell_start[cell], cell_start[cell + 1]):
-                    if kind[k] != FLUID or (check_owner and owner[k] != rank):
+                    if not has_fluid_state(kind[k]) or (check_owner and owner[k] != rank):
                         continue
                     dx = wrap_delta(px[p] - x[k], period_x)
                     dy = wrap_delta(py[p] - y[k], period_y)

@@ -21,8 +21,8 @@ isolated particle gets gdot = 0 and the zero-shear viscosity mu0.
 
 from numba import njit, prange
 
-from ..particles import FLUID, WALL_NO_SLIP
 from . import FASTMATH
+from .capabilities import exerts_shear, has_fluid_state
 from .cells import wrap_delta
 from .quintic import f_value
 from .surface_tension import CONDITION  # det M / tr(M)^2 below which M is not inverted
@@ -45,7 +45,7 @@ def velocity_gradient_pass(
     viscosity (Cross phases, Eq. 1; other phases their constant mu, without any gradient);
     with `cylindrical`, du/dy and dv/dy for the cylindrical Laplacian (Eq. 15)."""
     for i in prange(x.shape[0]):
-        if kind[i] != FLUID:
+        if not has_fluid_state(kind[i]):
             continue
         ph = phase[i]
         need = cylindrical or (cross and is_cross[ph])
@@ -64,7 +64,7 @@ def velocity_gradient_pass(
         gyy = 0.0
         for j in range(nbr_count[i]):
             k = nbr[i, j]
-            if kind[k] != FLUID and kind[k] != WALL_NO_SLIP:
+            if not exerts_shear(kind[k]):
                 continue
             dx = wrap_delta(x[i] - x[k], period_x)
             dy = wrap_delta(y[i] - y[k], period_y)
@@ -108,6 +108,6 @@ def max_kinematic_viscosity(kind, mu, rho):
     """max over fluid particles of mu_a / rho_a, for the viscous time-step limit."""
     out = 0.0
     for i in range(kind.shape[0]):
-        if kind[i] == FLUID:
+        if has_fluid_state(kind[i]):
             out = max(out, mu[i] / rho[i])
     return out

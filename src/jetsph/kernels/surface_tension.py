@@ -34,8 +34,8 @@ curvature across the interface and applies Eq. 8c.
 
 from numba import njit, prange
 
-from ..particles import FLUID
 from . import FASTMATH
+from .capabilities import has_fluid_state
 from .cells import wrap_delta
 from .quintic import f_value
 
@@ -54,7 +54,7 @@ def colour_gradient_pass(
         cy[i] = 0.0
         nx[i] = 0.0
         ny[i] = 0.0
-        if kind[i] != FLUID:
+        if not has_fluid_state(kind[i]):
             continue
         ph = phase[i]
         q = partner[ph]
@@ -67,7 +67,7 @@ def colour_gradient_pass(
         sy = 0.0
         for j in range(nbr_count[i]):
             k = nbr[i, j]
-            if kind[k] != FLUID or phase[k] != q:
+            if not has_fluid_state(kind[k]) or phase[k] != q:
                 continue
             dx = wrap_delta(x[i] - x[k], period_x)
             dy = wrap_delta(y[i] - y[k], period_y)
@@ -108,7 +108,7 @@ def curvature_pass(
         kappa[i] = 0.0
         nxa = nx[i]
         nya = ny[i]
-        if kind[i] != FLUID or (nxa == 0.0 and nya == 0.0):
+        if not has_fluid_state(kind[i]) or (nxa == 0.0 and nya == 0.0):
             continue
         pha = phase[i]
         q = partner[pha]
@@ -122,7 +122,7 @@ def curvature_pass(
         gyy = 0.0
         for j in range(nbr_count[i]):
             k = nbr[i, j]
-            if kind[k] != FLUID:
+            if not has_fluid_state(kind[k]):
                 continue
             phb = phase[k]
             nxb = nx[k]

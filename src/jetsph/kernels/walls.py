@@ -10,8 +10,8 @@ Walls here move at a constant prescribed velocity, so a_w = 0.
 
 from numba import njit, prange
 
-from ..particles import FLUID, WALL_NO_SLIP
 from . import FASTMATH
+from .capabilities import has_fluid_state, is_no_slip, is_wall
 from .cells import wrap_delta
 from .eos import tait_density
 from .quintic import w_value
@@ -25,7 +25,7 @@ def wall_pass(
     """Set p, rho, vol and the viscous velocity (u, v) of every wall particle."""
     inv_h2 = inv_h * inv_h
     for i in prange(x.shape[0]):
-        if kind[i] == FLUID:
+        if not is_wall(kind[i]):
             continue
         sw = 0.0
         sp = 0.0
@@ -35,7 +35,7 @@ def wall_pass(
         sv = 0.0
         for j in range(nbr_count[i]):
             k = nbr[i, j]
-            if kind[k] != FLUID:
+            if not has_fluid_state(kind[k]):
                 continue
             dx = wrap_delta(x[i] - x[k], period_x)
             dy = wrap_delta(y[i] - y[k], period_y)
@@ -58,7 +58,7 @@ def wall_pass(
         p[i] = pw
         rho[i] = tait_density(pw, rho0[ph], sound_speed[ph], gamma[ph], p_back)
         vol[i] = m[i] / rho[i]
-        if kind[i] == WALL_NO_SLIP:
+        if is_no_slip(kind[i]):
             u[i] = 2.0 * u_wall[i] - ut
             v[i] = 2.0 * v_wall[i] - vt
         else:

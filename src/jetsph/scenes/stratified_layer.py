@@ -15,6 +15,7 @@ import numpy as np
 
 from ..domain import Domain
 from ..kernels.eos import tait_density
+from ..particles import fluid_mask
 from .base import (
     WALL_LAYERS,
     WALL_SCHEMA,
@@ -86,7 +87,7 @@ def build(config: Mapping) -> SceneSetup:
         parts["m"][mask] = vol * np.array(
             [tait_density(q, c["density"], c["sound_speed"], c["gamma"], p_back) for q in p[mask]]
         )
-    fluid = parts["kind"] == 0
+    fluid = fluid_mask(parts["kind"])
     rng = np.random.default_rng(1)
     amp = float(sc["perturbation"]) / np.sqrt(2.0)
     parts["u"] = np.where(fluid, amp * rng.standard_normal(len(y)), 0.0)

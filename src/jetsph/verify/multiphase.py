@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..driver import Simulation
+from ..particles import fluid_mask
 from .shape import radius_spread
 
 # Density ratio 1: the ambient phase gets the droplet's density, sound speed and viscosity.
@@ -195,11 +196,11 @@ def stratified_layer(steps: int, case_config) -> Callable[[int, Path], dict]:
         crossed, u_max, energies = 0.0, 0.0, []
         t0 = time.perf_counter()
         sim.initialise()
-        f = s["kind"] == 0
+        f = fluid_mask(s["kind"])
         energies.append(0.5 * float(np.sum(s["m"][f] * (s["u"][f] ** 2 + s["v"][f] ** 2))))
         for _ in range(20):
             sim.advance_to(math.inf, max_steps=steps // 20)
-            f = s["kind"] == 0
+            f = fluid_mask(s["kind"])
             low = (s["phase"] == info["lower_phase"]) & f
             up = (s["phase"] == info["upper_phase"]) & f
             crossed = max(crossed, (s["y"][low].max() - yi) / dx, (yi - s["y"][up].min()) / dx)
