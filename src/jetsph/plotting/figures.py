@@ -1,5 +1,6 @@
 """Figures of the paper's kind: particle snapshots (Figs. 6, 11, 14), probe signals with their
-CSD (Figs. 8-10), field profiles against x (Fig. 17) and the Cross viscosity curve (Fig. 2).
+CSD (Figs. 8-10), field profiles against x (Fig. 17), the Cross viscosity curve (Fig. 2) and
+the atomizer's domain (Fig. 5).
 
 Each function draws on a matplotlib Figure with the Agg canvas (no pyplot, no display),
 saves ``<base>.png`` and ``<base>.pdf`` side by side, atomically, and returns both paths.
@@ -25,6 +26,7 @@ __all__ = [
     "L2_CROSS",
     "cross_curve_figure",
     "cross_viscosity",
+    "domain_figure",
     "probe_figure",
     "profile_figure",
     "save_figure",
@@ -147,4 +149,47 @@ def cross_curve_figure(
     label = f"Cross: mu0 {mu0:g}, mu_inf {mu_inf:g} Pa s, tau {tau:g} s, m {m:g}"
     ax.set(xlabel="shear rate [1/s]", ylabel="viscosity [Pa s]", title=label)
     ax.grid(True, which="both", lw=0.3)
+    return save_figure(fig, base)
+
+
+def domain_figure(
+    layout,
+    base: str | os.PathLike[str],
+    *,
+    probes: np.ndarray | None = None,
+    title: str | None = None,
+) -> tuple[Path, Path]:
+    """The atomizer's domain as the paper's Fig. 5: the particles of an atomizer.geometry
+    Layout by region (fluid, no-slip and slip walls, separator, buffers), the inlets and the
+    outlet as lines, the probes as dots; left the whole domain, right the nozzle exit."""
+    from ..atomizer import geometry as geo
+
+    fig = Figure(figsize=(12.0, 5.2), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = [fig.add_subplot(1, 2, k + 1) for k in range(2)]
+    colours = {geo.LIQUID: "tab:blue", geo.GAS: "0.88", geo.NO_SLIP_WALL: "k",
+               geo.SLIP_WALL: "tab:brown", geo.LIP: "tab:red", geo.INLET_LIQUID: "tab:cyan",
+               geo.INLET_GAS: "tab:orange", geo.INLET_COFLOW: "tab:green",
+               geo.OUTLET: "tab:purple"}  # fmt: skip
+    line_colours = {"parabolic": "tab:cyan", "power_law": "tab:orange",
+                    "uniform": "tab:green", "outflow": "tab:purple"}  # fmt: skip
+    g = layout.geometry
+    zoom = (-2.0 * g.r_g * MM, (3.0 * g.r_g) * MM, -1.6 * g.r_g * MM, 1.6 * g.r_g * MM)
+    for k, ax in enumerate(axes):
+        size = 0.3 if k == 0 else 4.0
+        for code, colour in colours.items():
+            pick = layout.region == code
+            if pick.any():
+                ax.scatter(layout.x[pick] * MM, layout.y[pick] * MM, s=size, lw=0, c=colour,
+                           label=geo.REGION_NAMES[code] if k == 0 else None)  # fmt: skip
+        for b in layout.boundaries:
+            (x0, y0), (x1, y1) = b.origin, b.end
+            ax.plot([x0 * MM, x1 * MM], [y0 * MM, y1 * MM], c=line_colours[b.profile], lw=2.0)
+        if probes is not None and len(probes):
+            ax.scatter(probes[:, 0] * MM, probes[:, 1] * MM, s=6 if k else 2, c="tab:red",
+                       marker="o", label="probes" if k == 0 else None)  # fmt: skip
+        ax.set(aspect="equal", xlabel="x [mm]", ylabel="y [mm]")
+    axes[1].set(xlim=zoom[:2], ylim=zoom[2:], title="nozzle exit and probes")
+    axes[0].set(title=title or "domain")
+    fig.legend(loc="outside lower center", ncols=5, markerscale=6.0, fontsize="small")
     return save_figure(fig, base)

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from . import (
+    atomizer,
     couette,
     hydrostatic,
     liquid_sheet,
@@ -22,6 +23,7 @@ from . import (
 from .droplet import square_droplet, static_droplet
 
 SCENES: dict[str, Any] = {
+    "atomizer": atomizer,
     "couette": couette,
     "hydrostatic": hydrostatic,
     "liquid_sheet": liquid_sheet,

@@ -1,0 +1,105 @@
+# The atomizer cases of the paper (Table 2) and the scales they run at (atomizer/cases.py).
+# A new case is a new entry under `cases`; a new liquid a new entry under `liquids`. SI units.
+
+liquids:                       # Table 1
+  L1:                          # glycerol/water, Newtonian
+    density: 1233.0
+    viscosity: 0.200
+    surface_tension: 0.0636
+  L2:                          # CMC, shear-thinning (Cross, Eq. 1)
+    density: 1006.0
+    cross: {mu0: 0.420, mu_inf: 0.018, tau: 6.02e-3, m: 0.630}   # tau, m: see docs (SPEC)
+    apparent_viscosity: 0.151  # Table 1, for Re_l only
+    surface_tension: 0.0689
+
+gas:
+  viscosity: 1.8e-5            # air; Table 2's Re_g implies 1.32e-5 (jetsph info shows both)
+  profile_exponent: 7.0        # the turbulent mean profile of the gas inlet: the 1/7 law
+
+# The sound speeds follow from the inflow: c_gas = sound_speed_factor x the largest inflow
+# speed, c_liquid = c_gas sqrt(rho_g / rho_l) (one Tait stiffness for both phases,
+# docs/numerics.md), at least sound_speed_factor x the liquid's peak. The background pressure
+# is background_factor x rho_g u_max^2 (the gas's dynamic pressure, so every pressure stays
+# positive).
+sound_speed_factor: 10.0
+background_factor: 1.0
+
+# Particle-steps per second on one thread used for the cost estimate of `jetsph info`:
+# the droplet's (README, 40 000 particles), until the atomizer's own is measured.
+speed: 1.46e+6
+
+# Table 2. liquid_velocity: the paper gives M, not U_l; U_l = U_g sqrt(rho_g / (rho_l M))
+# rounded to 3 digits is 0.85-0.88 m/s (one liquid flow rate, about 2.7 ml/s), and M, L_c and
+# GLR are computed from it. paper: Table 2's numbers and the Dimotakis velocity of the text.
+cases:
+  A:
+    pressure: 1.0e+5
+    gas_density: 1.20
+    gas_velocity: 58.3
+    liquid: L1
+    liquid_velocity: 0.857
+    coflow_velocity: 10.0
+    spacings: [2.0e-5]
+    paper: {Re_g: 17.0e+3, We: 125, GLR: 0.4, M: 4.5, U_D: 2.59}
+  B:
+    pressure: 7.0e+5
+    gas_density: 8.43
+    gas_velocity: 58.3
+    liquid: L1
+    liquid_velocity: 0.866
+    coflow_velocity: 10.0
+    spacings: [2.0e-5]
+    paper: {Re_g: 119.0e+3, We: 874, GLR: 2.8, M: 31, U_D: 5.24}
+  C:
+    pressure: 11.0e+5
+    gas_density: 13.25
+    gas_velocity: 58.3
+    liquid: L1
+    liquid_velocity: 0.863
+    coflow_velocity: 10.0
+    spacings: [2.0e-5]
+    paper: {Re_g: 187.0e+3, We: 1375, GLR: 4.4, M: 49, U_D: 6.25}
+  D:
+    pressure: 1.0e+5
+    gas_density: 1.20
+    gas_velocity: 72.8
+    liquid: L2
+    liquid_velocity: 0.878
+    coflow_velocity: 10.0
+    spacings: [2.0e-5]
+    paper: {Re_g: 21.2e+3, We: 181, GLR: 0.6, M: 8.2, U_D: 3.28}
+  E:
+    pressure: 11.0e+5
+    gas_density: 13.25
+    gas_velocity: 58.3
+    liquid: L2
+    liquid_velocity: 0.850
+    coflow_velocity: 10.0
+    spacings: [2.0e-5, 1.0e-5]
+    paper: {Re_g: 187.0e+3, We: 1269, GLR: 5.5, M: 62, U_D: 6.8}
+
+# Scales of the same scene: spacing_factor multiplies the case's spacings (smoke: only the
+# coarsest); `scene` overrides the paper geometry of the scene's defaults; probes sampled
+# every probe_interval (2 us: delays of 10 us are resolved to a fifth).
+scales:
+  smoke:                       # CI: seconds, every feature on
+    spacing_factor: 10.0
+    coarsest_only: true
+    scene: {cavity_length: 8.0e-3, cavity_height: 6.0e-3, coflow_height: 2.0e-3}
+    end: 1.0e-4
+    probe_interval: 1.0e-6
+    snapshot_interval: 5.0e-5
+  demo:                        # the campaign on this machine (provisional: cost from info)
+    spacing_factor: 10.0
+    coarsest_only: false
+    scene: {cavity_length: 1.6e-2, cavity_height: 1.0e-2, coflow_height: 4.0e-3}
+    end: 5.0e-3
+    probe_interval: 2.0e-6
+    snapshot_interval: 5.0e-4
+  paper:                       # Table 2 resolutions, the full domain, 45 ms (a cluster)
+    spacing_factor: 1.0
+    coarsest_only: false
+    scene: {}
+    end: 4.5e-2
+    probe_interval: 2.0e-6
+    snapshot_interval: 1.0e-3

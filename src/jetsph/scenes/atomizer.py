@@ -1,0 +1,251 @@
+"""The twin-fluid atomizer (paper Fig. 1 and 5): a liquid jet sheared by a coaxial gas
+stream from its annulus, discharging into a cavity with slip side walls, an entrainment
+co-flow and a pressure outlet. Geometry and layout in atomizer/geometry.py, cases A-E in
+atomizer/cases.yaml (`jetsph info CASE`).
+
+Start: the cavity full of gas at rest, the ducts primed with their inflow profiles (liquid
+laminar, gas the power-law turbulent mean profile). Physics: the liquid (Newtonian or Cross,
+Eq. 1) with surface tension, the 2D-slice corrections of Eq. 14-16 with L_c = 6 D_l/sqrt(M)
+from the scene's velocities and the phases' densities, the core's default formulation.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from ..atomizer import geometry as geo
+from ..atomizer.numbers import (
+    LAMINAR_PEAK,
+    inflow_profile,
+    momentum_flux_ratio,
+    potential_core_length,
+    power_law_peak,
+)
+from ..config import ConfigError
+from ..domain import Domain
+from ..models import SliceCurvature
+from ..particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
+from ..probes import probe_points
+from .base import (
+    BYTES_PER_PARTICLE,
+    WALL_LAYERS,
+    SceneSetup,
+    common_models,
+    lattice_volume,
+    phase_named,
+    physical_memory,
+)
+
+_LENGTH = {"type": "number", "exclusiveMinimum": 0}
+_DESCRIPTIONS = {
+    "liquid_diameter": "liquid duct diameter D_l [m]",
+    "separator_thickness": "separator (lip) thickness e_s between liquid and gas [m]",
+    "gas_height": "gas annulus height H_g [m]",
+    "liquid_duct_length": "liquid duct length upstream of the exit [m] (paper: 1 D_l)",
+    "gas_duct_length": "gas duct length upstream of the exit [m] (paper: 6 D_l)",
+    "nozzle_wall": "nozzle wall thickness outside the annulus [m]",
+    "tip_land": "flat face of the nozzle tip at the exit, outside the annulus [m]",
+    "nozzle_protrusion": "nozzle tip downstream of the cavity's back wall [m]",
+    "cavity_length": "cavity length from its back wall to the outlet [m]",
+    "cavity_height": "cavity half-height at its back wall [m]",
+    "coflow_height": "co-flow slit height H_e on each side [m]",
+}
+SCHEMA = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["type", "spacing", "liquid_velocity", "gas_velocity"],
+    "properties": {
+        "type": {"const": "atomizer"},
+        "spacing": {**_LENGTH, "description": "particle spacing dx = h [m]"},
+        **{k: {**_LENGTH, "default": geo.PAPER_GEOMETRY[k], "description": d}
+           for k, d in _DESCRIPTIONS.items()},
+        "chamfer_angle": {
+            "type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 90,
+            "default": geo.PAPER_GEOMETRY["chamfer_angle"],
+            "description": "chamfer of the nozzle tip from the axis [deg], 0 < angle < 90",
+        },
+        "cavity_half_angle": {
+            "type": "number", "minimum": 0, "exclusiveMaximum": 60,
+            "default": geo.PAPER_GEOMETRY["cavity_half_angle"],
+            "description": "opening half-angle of the cavity's slip side walls [deg]"
+            " (the paper: larger than the jet's 15)",
+        },
+        "liquid_velocity": {
+            "type": "number", "exclusiveMinimum": 0,
+            "description": "bulk liquid velocity U_l [m/s] (laminar inflow profile)",
+        },
+        "gas_velocity": {
+            "type": "number", "exclusiveMinimum": 0,
+            "description": "bulk gas velocity U_g [m/s] (power-law turbulent mean profile)",
+        },
+        "coflow_velocity": {
+            "type": "number", "minimum": 0, "default": 10.0,
+            "description": "entrainment co-flow velocity u_e through the slits [m/s]",
+        },
+        "gas_profile_exponent": {
+            "type": "number", "minimum": 1, "maximum": 20, "default": 7.0,
+            "description": "n of the gas inlet's power-law mean profile (7: the 1/7 law)",
+        },
+        "outlet_pressure": {
+            "type": "number", "default": 0.0,
+            "description": "outlet pressure above the background pressure [Pa] (the ambient"
+            " pressure of a case enters through the gas density)",
+        },
+        "liquid_phase": {"type": "string", "description": "phase of the liquid (default: first)"},
+        "gas_phase": {"type": "string", "description": "phase of the gas (default: second)"},
+    },
+}  # fmt: skip
+
+SOUND_SPEED_FACTOR = 10.0  # c >= 10 u_max (the weakly-compressible rule)
+
+
+def phases_of(config: Mapping) -> tuple[int, int]:
+    """Indices of the liquid and the gas phase; they must differ."""
+    liquid = phase_named(config, "liquid_phase", 0)
+    gas = phase_named(config, "gas_phase", 1)
+    if liquid == gas:
+        raise ConfigError(
+            "scene.gas_phase: the liquid and the gas must be different phases; allowed: any"
+            f" phase but {config['phases'][liquid]['name']!r}"
+        )
+    return liquid, gas
+
+
+def check_sound_speeds(config: Mapping, liquid: int, gas: int) -> None:
+    """Each phase's sound speed carries its inflow: c >= 10 x the inflow's peak speed."""
+    sc = config["scene"]
+    peaks = {
+        liquid: (LAMINAR_PEAK * sc["liquid_velocity"], "scene.liquid_velocity"),
+        gas: max(
+            (power_law_peak(sc["gas_profile_exponent"]) * sc["gas_velocity"],
+             "scene.gas_velocity"),
+            (sc["coflow_velocity"], "scene.coflow_velocity"),
+        ),
+    }  # fmt: skip
+    for index, (peak, source) in peaks.items():
+        c = config["phases"][index]["sound_speed"]
+        if c < SOUND_SPEED_FACTOR * peak:
+            raise ConfigError(
+                f"phases[{index}].sound_speed: {c:g} m/s cannot carry the inflow peak of"
+                f" {peak:.4g} m/s ({source}); allowed: sound_speed >="
+                f" {SOUND_SPEED_FACTOR * peak:.4g} m/s (c >= 10 u_max)"
+            )
+
+
+def check_probes(config: Mapping, g: geo.Geometry) -> None:
+    """Every probe lies in the fluid (the ducts or the cavity)."""
+    block = config.get("probes")
+    if not block:
+        return
+    names, points = probe_points(block)
+    region = geo.classify(g, points[:, 0], points[:, 1], 0.0)
+    for name, (x, y), code in zip(names, points, region, strict=True):
+        if code not in (geo.LIQUID, geo.GAS):
+            where = geo.REGION_NAMES.get(int(code), "outside the domain")
+            raise ConfigError(
+                f"probes: {name} at ({x:g}, {y:g}) m is in the {where}, not in the fluid;"
+                f" allowed: points in the ducts or the cavity (x_out = {g.x_out:g} m)"
+            )
+
+
+def check_config(config: Mapping) -> tuple[geo.Geometry, int, int]:
+    """Everything checked before any particle is made (ConfigError naming the field)."""
+    sc = config["scene"]
+    g = geo.Geometry.from_scene(sc)
+    dx = float(sc["spacing"])
+    g.check_spacing(dx)
+    g.snapped(dx).check()
+    n = g.estimated_particles(dx, WALL_LAYERS)
+    memory = physical_memory()
+    if memory is not None and n * BYTES_PER_PARTICLE > memory:
+        raise ConfigError(
+            f"scene.spacing: {dx:g} m makes up to {n:.3g} particles, about"
+            f" {n * BYTES_PER_PARTICLE / 2**30:.1f} GiB, more than the"
+            f" {memory / 2**30:.1f} GiB of this machine; allowed: a larger spacing"
+        )
+    liquid, gas = phases_of(config)
+    check_sound_speeds(config, liquid, gas)
+    check_probes(config, g)
+    curvature = config["physics"]["slice_corrections"]["curvature"]
+    for key in ("jet_diameter", "momentum_flux_ratio"):
+        if key in curvature:
+            raise ConfigError(
+                f"physics.slice_corrections.curvature.{key}: the atomizer computes L_c ="
+                " 6 D_l / sqrt(M) from its own diameter, velocities and densities; allowed:"
+                " remove it"
+            )
+    return g, liquid, gas
+
+
+def potential_core(config: Mapping, liquid: int, gas: int) -> tuple[float, float]:
+    """(M, L_c) of the scene: Eq. 2 from its velocities and the phases' densities."""
+    sc, ph = config["scene"], config["phases"]
+    m = momentum_flux_ratio(
+        ph[liquid]["density"], sc["liquid_velocity"], ph[gas]["density"], sc["gas_velocity"]
+    )
+    return m, potential_core_length(sc["liquid_diameter"], m)
+
+
+def particles(config: Mapping, lay: geo.Layout, liquid: int, gas: int) -> dict[str, np.ndarray]:
+    """SPH particles of a layout without its buffers: fluid, no-slip walls (ducts, nozzle,
+    separator), slip walls (cavity); the ducts primed with the inflow profiles."""
+    sc = config["scene"]
+    g = lay.geometry
+    keep = ~np.isin(lay.region, geo.BUFFER_REGIONS)
+    x, y, region = lay.x[keep], lay.y[keep], lay.region[keep]
+    n = len(x)
+    kind = np.full(n, FLUID, dtype=np.int8)
+    kind[np.isin(region, (geo.NO_SLIP_WALL, geo.LIP))] = WALL_NO_SLIP
+    kind[region == geo.SLIP_WALL] = WALL_FREE_SLIP
+    served = region.copy()
+    walls = kind != FLUID
+    served[walls] = geo.nearest_fluid(lay, np.column_stack([x[walls], np.abs(y[walls])]))
+    phase = np.where(served == geo.LIQUID, liquid, gas).astype(np.int8)
+    u = np.zeros(n)
+    duct = region == geo.LIQUID
+    u[duct] = sc["liquid_velocity"] * inflow_profile("parabolic", (y[duct] + g.r_l) / (2 * g.r_l))
+    annulus = (region == geo.GAS) & (x < 0.0) & (np.abs(y) < g.r_g)
+    u[annulus] = sc["gas_velocity"] * inflow_profile(
+        "power_law", (np.abs(y[annulus]) - g.r_i) / g.gas_height, sc["gas_profile_exponent"]
+    )
+    rho0 = np.array([ph["density"] for ph in config["phases"]])
+    return {
+        "x": x, "y": y, "u": u, "v": np.zeros(n), "m": rho0[phase] * lattice_volume(lay.dx),
+        "kind": kind, "phase": phase, "u_wall": np.zeros(n), "v_wall": np.zeros(n),
+    }  # fmt: skip
+
+
+def domain_of(lay: geo.Layout) -> Domain:
+    """The box of the layout's points, a wall depth of cell margin around it."""
+    x0, x1, y1 = lay.geometry.extent(lay.dx, WALL_LAYERS)
+    return Domain((x0, -y1), (x1, y1), (False, False), margin=WALL_LAYERS * lay.dx)
+
+
+def open_boundary_models(config: Mapping, lay: geo.Layout) -> list:
+    """The inflow and outflow buffers of the inlets and the outlet."""
+    raise ConfigError(
+        "scene: the atomizer is an open flow whose inlets (liquid, gas, co-flow) and outlet"
+        " need inflow and outflow buffers (open boundaries, issue 13), which this build does"
+        " not have; allowed: none yet (jetsph info and jetsph analyse domain work without)"
+    )
+
+
+def build(config: Mapping) -> SceneSetup:
+    g, liquid, gas = check_config(config)
+    dx = float(config["scene"]["spacing"])
+    lay = geo.layout(g, dx, WALL_LAYERS)
+    buffers = open_boundary_models(config, lay)
+    parts = particles(config, lay, liquid, gas)
+    m, l_c = potential_core(config, liquid, gas)
+    models = [
+        SliceCurvature(l_c) if isinstance(model, SliceCurvature) else model
+        for model in common_models(config, walls=True, phases_present={liquid, gas})
+    ]
+    return SceneSetup(
+        parts, domain_of(lay), dx, [*models, *buffers],
+        info={"geometry": lay.geometry, "boundaries": lay.boundaries, "M": m, "L_c": l_c,
+              "liquid_phase": liquid, "gas_phase": gas, "potential_core": math.isfinite(l_c)},
+    )  # fmt: skip
