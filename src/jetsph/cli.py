@@ -1,4 +1,4 @@
-"""Command line: jetsph run | validate | verify | bench | scenes | analyse.
+"""Command line: jetsph run | validate | verify | bench | scenes | info | analyse.
 
 Exit codes: 0 success, 2 bad input (config, arguments, checkpoint), 3 the run went unstable,
 4 an MPI run aborted (an unexpected error on one rank).
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import yaml
 
-from .config import ConfigError, load_config
+from .config import ConfigError, load_config, validate_config
 from .health import SimulationError
 from .io import CheckpointError
 from .parallel import launched_ranks
@@ -67,6 +67,18 @@ def cmd_scenes(args: argparse.Namespace) -> int:
     for name, module in SCENES.items():
         doc = (module.__doc__ or "").strip().splitlines()[0]
         sys.stdout.write(f"{name:14s} {doc}\n    default config: {builtin_config(name)}\n")
+    return 0
+
+
+def cmd_info(args: argparse.Namespace) -> int:
+    """The derived numbers of an atomizer case beside Table 2, and the cost of its runs
+    (atomizer/cases.py: numpy and yaml only); --write-config writes its run config."""
+    from .atomizer.cases import info_text, run_config
+
+    sys.stdout.write(info_text(args.case, args.scale) + "\n")
+    if args.write_config:
+        config = validate_config(run_config(args.case, args.scale, args.spacing), scene_schemas())
+        Path(args.write_config).write_text(yaml.safe_dump(config, sort_keys=False))
     return 0
 
 
@@ -152,6 +164,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("scenes", help="list the built-in scenes and their default configs")
     p.set_defaults(func=cmd_scenes)
+
+    p = sub.add_parser("info", help="an atomizer case: derived numbers vs Table 2, cost")
+    p.add_argument("case", help="case of the table (atomizer/cases.yaml), e.g. A")
+    p.add_argument("--scale", default="demo", help="smoke, demo or paper (default demo)")
+    p.add_argument("--spacing", type=float, help="--write-config: the spacing of the ladder")
+    p.add_argument("--write-config", help="also write the case's run config to this file")
+    p.set_defaults(func=cmd_info)
 
     p = sub.add_parser("verify", help="run the verification cases over resolution ladders")
     p.add_argument("--cases", help="comma-separated case names (default: all)")

@@ -1,5 +1,5 @@
-"""``jetsph analyse ...``: spectra, delays, table3, profile, convergence, cross-curve and
-snapshot.
+"""``jetsph analyse ...``: spectra, delays, table3, profile, convergence, cross-curve,
+snapshot and domain.
 
 Every subcommand returns an exit code: 0 on success, 2 on bad input (a missing or invalid
 file, an unknown probe or field, a malformed argument), with a one-line error naming it.
@@ -253,6 +253,31 @@ def cmd_snapshot(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_domain(args: argparse.Namespace) -> int:
+    """The atomizer's domain with walls, inlets, outlet and probes (paper Fig. 5)."""
+    from ..atomizer.cases import WALL_LAYERS, load_table, run_config
+    from ..atomizer.geometry import Geometry, layout
+    from ..cli import read_config
+    from ..config import validate_config
+    from ..plotting import domain_figure
+    from ..probes import probe_points
+    from ..scenes import scene_schemas
+
+    if args.config in load_table()["cases"]:
+        config = validate_config(run_config(args.config, args.scale), scene_schemas())
+    else:
+        config = read_config(args.config)
+    if config["scene"]["type"] != "atomizer":
+        raise ValueError(f"{args.config}: scene {config['scene']['type']!r}, not an atomizer")
+    scene = config["scene"]
+    dx = args.spacing or scene["spacing"]
+    lay = layout(Geometry.from_scene(scene), dx, WALL_LAYERS)
+    points = probe_points(config["probes"])[1] if "probes" in config else None
+    title = f"{config['name']}: {len(lay.x)} points at dx = {dx * 1e6:g} um"
+    domain_figure(lay, Path(args.out) / "domain", probes=points, title=title)
+    return 0
+
+
 def add_parsers(subparsers: argparse._SubParsersAction) -> None:
     """Register ``analyse`` and its subcommands on the top-level ``jetsph`` subparsers."""
     analyse = subparsers.add_parser("analyse", help="spectra, delays, tables and figures")
@@ -317,6 +342,13 @@ def add_parsers(subparsers: argparse._SubParsersAction) -> None:
         p.add_argument(f"--{key.replace('_', '-')}", type=float, help="default: liquid L2")
     p.add_argument("--out", required=True, help="output directory")
     p.set_defaults(func=_guarded(cmd_cross_curve))
+
+    p = sub.add_parser("domain", help="atomizer domain: walls, inlets, outlet, probes (Fig. 5)")
+    p.add_argument("config", help="an atomizer config file, or a case of the table (e.g. A)")
+    p.add_argument("--scale", default="demo", help="a case's scale (default demo)")
+    p.add_argument("--spacing", type=float, help="draw at this spacing instead [m]")
+    p.add_argument("--out", required=True, help="output directory")
+    p.set_defaults(func=_guarded(cmd_domain))
 
     p = sub.add_parser("snapshot", help="particles of a snapshot coloured by phase or a field")
     p.add_argument("snapshot", help="snapshot file")

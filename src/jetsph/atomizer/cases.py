@@ -101,8 +101,12 @@ class Case:
         else:
             liquid["viscosity"] = self.liquid["viscosity"]
         liquid["sound_speed"] = round(c_liq, 3)
-        gas = {"name": GAS, "density": self.entry["gas_density"],
-               "viscosity": self.table["gas"]["viscosity"], "sound_speed": round(c_gas, 3)}  # fmt: skip
+        gas = {
+            "name": GAS,
+            "density": self.entry["gas_density"],
+            "viscosity": self.table["gas"]["viscosity"],
+            "sound_speed": round(c_gas, 3),
+        }
         return [liquid, gas]
 
     def config(self, directory: str | None = None) -> dict:
@@ -173,9 +177,7 @@ def probes_block(interval: float, d_l: float) -> dict:
     return {"interval": interval, "phase": LIQUID, "lines": lines, "names": names}
 
 
-def cases(
-    name: str, scale: str = "demo", table: Mapping | None = None
-) -> list[Case]:
+def cases(name: str, scale: str = "demo", table: Mapping | None = None) -> list[Case]:
     """The case `name` at `scale`, one per spacing of its ladder (smoke: the coarsest)."""
     table = table or load_table()
     entry = _pick(table, "cases", name)
@@ -238,3 +240,11 @@ def run_config(name: str, scale: str, spacing: float | None = None) -> dict:
         raise ConfigError(f"spacing: {spacing:g} m is not in case {name}'s ladder at {scale};"
                           f" allowed: {allowed}")  # fmt: skip
     return copy.deepcopy(match[0].config())
+
+
+def default_scene_config() -> dict:
+    """The scene's shipped config (scenes/configs/atomizer.yaml): case A at the smoke scale."""
+    config = run_config("A", "smoke")
+    config["name"] = "atomizer"
+    config["output"]["directory"] = "results/scenes/atomizer"
+    return config

@@ -29,7 +29,7 @@ background_factor: 1.0
 speed: 1.46e+6
 
 # Table 2. liquid_velocity: the paper gives M, not U_l; U_l = U_g sqrt(rho_g / (rho_l M))
-# rounded to 3 digits is 0.85-0.88 m/s (one liquid flow rate, about 2.7 ml/s), and M, L_c and
+# (4 digits) is 0.85-0.88 m/s (one liquid flow rate, about 2.7 ml/s), and M, L_c and
 # GLR are computed from it. paper: Table 2's numbers and the Dimotakis velocity of the text.
 cases:
   A:
@@ -37,7 +37,7 @@ cases:
     gas_density: 1.20
     gas_velocity: 58.3
     liquid: L1
-    liquid_velocity: 0.857
+    liquid_velocity: 0.8574
     coflow_velocity: 10.0
     spacings: [2.0e-5]
     paper: {Re_g: 17.0e+3, We: 125, GLR: 0.4, M: 4.5, U_D: 2.59}
@@ -46,7 +46,7 @@ cases:
     gas_density: 8.43
     gas_velocity: 58.3
     liquid: L1
-    liquid_velocity: 0.866
+    liquid_velocity: 0.8658
     coflow_velocity: 10.0
     spacings: [2.0e-5]
     paper: {Re_g: 119.0e+3, We: 874, GLR: 2.8, M: 31, U_D: 5.24}
@@ -55,7 +55,7 @@ cases:
     gas_density: 13.25
     gas_velocity: 58.3
     liquid: L1
-    liquid_velocity: 0.863
+    liquid_velocity: 0.8634
     coflow_velocity: 10.0
     spacings: [2.0e-5]
     paper: {Re_g: 187.0e+3, We: 1375, GLR: 4.4, M: 49, U_D: 6.25}
@@ -64,7 +64,7 @@ cases:
     gas_density: 1.20
     gas_velocity: 72.8
     liquid: L2
-    liquid_velocity: 0.878
+    liquid_velocity: 0.8780
     coflow_velocity: 10.0
     spacings: [2.0e-5]
     paper: {Re_g: 21.2e+3, We: 181, GLR: 0.6, M: 8.2, U_D: 3.28}
@@ -73,7 +73,7 @@ cases:
     gas_density: 13.25
     gas_velocity: 58.3
     liquid: L2
-    liquid_velocity: 0.850
+    liquid_velocity: 0.8497
     coflow_velocity: 10.0
     spacings: [2.0e-5, 1.0e-5]
     paper: {Re_g: 187.0e+3, We: 1269, GLR: 5.5, M: 62, U_D: 6.8}

@@ -259,7 +259,7 @@ def classify(g: Geometry, x: np.ndarray, y: np.ndarray, depth: float) -> np.ndar
     conditions = [
         (y < g.r_l) & (x > xl) & (x < 0.0),  # liquid duct
         (y < g.r_l) & (x > xl - depth) & (x < 0.0),  # its inflow buffer
-        (y < g.r_l) & (x < 0.0),  # behind it
+        (y < g.r_l) & (x < 0.0) & (x > xg - depth),  # the nozzle behind it
         (y <= g.r_i) & (x < 0.0),  # the separator
         (y < g.r_g) & (x > xg) & (x < 0.0),  # gas annulus
         (y < g.r_g) & (x > xg - depth) & (x < 0.0),  # its inflow buffer
@@ -272,7 +272,7 @@ def classify(g: Geometry, x: np.ndarray, y: np.ndarray, depth: float) -> np.ndar
         (x > g.x_back) & (x < g.x_out) & ~in_nozzle,  # cavity
         (x >= g.x_out) & (x < g.x_out + depth),  # outlet buffer
     ]
-    codes = [LIQUID, INLET_LIQUID, OUTSIDE, LIP, GAS, INLET_GAS, OUTSIDE, NO_SLIP_WALL,
+    codes = [LIQUID, INLET_LIQUID, NO_SLIP_WALL, LIP, GAS, INLET_GAS, OUTSIDE, NO_SLIP_WALL,
              INLET_COFLOW, OUTSIDE, SLIP_WALL, SLIP_WALL, GAS, OUTLET]  # fmt: skip
     return np.select(conditions, codes, default=OUTSIDE).astype(np.int8)
 
@@ -336,7 +336,7 @@ def layout(geometry: Geometry, dx: float, wall_layers: int) -> Layout:
     dist, _ = near.query(np.column_stack([x[solid], y[solid]]), distance_upper_bound=1.5 * depth)
     wall = np.ones(len(x), dtype=bool)
     wall[solid] = dist <= depth * (1.0 + 1e-9)
-    lx, ly = separator_points(g, dx, min(-g.gas_duct_length, g.x_back) - depth)
+    lx, ly = separator_points(g, dx, -g.gas_duct_length - depth)
     x = np.concatenate([x[wall], lx])
     y = np.concatenate([y[wall], ly])
     region = np.concatenate([region[wall], np.full(len(lx), LIP, dtype=np.int8)])

@@ -6,7 +6,7 @@
 # stiffness; the probes are P0..P29 on y = +D_l/2 and P0_low..P29_low on y = -D_l/2.
 name: atomizer
 scene: {type: atomizer, spacing: 0.0002, cavity_length: 0.008, cavity_height: 0.006, coflow_height: 0.002,
-  liquid_velocity: 0.857, gas_velocity: 58.3, coflow_velocity: 10.0, gas_profile_exponent: 7.0}
+  liquid_velocity: 0.8574, gas_velocity: 58.3, coflow_velocity: 10.0, gas_profile_exponent: 7.0}
 phases:
 - {name: liquid, density: 1233.0, viscosity: 0.2, sound_speed: 20.786}
 - {name: gas, density: 1.2, viscosity: 1.8e-05, sound_speed: 666.286}

@@ -1,0 +1,263 @@
+"""The atomizer scene: geometry and layout, the separator, bad input named before compute,
+the derived numbers of cases A-E against SPEC.md, `jetsph info`, the domain figure."""
+
+from __future__ import annotations
+
+import copy
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+from scipy.spatial import cKDTree
+
+from jetsph.atomizer import cases as C  # noqa: N812 (the case table)
+from jetsph.atomizer import geometry as geo
+from jetsph.atomizer.numbers import inflow_profile
+from jetsph.cli import EXIT_INPUT, main
+from jetsph.config import ConfigError, load_config, validate_config
+from jetsph.particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
+from jetsph.scenes import base, builtin_config, scene_schemas
+from jetsph.scenes.atomizer import build, check_config, particles
+
+SMOKE = {**geo.PAPER_GEOMETRY, **C.load_table()["scales"]["smoke"]["scene"]}
+
+
+def _config(**scene) -> dict:
+    config = copy.deepcopy(C.default_scene_config())
+    config["scene"].update(scene)
+    return validate_config(config, scene_schemas())
+
+
+def test_default_config_is_case_a_at_smoke_scale():
+    shipped = yaml.safe_load(builtin_config("atomizer").read_text())
+    assert shipped == C.default_scene_config()
+    assert C.WALL_LAYERS == base.WALL_LAYERS
+
+
+def test_layout_counts_and_positions_at_200um():
+    """Half a spacing of separator: rows per band counted, positions half a spacing from
+    their walls, every region where the geometry puts it."""
+    dx = 2e-4
+    lay = geo.layout(geo.Geometry.from_scene(SMOKE), dx, 3)
+    g = lay.geometry
+    x, y, r = lay.x, lay.y, lay.region
+    # liquid duct: 2 x 5 rows of 10 columns; annulus: 2 x 8 rows of 60 columns
+    assert lay.count(geo.LIQUID) == 2 * 5 * 10
+    liquid_y = np.unique(np.round(y[r == geo.LIQUID] / dx, 9))
+    assert np.array_equal(liquid_y, np.arange(-4.5, 5.0))
+    annulus = (r == geo.GAS) & (x < 0) & (np.abs(y) < g.r_g)
+    assert annulus.sum() == 2 * 8 * 60
+    rows = np.unique(np.abs(y[annulus]))
+    np.testing.assert_allclose(rows, g.r_i + (np.arange(8) + 0.5) * dx)
+    assert np.all(x[r == geo.LIQUID] > -g.liquid_duct_length)
+    # buffers one support (3 dx) deep at the inlets and the outlet
+    for code, x0 in ((geo.INLET_LIQUID, -g.liquid_duct_length), (geo.INLET_GAS,
+                     -g.gas_duct_length), (geo.INLET_COFLOW, g.x_back)):  # fmt: skip
+        xs = np.unique(np.round(x[r == code] / dx, 9))
+        np.testing.assert_allclose(xs, np.round(x0 / dx) - np.array([2.5, 1.5, 0.5]))
+    assert np.all((x[r == geo.OUTLET] > g.x_out) & (x[r == geo.OUTLET] < g.x_out + 3 * dx))
+    # the cavity's gas lies inside the side walls, slip walls outside them
+    cavity = (r == geo.GAS) & (x > g.x_back)
+    assert np.all(np.abs(y[cavity]) < g.side_wall(x[cavity]))
+    slip = r == geo.SLIP_WALL
+    assert np.all((np.abs(y[slip]) >= g.side_wall(x[slip])) | (x[slip] <= g.x_back))
+    # symmetric about the axis
+    upper = y > 0
+    assert np.array_equal(np.sort(x[upper]), np.sort(x[~upper]))
+    print(f"smoke layout at 200 um: {len(x)} points", {geo.REGION_NAMES[k]: lay.count(k)
+          for k in geo.REGION_NAMES})  # fmt: skip
+
+
+def test_walls_cover_the_kernel_support_at_an_aligned_spacing():
+    """At 100 um (separator = 1 dx) every fluid point has the full lattice disc of 3 dx
+    (29 points with itself) among fluid, buffer and wall points: no hole, no overlap."""
+    dx = 1e-4
+    lay = geo.layout(geo.Geometry.from_scene(SMOKE), dx, 3)
+    pts = np.column_stack([lay.x, lay.y])
+    tree = cKDTree(pts)
+    assert len(tree.query_pairs(0.5 * dx)) == 0  # no two points on top of each other
+    fluid = np.isin(lay.region, (geo.LIQUID, geo.GAS))
+    counts = np.array([len(n) for n in tree.query_ball_point(pts[fluid], 3 * dx * (1 + 1e-9))])
+    assert counts.min() == counts.max() == 29
+
+
+@pytest.mark.parametrize(("dx", "rows"), [(2e-4, 1), (2e-5, 5)])
+def test_separator_rows(dx, rows):
+    """The lip: `rows` rows filling e_s = 0.1 mm (one row at half a spacing), along the gas
+    duct and its inlet buffer, no fluid inside it; its rows serve the nearer fluid."""
+    scene = {**SMOKE, "gas_duct_length": 3e-3, "liquid_duct_length": 1e-3,
+             "cavity_length": 3e-3, "cavity_height": 5e-3, "coflow_height": 1e-3}  # fmt: skip
+    lay = geo.layout(geo.Geometry.from_scene(scene), dx, 3)
+    g = lay.geometry
+    lip = lay.region == geo.LIP
+    ys = np.unique(np.round(lay.y[lip] / g.separator_thickness, 9))
+    expected = 10.0 + (np.arange(rows) + 0.5) / rows
+    np.testing.assert_allclose(ys, np.concatenate([-expected[::-1], expected]))
+    assert lay.x[lip].max() == pytest.approx(-0.5 * dx)
+    assert lay.x[lip].min() == pytest.approx(-g.gas_duct_length - 2.5 * dx)
+    fluid = np.isin(lay.region, (geo.LIQUID, geo.GAS))
+    inside = (np.abs(lay.y) > g.r_l) & (np.abs(lay.y) < g.r_i) & (lay.x < 0)
+    assert not (fluid & inside).any()
+    # beside the liquid duct (away from the tip, whose end face also sees the cavity's gas)
+    # a row off the middle serves the fluid on its side
+    middle = g.r_l + 0.5 * g.separator_thickness
+    off = np.abs(np.abs(lay.y) - middle) > 1e-9
+    pick = lip & off & (lay.x > -g.liquid_duct_length) & (lay.x < -3 * dx)
+    assert pick.sum() == (rows - 1) * 2 * (round(g.liquid_duct_length / dx) - 3)
+    served = geo.nearest_fluid(lay, np.column_stack([lay.x[pick], np.abs(lay.y[pick])]))
+    assert np.all((served == geo.LIQUID) == (np.abs(lay.y[pick]) < middle))
+
+
+def test_particles_kinds_phases_and_primed_ducts():
+    config = _config()
+    g, liquid, gas = check_config(config)
+    lay = geo.layout(g, config["scene"]["spacing"], 3)
+    p = particles(config, lay, liquid, gas)
+    kind, phase, x, y, u = p["kind"], p["phase"], p["x"], p["y"], p["u"]
+    assert set(np.unique(kind)) == {FLUID, WALL_NO_SLIP, WALL_FREE_SLIP}
+    gl = lay.geometry
+    duct = (kind == FLUID) & (phase == liquid)
+    assert duct.sum() == lay.count(geo.LIQUID)
+    np.testing.assert_allclose(
+        u[duct], 0.8574 * inflow_profile("parabolic", (y[duct] + gl.r_l) / (2 * gl.r_l))
+    )
+    annulus = (kind == FLUID) & (x < 0) & (np.abs(y) > gl.r_i) & (np.abs(y) < gl.r_g)
+    eta = (np.abs(y[annulus]) - gl.r_i) / gl.gas_height
+    np.testing.assert_allclose(u[annulus], 58.3 * inflow_profile("power_law", eta, 7.0))
+    assert np.all(u[(kind == FLUID) & (x > 0)] == 0.0)  # the cavity at rest
+    slip = kind == WALL_FREE_SLIP
+    assert np.all(phase[slip] == gas)  # the cavity's walls serve the gas
+    nozzle = (kind == WALL_NO_SLIP) & (np.abs(y) > gl.r_g)
+    assert np.all(phase[nozzle] == gas)
+    rho0 = np.array([ph["density"] for ph in config["phases"]])
+    np.testing.assert_allclose(p["m"], rho0[phase] * base.lattice_volume(2e-4))
+
+
+BAD = [
+    ({"separator_thickness": 2e-3}, "scene.separator_thickness"),
+    ({"cavity_length": 1e-3}, "scene.cavity_length"),  # the outlet inside the nozzle
+    ({"coflow_height": 6e-3}, "scene.coflow_height"),  # wider than the cavity
+    ({"gas_velocity": 100.0}, r"phases\[1\].sound_speed"),
+    ({"liquid_velocity": 2.0}, r"phases\[0\].sound_speed"),
+    ({"spacing": 1e-3}, "scene.spacing"),
+    ({"nozzle_protrusion": 5e-4}, "scene.nozzle_protrusion"),  # shorter than the chamfer
+    ({"tip_land": 2e-3}, "scene.tip_land"),
+    ({"liquid_duct_length": 2e-2}, "scene.liquid_duct_length"),
+]
+
+
+@pytest.mark.parametrize(("scene", "field"), BAD)
+def test_bad_geometry_and_conditions_name_the_field(scene, field):
+    with pytest.raises(ConfigError, match=f"^{field}: ") as info:
+        build(_config(**scene))
+    print(info.value)
+
+
+@pytest.mark.parametrize("key", ["cavity_length", "gas_height", "spacing", "separator_thickness"])
+@pytest.mark.parametrize("value", [0.0, -1e-3])
+def test_zero_and_negative_lengths_are_refused_by_the_schema(key, value):
+    config = copy.deepcopy(C.default_scene_config())
+    config["scene"][key] = value
+    with pytest.raises(ConfigError, match=f"scene.{key}: .* out of range"):
+        validate_config(config, scene_schemas())
+
+
+@pytest.mark.parametrize("start", [[2.0e-2, 1e-3], [-1e-3, 3e-3], [-1e-3, 1.05e-3]])
+def test_probes_outside_the_fluid_are_refused(start):
+    """Beyond the outlet, in the nozzle wall, in the separator."""
+    config = copy.deepcopy(C.default_scene_config())
+    config["probes"]["lines"][0]["start"] = start
+    with pytest.raises(ConfigError, match="^probes: P0 at .* not in the fluid"):
+        build(validate_config(config, scene_schemas()))
+
+
+def test_typed_potential_core_is_refused():
+    config = copy.deepcopy(C.default_scene_config())
+    config["physics"]["slice_corrections"]["curvature"].update(
+        jet_diameter=2e-3, momentum_flux_ratio=4.5
+    )
+    with pytest.raises(ConfigError, match="curvature.jet_diameter: the atomizer computes L_c"):
+        build(validate_config(config, scene_schemas()))
+
+
+def test_the_inlets_need_open_boundaries():
+    """Until the open boundaries are in this build, a valid atomizer stops with the reason."""
+    with pytest.raises(ConfigError, match="^scene: the atomizer is an open flow"):
+        build(_config())
+
+
+# SPEC.md, "The physical setup": computed from the inputs, to the digits given there.
+SPEC_WE = {"A": 125, "B": 874, "C": 1375, "D": 180, "E": 1269}
+SPEC_UD = {"A": 2.60, "B": 5.25, "C": 6.26, "D": 3.28, "E": 6.76}
+SPEC_GLR = {"A": (0.40, 0.005), "E": (5.5, 0.05)}
+
+
+@pytest.mark.parametrize("name", sorted(SPEC_WE))
+def test_derived_numbers_reproduce_spec(name):
+    case = C.cases(name, "paper")[0]
+    n = case.numbers()
+    print(name, {k: round(v, 4) for k, v in n.as_dict().items()})
+    assert abs(n.U_l - 0.86) <= 0.02  # "about 0.86 m/s in every case"
+    assert abs(n.We - SPEC_WE[name]) <= 0.5
+    assert abs(n.U_D - SPEC_UD[name]) <= 0.005
+    if name in SPEC_GLR:
+        value, half_digit = SPEC_GLR[name]
+        assert abs(n.GLR - value) <= half_digit
+    assert n.L_c == pytest.approx(6 * 2e-3 / np.sqrt(n.M), rel=1e-12)
+    # M is computed from U_l, not read: Table 2's M to its two digits
+    assert abs(n.M / case.entry["paper"]["M"] - 1.0) <= 0.02
+
+
+def test_potential_core_from_the_scene():
+    from jetsph.models import SliceCurvature
+    from jetsph.scenes.atomizer import potential_core
+
+    config = _config()
+    m, l_c = potential_core(config, 0, 1)
+    assert m == pytest.approx(1.2 * 58.3**2 / (1233 * 0.8574**2), rel=1e-12)
+    assert l_c == pytest.approx(6 * 2e-3 / np.sqrt(m), rel=1e-12)
+    assert SliceCurvature(l_c).potential_core_length == l_c
+
+
+def test_sound_speeds_follow_the_inflow():
+    case = C.cases("A", "smoke")[0]
+    c_l, c_g = case.sound_speeds()
+    assert c_g == pytest.approx(10 * 58.3 * 8 / 7)
+    assert c_l == pytest.approx(c_g * np.sqrt(1.2 / 1233))  # one Tait stiffness
+    assert 1233 * c_l**2 == pytest.approx(1.2 * c_g**2)
+
+
+def test_info_prints_numbers_beside_table_2(capsys):
+    assert main(["-q", "info", "A", "--scale", "smoke"]) == 0
+    out = capsys.readouterr().out
+    we = next(line for line in out.splitlines() if line.startswith("We "))
+    assert we.split()[1:3] == ["124.5", "125"] and we.split()[3] == "-0.4%"
+    count = len(geo.layout(C.cases("A", "smoke")[0].geometry, 2e-4, 3).x)
+    assert f" {count} " in out
+    assert main(["-q", "info", "Z"]) == EXIT_INPUT
+
+
+def test_info_writes_a_valid_run_config(tmp_path):
+    path = tmp_path / "E.yaml"
+    assert main(["-q", "info", "E", "--scale", "demo", "--write-config", str(path)]) == 0
+    config = load_config(path, scene_schemas())
+    assert config["phases"][0]["viscosity_model"] == "cross"
+    assert {"shear_rate", "viscosity"} <= set(config["output"]["fields"])
+    assert config["scene"]["spacing"] == pytest.approx(2e-4)
+
+
+def test_numbers_module_does_not_import_numba():
+    code = ("import sys, jetsph.atomizer.cases as c; c.info_text('B', 'smoke');"
+            " sys.exit('numba' in sys.modules)")  # fmt: skip
+    assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
+
+
+def test_domain_figure_is_written(tmp_path):
+    assert main(["-q", "analyse", "domain", "A", "--scale", "smoke", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "domain.png").stat().st_size > 10_000
+    assert (tmp_path / "domain.pdf").is_file()
+    bad = tmp_path / "c.yaml"
+    bad.write_text(builtin_config("couette").read_text())
+    assert main(["-q", "analyse", "domain", str(bad), "--out", str(tmp_path)]) == EXIT_INPUT
