@@ -4,7 +4,7 @@ VENV ?= .venv
 SCALE ?= demo
 BIN := $(VENV)/bin
 
-.PHONY: venv demo scenes test lint verify bench bench-peer stability clean
+.PHONY: venv demo scenes test lint verify bench bench-peer bench-curve stability clean
 
 $(BIN)/jetsph: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -22,8 +22,8 @@ scenes: venv          ## run every built-in scene at its default config into res
 	for scene in poiseuille couette taylor_green hydrostatic static_droplet square_droplet shear_layer stratified_layer liquid_sheet; do $(BIN)/jetsph run $$scene || exit 1; done
 
 test: venv            ## lint and the test suite
-	$(BIN)/ruff check src tests
-	$(BIN)/ruff format --check src tests
+	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff format --check src tests benchmarks
 	$(BIN)/python -m pytest -q || { rc=$$?; [ $$rc -eq 5 ] && echo "pytest collected no tests" >&2; exit $$rc; }
 
 verify: venv          ## the verification suite over the full resolution ladders
@@ -38,7 +38,10 @@ bench: venv           ## particle-steps per second and memory per particle
 
 bench-peer: venv      ## the same cases in PySPH and jetsph per core (docs/performance.md)
 	$(BIN)/python -m pip install --quiet -e ".[peer]"
-	$(BIN)/jetsph bench --peer
+	$(BIN)/python benchmarks/bench_peer.py
+
+bench-curve: venv     ## cost per particle-step against N (1e4 to 1e6), one thread, by pass
+	$(BIN)/python benchmarks/cost_curve.py
 
 clean:
 	rm -rf results .pytest_cache .ruff_cache .hypothesis

@@ -1,8 +1,11 @@
 """The benchmarks run and report what they claim to (timings are printed, never asserted)."""
 
 import csv
+import sys
+from pathlib import Path
 
-from jetsph.bench import run_cost_curve
+sys.path.insert(0, str(Path(__file__).parents[1] / "benchmarks"))
+from cost_curve import run_cost_curve  # noqa: E402 (benchmarks/ is not a package)
 
 
 def test_cost_curve_writes_one_row_per_size_with_the_profile_by_pass(tmp_path):

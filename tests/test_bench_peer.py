@@ -6,17 +6,23 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
-from jetsph import bench_peer as bp
+sys.path.insert(0, str(Path(__file__).parents[1] / "benchmarks"))
+import bench_peer as bp  # noqa: E402 (benchmarks/ is not a package)
 
 
-def test_package_does_not_import_pysph():
-    code = "import sys, jetsph.bench_peer, jetsph.cli; print('pysph' in sys.modules)"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+def test_benchmark_does_not_import_pysph_until_it_drives_it():
+    code = "import sys, bench_peer, jetsph.cli; print('pysph' in sys.modules)"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env
+    )
     assert out.stdout.strip() == "False"
 
 
@@ -68,16 +74,14 @@ def test_checks_judged():
 
 
 def test_cli_jetsph_only(tmp_path, monkeypatch):
-    """`jetsph bench --peer` end to end on jetsph's side (PySPH hidden), files written."""
-    from jetsph.cli import main
-
+    """The benchmark's command line end to end on jetsph's side (PySPH hidden), files written."""
     monkeypatch.setattr(bp, "pysph_available", lambda: False)
     monkeypatch.setattr(bp, "CHECK_SIDE", {"taylor_green": 20})
     monkeypatch.setattr(bp, "CHECK_TIME", {"taylor_green": 0.01})
     path = tmp_path / "peer.csv"
-    args = ["-q", "bench", "--peer", "--scene", "taylor_green", "--peer-sides", "20",
-            "--repeats", "2", "--peer-particle-steps", "4000", "--csv", str(path)]  # fmt: skip
-    assert main(args) == 0
+    args = ["--case", "taylor_green", "--sides", "20", "--repeats", "2",
+            "--particle-steps", "4000", "--csv", str(path)]  # fmt: skip
+    assert bp.main(args) == 0
     with open(path) as fh:
         rows = list(csv.DictReader(fh))
     assert [(r["case"], r["code"], r["steps"]) for r in rows] == [

@@ -11,10 +11,10 @@ import pytest
 from jetsph.config import ConfigError
 from jetsph.domain import Domain
 from jetsph.driver import Simulation
-from jetsph.integrator import TimeStepControl
 from jetsph.kernels.surface_tension import curvature_pass
 from jetsph.neighbours import NeighbourSearch
 from jetsph.particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
+from jetsph.time_step import TimeStepControl
 
 
 def _half_plane_store(n: int = 16):

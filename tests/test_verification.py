@@ -24,7 +24,7 @@ def test_paper_viscous_operator_misses_poiseuille(make_config):
     """The paper's Eq. 8b (K = 8) on the square lattice of a channel flow: a known lattice
     error at h = dx (docs/numerics.md), measured here so that a change to it is noticed."""
     from jetsph.driver import Simulation
-    from jetsph.verify.exact import relative_l2
+    from jetsph.exact_solutions import relative_l2
 
     config = make_config(
         "poiseuille", scene={"particles_across": 20}, physics={"viscous_operator": "monaghan"}

@@ -17,7 +17,6 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable
-from pathlib import Path
 
 from .config import load_config, validate_config
 from .driver import Simulation
@@ -80,7 +79,8 @@ def measure(
         }
 
 
-def _child(scene: str, side: int, steps: int, threads: int) -> dict:
+def child_measurement(scene: str, side: int, steps: int, threads: int) -> dict:
+    """`measure` in a fresh process (no compilation or caches of earlier runs in its time)."""
     cmd = [sys.executable, "-m", "jetsph.bench", scene, str(side), str(steps), str(threads)]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
@@ -100,10 +100,10 @@ def run_benchmarks(
 
 def _scene_rows(scene: str, particles: int, threads: list[int], steps: int) -> list[dict]:
     side = max(SMALL_SIDE + 1, round(math.sqrt(particles)))
-    small = _child(scene, SMALL_SIDE, 2, 1)
+    small = child_measurement(scene, SMALL_SIDE, 2, 1)
     rows = []
     for n_threads in threads:
-        r = _child(scene, side, steps, n_threads)
+        r = child_measurement(scene, side, steps, n_threads)
         r["bytes_per_particle"] = (r["peak_rss_bytes"] - small["peak_rss_bytes"]) / (
             r["particles"] - small["particles"]
         )
@@ -122,44 +122,6 @@ def _scene_rows(scene: str, particles: int, threads: list[int], steps: int) -> l
             rows[0]["threads"], rows[-1]["threads"],
             rows[-1]["particle_steps_per_s"] / rows[0]["particle_steps_per_s"],
         )  # fmt: skip
-    return rows
-
-
-CURVE_SIZES = (10_000, 31_623, 100_000, 316_228, 1_000_000)
-CURVE_PARTICLE_STEPS = 4_000_000  # per measurement: about 3 s at 1.5 M particle-steps/s
-
-
-def run_cost_curve(scenes: tuple[str, ...], sizes: tuple[int, ...], out_dir: Path) -> list[dict]:
-    """Cost per particle-step against the particle count, one thread, with each size's
-    profile by pass; written to out_dir/cost_curve.csv and a figure."""
-    from .io import atomic_write_text
-    from .plotting.cost import cost_curve_figure
-
-    rows = []
-    for scene in scenes:
-        for n in sizes:
-            side = round(math.sqrt(n))
-            steps = min(400, max(10, CURVE_PARTICLE_STEPS // n))
-            r = _child(scene, side, steps, 1)
-            row = {"scene": scene, "particles": r["particles"], "steps": steps,
-                   "us_per_particle_step": 1e6 / r["particle_steps_per_s"],
-                   "particle_steps_per_s": r["particle_steps_per_s"]}  # fmt: skip
-            total = sum(r["profile_s"].values())
-            row.update({f"share_{k}": v / total for k, v in r["profile_s"].items()})
-            rows.append(row)
-            passes = ", ".join(
-                f"{k[6:]} {100 * v:.0f}%" for k, v in row.items() if k.startswith("share_")
-            )
-            log.info(
-                "%s %8d particles, %4d steps: %.3f us per particle-step (%.2f M/s); %s",
-                scene, row["particles"], steps, row["us_per_particle_step"],
-                row["particle_steps_per_s"] / 1e6, passes,
-            )  # fmt: skip
-    out_dir.mkdir(parents=True, exist_ok=True)
-    columns = list(dict.fromkeys(k for row in rows for k in row))
-    lines = [",".join(columns)] + [",".join(str(row.get(c, "")) for c in columns) for row in rows]
-    atomic_write_text(out_dir / "cost_curve.csv", "\n".join(lines) + "\n")
-    cost_curve_figure(rows, out_dir / "cost_curve")
     return rows
 
 

@@ -1,7 +1,9 @@
 """Command line: jetsph run | validate | verify | bench | scenes | analyse.
 
-Exit codes: 0 success, 2 bad input (config, arguments, checkpoint), 3 the run went unstable,
-4 an MPI run aborted (an unexpected error on one rank).
+Exit codes (errors.py): 0 success, 1 a verification case failed, 2 bad input (config,
+arguments, checkpoint), 3 the run went unstable, 4 an MPI run aborted (an unexpected error on
+one rank). The solver, numba and the scenes are imported by the commands that need them, so
+that `jetsph analyse` and `--help` start without them.
 """
 
 from __future__ import annotations
@@ -14,21 +16,23 @@ from pathlib import Path
 
 import yaml
 
-from .config import ConfigError, load_config
-from .health import SimulationError
-from .io import CheckpointError
-from .parallel import launched_ranks
-from .scenes import SCENES, builtin_config, scene_schemas
+from .errors import (
+    EXIT_FAILED,
+    EXIT_INPUT,
+    EXIT_UNSTABLE,
+    CheckpointError,
+    ConfigError,
+    SimulationError,
+)
+from .parallel.environment import launched_ranks
 
 log = logging.getLogger("jetsph")
-
-EXIT_INPUT = 2
-EXIT_UNSTABLE = 3
-EXIT_FAILED = 4  # an MPI run aborted after an unexpected error on one of its ranks
 
 
 def resolve_config_path(arg: str) -> Path:
     """A config file, or the name of a built-in scene (its default config)."""
+    from .scenes import SCENES, builtin_config
+
     path = Path(arg)
     if path.exists() or arg not in SCENES:
         return path
@@ -36,6 +40,9 @@ def resolve_config_path(arg: str) -> Path:
 
 
 def read_config(arg: str, output: str | None = None, threads: int | None = None) -> dict:
+    from .config import load_config
+    from .scenes import scene_schemas
+
     config = load_config(resolve_config_path(arg), scene_schemas())
     if output is not None:
         config["output"]["directory"] = output
@@ -64,6 +71,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_scenes(args: argparse.Namespace) -> int:
+    from .scenes import SCENES, builtin_config
+
     for name, module in SCENES.items():
         doc = (module.__doc__ or "").strip().splitlines()[0]
         sys.stdout.write(f"{name:14s} {doc}\n    default config: {builtin_config(name)}\n")
@@ -87,17 +96,6 @@ def cmd_verify(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    if args.peer:
-        from .bench_peer import PEER_CASES, run_peer_benchmark
-
-        sides = [int(n) for n in args.peer_sides.split(",")]
-        csv_path = Path(args.csv or "results/bench_peer.csv")
-        text, ok = run_peer_benchmark(
-            sides, args.peer_particle_steps, args.repeats, csv_path,
-            tuple(args.scene or PEER_CASES), check=not args.no_check,
-        )  # fmt: skip
-        sys.stdout.write(text + "\n")
-        return 0 if ok else 1
     if args.ranks:
         from .bench_mpi import run_mpi_benchmark
 
@@ -105,12 +103,6 @@ def cmd_bench(args: argparse.Namespace) -> int:
         ranks = [int(r) for r in args.ranks.split(",")]
         for scene in args.scene or ("taylor_green",):
             run_mpi_benchmark(scene, side, args.steps, ranks)
-        return 0
-    if args.curve:
-        from .bench import CURVE_SIZES, run_cost_curve
-
-        scenes = tuple(args.scene or ("taylor_green", "square_droplet"))
-        run_cost_curve(scenes, CURVE_SIZES, Path(args.out))
         return 0
     from .bench import run_benchmarks
 
@@ -176,25 +168,6 @@ def build_parser() -> argparse.ArgumentParser:
         "--ranks", help="comma-separated MPI rank counts: time the decomposition instead (halo"
         " and migration shares per step, and the halo model for the paper's 5.83 M particles)",
     )  # fmt: skip
-    p.add_argument(
-        "--curve", action="store_true", help="cost per particle-step against N (1e4 to 1e6),"
-        " one thread, with the profile by pass: CSV and figure in --out",
-    )  # fmt: skip
-    p.add_argument("--out", default="results/bench", help="where --curve writes")
-    p.add_argument(
-        "--peer", action="store_true", help="compare with PySPH (the 'peer' extra) per core on"
-        " the same Taylor-Green and square droplet (docs/performance.md)",
-    )  # fmt: skip
-    p.add_argument(
-        "--peer-sides", default="100,200", help="--peer: comma-separated particles across"
-    )
-    p.add_argument(
-        "--peer-particle-steps", type=float, default=2e6,
-        help="--peer: particle-steps per timed run (steps = this / particles, at least 10)",
-    )  # fmt: skip
-    p.add_argument("--repeats", type=positive_int, default=3, help="--peer: repetitions")
-    p.add_argument("--csv", help="--peer: results CSV [results/bench_peer.csv] (+ .json)")
-    p.add_argument("--no-check", action="store_true", help="--peer: skip the physics checks")
     p.set_defaults(func=cmd_bench)
 
     from .analysis.cli import add_parsers

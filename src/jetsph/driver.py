@@ -21,7 +21,6 @@ import yaml
 
 from . import health
 from .config import ConfigError
-from .integrator import TimeStepControl
 from .io import (
     SnapshotWriter,
     atomic_write_text,
@@ -30,16 +29,17 @@ from .io import (
     remove_checkpoints_after,
     save_checkpoint,
 )
-from .io.probes import PROBE_FILE
+from .io.probe_file import PROBE_FILE
 from .kernels.integration import max_speed_and_acceleration
 from .kernels.quintic import SUPPORT_RADIUS
 from .kernels.rheology import max_kinematic_viscosity
 from .parallel import make_sync, threads_per_rank
 from .particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
 from .phases import PhaseTable
-from .probes import ProbeSampler
+from .probe_sampler import ProbeSampler
 from .scenes import SCENES
 from .step import Stepper
+from .time_step import TimeStepControl
 
 log = logging.getLogger(__name__)
 

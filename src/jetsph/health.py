@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+from .errors import SimulationError
 from .kernels.integration import (
     DENSITY_RUNAWAY,
     HEALTHY,
@@ -22,19 +23,6 @@ HEALTH_KINDS = {
     DENSITY_RUNAWAY: "density_runaway",
     MACH_EXCEEDED: "mach_exceeded",
 }
-
-
-class SimulationError(RuntimeError):
-    """The run went unstable; the message is the diagnosis."""
-
-    def __init__(self, diagnosis: str, step: int, time: float, kind: str = "unknown"):
-        super().__init__(diagnosis)
-        self.step = step
-        self.time = time
-        self.kind = kind  # what was detected: a name of HEALTH_KINDS
-
-    def __reduce__(self):  # pickled to share one rank's diagnosis with the others
-        return type(self), (str(self), self.step, self.time, self.kind)
 
 
 def check(

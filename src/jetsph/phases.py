@@ -63,10 +63,6 @@ class PhaseTable:
         )
 
     @property
-    def any_cross(self) -> bool:
-        return bool(self.is_cross.any())
-
-    @property
     def nu_max(self) -> float:
         """Largest kinematic viscosity mu/rho0 (Cross phases: mu0/rho0), for the viscous
         time-step limit of a Newtonian run; with a Cross phase the driver takes the current

@@ -14,7 +14,7 @@ import logging
 from collections.abc import Callable
 from pathlib import Path
 
-from ..cli import EXIT_INPUT
+from ..errors import EXIT_INPUT
 
 log = logging.getLogger("jetsph")
 

@@ -24,7 +24,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from ..io.probes import GROUP, write_probe_file
+from ..io.probe_file import GROUP, write_probe_file
 
 __all__ = ["ProbeDataError", "ProbeSignals", "load_probes", "write_probes"]
 

@@ -32,6 +32,7 @@ import yaml
 from jsonschema import Draft202012Validator, ValidationError
 
 from jetsph.config.schema import RUN_SCHEMA
+from jetsph.errors import ConfigError
 
 logger = logging.getLogger(__name__)
 
@@ -55,15 +56,6 @@ _TYPE_NAMES = {
     "array": ("a list", "lists"),
     "null": ("null", "nulls"),
 }
-
-
-class ConfigError(ValueError):
-    """A problem in a run config that the user has to fix.
-
-    The message has one line per problem, each starting with the dotted path of the field
-    (``time.cfl``, ``phases[0].density``; ``config`` for the document itself) or, for problems
-    reading the file, with the file name.
-    """
 
 
 @dataclass(frozen=True)

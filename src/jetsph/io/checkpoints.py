@@ -25,6 +25,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ..errors import CheckpointError
 from .atomic import atomic_path
 
 __all__ = [
@@ -42,15 +43,6 @@ logger = logging.getLogger(__name__)
 _FORMAT_NAME = "jetsph-checkpoint"
 FORMAT_VERSION = 1
 _NAME_PATTERN = re.compile(r"checkpoint_(\d+)\.h5")
-
-
-class CheckpointError(Exception):
-    """A file is not a valid, readable checkpoint."""
-
-    def __init__(self, path: str | os.PathLike[str], reason: str) -> None:
-        self.path = Path(path)
-        self.reason = reason
-        super().__init__(f"invalid checkpoint {self.path}: {reason}")
 
 
 @dataclass(frozen=True, eq=False)

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from ..exact_solutions import couette_startup
 from ..phases import zero_shear_viscosity
-from ..verify.exact import couette_startup
 from .base import SceneSetup
 from .channel import build_channel, channel_schema
 

@@ -16,8 +16,8 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..config import ConfigError
+from ..exact_solutions import cross_channel, hagen_poiseuille, poiseuille_startup
 from ..phases import is_cross_phase
-from ..verify.exact import cross_channel, hagen_poiseuille, poiseuille_startup
 from .base import SceneSetup
 from .channel import build_channel, channel_schema
 

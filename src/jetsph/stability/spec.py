@@ -20,7 +20,7 @@ from typing import Any
 
 from ..config import ConfigError, load_config, validate_config
 from ..scenes import SCENES, builtin_config, scene_schemas
-from .knobs import KNOBS, apply_knobs, knob_named
+from .knobs import apply_knobs, knob_named
 
 SCALES = ("smoke", "demo", "full")
 
@@ -131,8 +131,3 @@ def point_config(
     config["run"]["threads"] = threads
     config["run"]["progress_interval"] = 0.0
     return validate_config(config, scene_schemas())
-
-
-def allowed_knobs() -> str:
-    """The knobs and what each sets, one per line (for messages and docs)."""
-    return "\n".join(f"{name}: {knob.doc} ({knob.range_text()})" for name, knob in KNOBS.items())

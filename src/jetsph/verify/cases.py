@@ -17,11 +17,11 @@ import numpy as np
 
 from ..config import load_config
 from ..driver import Simulation
+from ..exact_solutions import relative_l2
 from ..kernels.interpolation import interpolate_at_particles
 from ..scenes import builtin_config, scene_schemas
 from . import multiphase as mp
 from . import slice as sl
-from .exact import relative_l2
 from .probe_advection import probe_advection
 
 MORRIS_TIMES = (0.0225, 0.1125, 0.225)  # Morris, Fox & Zhu (1997), Fig. 3 and 4

@@ -29,7 +29,9 @@ SAMPLES = 25
 SQUARE_END = {1: 10.0, 1000: 4.0}
 
 
-def _ratio(config: dict, ratio: int) -> dict:
+def with_density_ratio(config: dict, ratio: int) -> dict:
+    """The droplet scene at density ratio 1 (the ambient phase given the droplet's properties),
+    or unchanged."""
     if ratio == 1:
         config["phases"][1].update({k: config["phases"][0][k] for k in SAME_AS_DROPLET})
     return config
@@ -50,7 +52,7 @@ def static_droplet(ratio: int, case_config) -> Callable[[int, Path], dict]:
     Ca = mu_l max|u| / sigma (largest over the window)."""
 
     def run(resolution: int, directory: Path) -> dict:
-        config = _ratio(case_config("static_droplet", resolution, directory), ratio)
+        config = with_density_ratio(case_config("static_droplet", resolution, directory), ratio)
         config["physics"]["relaxation"] = {"duration": RELAX_TIME, "timescale": RELAX_TIMESCALE}
         window = LAPLACE_WINDOW[ratio]
         config["time"]["end"] = RELAX_TIME + window
@@ -83,7 +85,7 @@ def square_droplet(ratio: int, case_config) -> Callable[[int, Path], dict]:
     also the spread at the start and the final equivalent radius against R."""
 
     def run(resolution: int, directory: Path) -> dict:
-        config = _ratio(case_config("square_droplet", resolution, directory), ratio)
+        config = with_density_ratio(case_config("square_droplet", resolution, directory), ratio)
         config["time"]["end"] = SQUARE_END[ratio]
         sim = Simulation(config)
         info, s = sim.setup.info, sim.store

@@ -26,11 +26,11 @@ import numpy as np
 from ..config import validate_config
 from ..domain import Domain
 from ..driver import Simulation
+from ..exact_solutions import relative_l2
 from ..kernels.quintic import SUPPORT_RADIUS, w_value
 from ..models import L2_CROSS, RadialVelocityCorrection, TaitEOS
 from ..scenes import scene_schemas
 from ..scenes.base import SceneSetup
-from .exact import relative_l2
 
 # Cross channel: L = 1 mm of liquid L2 at F = 250 m/s^2: wall shear stress 126 Pa, wall
 # shear rate 1140 1/s, mu from 0.42 (centre) to 0.11 Pa s (wall), u_max 0.219 m/s.

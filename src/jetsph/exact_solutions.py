@@ -1,10 +1,12 @@
-"""Exact solutions the verification cases compare with."""
+"""Exact solutions of the flows the scenes set up and the verification cases compare with
+(kept apart from verify/, so that a scene can start from one without importing the
+verification layer)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..kernels.rheology import cross_viscosity
+from .kernels.rheology import cross_viscosity
 
 SERIES_TERMS = 200  # truncation error of both series is below 1e-7 of the maximum here
 

@@ -9,8 +9,8 @@ import numpy as np
 
 from .config import ConfigError
 from .domain import Domain
-from .io.probes import ProbeRecorder
-from .kernels.probes import probe_sums
+from .io.probe_file import ProbeRecorder
+from .kernels.probe_sums import probe_sums
 from .neighbours import NeighbourSearch
 from .parallel import SerialSync
 from .particles import ParticleStore

@@ -20,6 +20,7 @@ it is imported only inside the functions that drive it.
 
 from __future__ import annotations
 
+import argparse
 import csv
 import importlib.util
 import json
@@ -37,10 +38,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .bench import WARMUP_STEPS, bench_config, measure
-from .driver import Simulation
-from .verify.multiphase import _ratio
-from .verify.shape import radius_spread
+from jetsph.bench import WARMUP_STEPS, bench_config, measure
+from jetsph.driver import Simulation
+from jetsph.verify.multiphase import with_density_ratio
+from jetsph.verify.shape import radius_spread
 
 log = logging.getLogger(__name__)
 
@@ -78,7 +79,7 @@ def jetsph_edit(case: str, variant: str = "") -> Callable[[dict], dict] | None:
         return None
 
     def edit(config: dict) -> dict:
-        config = _ratio(config, 1)
+        config = with_density_ratio(config, 1)
         if variant == "noav":
             config["physics"]["artificial_viscosity"] = 0.0
         return config
@@ -332,7 +333,7 @@ def judge_checks(checks: list[dict]) -> list[dict]:
 
 def _child(kind: str, code: str, case: str, side: int, n: float) -> dict:
     env = {**os.environ, "NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "JETSPH_THREADS": "1"}
-    cmd = [sys.executable, "-m", "jetsph.bench_peer", kind, code, case, str(side), repr(n)]
+    cmd = [sys.executable, __file__, "child", kind, code, case, str(side), repr(n)]
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stderr[-4000:]}")
@@ -512,21 +513,48 @@ def _load(m: dict) -> str:
     return "/".join(f"{v:.2f}" for v in m["load_1_5_15"])
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """`python -m jetsph.bench_peer time|check CODE CASE SIDE N`: one child measurement
-    (CODE jetsph or pysph-<scheme>; N timed steps, or the end time of a check)."""
-    kind, code, case, side_text, n = argv if argv is not None else sys.argv[1:6]
+def child(kind: str, code: str, case: str, side_text: str, n: str) -> dict:
+    """One child measurement: kind 'time' (n timed steps) or 'check' (to end time n), CODE
+    jetsph[-variant] or pysph-<scheme>."""
     side = int(side_text)
     jet = code.startswith("jetsph")
     variant = code.removeprefix("jetsph").removeprefix("-") if jet else code.removeprefix("pysph-")
     if kind == "time":
-        result = (measure_jetsph(case, side, int(float(n)), variant) if jet
-                  else measure_pysph(case, side, int(float(n)), variant))  # fmt: skip
-    else:
-        result = (check_jetsph(case, side, float(n), variant) if jet
-                  else check_pysph(case, side, float(n), variant))  # fmt: skip
-    sys.stdout.write(json.dumps(result) + "\n")
-    return 0
+        return (measure_jetsph(case, side, int(float(n)), variant) if jet
+                else measure_pysph(case, side, int(float(n)), variant))  # fmt: skip
+    return (check_jetsph(case, side, float(n), variant) if jet
+            else check_pysph(case, side, float(n), variant))  # fmt: skip
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """`python benchmarks/bench_peer.py [options]`: the benchmark (exit 1 if a reference run's
+    physics check failed); `... child time|check CODE CASE SIDE N`: one child measurement."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["child"]:
+        sys.stdout.write(json.dumps(child(*argv[1:6])) + "\n")
+        return 0
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sides", default="100,200", help="comma-separated particles across")
+    parser.add_argument(
+        "--particle-steps", type=float, default=2e6,
+        help="particle-steps per timed run (steps = this / particles, at least 10)",
+    )  # fmt: skip
+    parser.add_argument("--repeats", type=int, default=3, help="repetitions")
+    parser.add_argument("--csv", default="results/bench_peer.csv", help="results CSV (+ .json)")
+    parser.add_argument("--case", action="append", choices=PEER_CASES, help="repeatable")
+    parser.add_argument("--no-check", action="store_true", help="skip the physics checks")
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
+    try:
+        sides = [int(n) for n in args.sides.split(",")]
+    except ValueError:
+        parser.error(f"--sides: comma-separated integers, got {args.sides!r}")
+    text, ok = run_peer_benchmark(
+        sides, args.particle_steps, args.repeats, Path(args.csv),
+        tuple(args.case or PEER_CASES), check=not args.no_check,
+    )  # fmt: skip
+    sys.stdout.write(text + "\n")
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":
