@@ -2,6 +2,8 @@
 traceback; a good one runs and writes its outputs."""
 
 import string
+import subprocess
+import sys
 
 import pytest
 import yaml
@@ -135,3 +137,14 @@ def test_bad_thread_count_and_unwritable_output(tmp_path, capsys):
     code = main(["-q", "run", "couette", "--output", str(blocker / "out")])
     err = capsys.readouterr().err
     assert code == EXIT_INPUT and "cannot read or write" in err and "Traceback" not in err
+
+
+def test_help_and_analysis_load_neither_numba_nor_the_scenes():
+    """Reading a probe file or asking for --help must not compile or import the solver."""
+    code = (
+        "import sys, jetsph.cli, jetsph.plotting, jetsph.analysis.probe_data,"
+        " jetsph.analysis.spectra, jetsph.analysis.profiles; jetsph.cli.build_parser();"
+        " print(sorted(m for m in ('numba', 'jetsph.scenes', 'jetsph.driver') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

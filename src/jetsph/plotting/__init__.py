@@ -3,7 +3,6 @@
 from .figures import (
     L2_CROSS,
     cross_curve_figure,
-    cross_viscosity,
     probe_figure,
     profile_figure,
     save_figure,
@@ -13,7 +12,6 @@ from .figures import (
 __all__ = [
     "L2_CROSS",
     "cross_curve_figure",
-    "cross_viscosity",
     "probe_figure",
     "profile_figure",
     "save_figure",

@@ -18,13 +18,11 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..io import atomic_path
-from ..kernels.rheology import cross_viscosity
 from ..models import L2_CROSS
 
 __all__ = [
     "L2_CROSS",
     "cross_curve_figure",
-    "cross_viscosity",
     "probe_figure",
     "profile_figure",
     "save_figure",
@@ -141,6 +139,8 @@ def cross_curve_figure(
 ) -> tuple[Path, Path]:
     """Viscosity against shear rate on log-log axes (the paper's Fig. 2, liquid L2 by default),
     drawn with the solver's own Cross model (kernels.rheology.cross_viscosity, Eq. 1)."""
+    from ..kernels.rheology import cross_viscosity  # numba: only this figure needs it
+
     shear_rate = np.geomspace(*shear_rate_range, 400)
     fig, (ax,) = _figure()
     ax.loglog(shear_rate, cross_viscosity(shear_rate, mu0, mu_inf, tau, m))
