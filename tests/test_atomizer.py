@@ -248,10 +248,13 @@ def test_info_writes_a_valid_run_config(tmp_path):
     assert config["scene"]["spacing"] == pytest.approx(2e-4)
 
 
-def test_numbers_module_does_not_import_numba():
-    code = ("import sys, jetsph.atomizer.cases as c; c.info_text('B', 'smoke');"
-            " sys.exit('numba' in sys.modules)")  # fmt: skip
-    assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
+def test_info_does_not_import_numba():
+    code = (
+        "import sys, jetsph.cli; jetsph.cli.main(['-q', 'info', 'B', '--scale', 'smoke']);"
+        " print(sorted(m for m in ('numba', 'jetsph.scenes', 'jetsph.driver') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip().splitlines()[-1] == "[]"
 
 
 def test_domain_figure_is_written(tmp_path):

@@ -14,7 +14,7 @@ import logging
 from collections.abc import Callable
 from pathlib import Path
 
-from ..cli import EXIT_INPUT
+from ..errors import EXIT_INPUT
 
 log = logging.getLogger("jetsph")
 
@@ -260,7 +260,7 @@ def cmd_domain(args: argparse.Namespace) -> int:
     from ..cli import read_config
     from ..config import validate_config
     from ..plotting import domain_figure
-    from ..probes import probe_points
+    from ..probe_sampler import probe_points
     from ..scenes import scene_schemas
 
     if args.config in load_table()["cases"]:

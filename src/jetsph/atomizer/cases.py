@@ -20,7 +20,7 @@ from typing import Any
 import yaml
 
 from ..config import ConfigError
-from ..integrator import TimeStepControl
+from ..time_step import TimeStepControl
 from . import numbers
 from .geometry import PAPER_GEOMETRY, Geometry, layout
 
@@ -146,7 +146,7 @@ class Case:
 
     def time_step(self) -> float:
         """The first step's time step: acoustic, viscous and capillary limits at the
-        inflow's peak speed (integrator.TimeStepControl, the run's defaults)."""
+        inflow's peak speed (time_step.TimeStepControl, the run's defaults)."""
         c_liq, c_gas = self.sound_speeds()
         phases = self.phases()
         mu_l = phases[0].get("viscosity") or phases[0]["cross"]["mu0"]

@@ -3,7 +3,6 @@
 from .figures import (
     L2_CROSS,
     cross_curve_figure,
-    cross_viscosity,
     domain_figure,
     probe_figure,
     profile_figure,
@@ -14,7 +13,6 @@ from .figures import (
 __all__ = [
     "L2_CROSS",
     "cross_curve_figure",
-    "cross_viscosity",
     "domain_figure",
     "probe_figure",
     "profile_figure",

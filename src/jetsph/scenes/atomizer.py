@@ -28,7 +28,7 @@ from ..config import ConfigError
 from ..domain import Domain
 from ..models import SliceCurvature
 from ..particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
-from ..probes import probe_points
+from ..probe_sampler import probe_points
 from .base import (
     BYTES_PER_PARTICLE,
     WALL_LAYERS,
