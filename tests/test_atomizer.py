@@ -21,7 +21,8 @@ from jetsph.particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
 from jetsph.scenes import base, builtin_config, scene_schemas
 from jetsph.scenes.atomizer import build, check_config, particles
 
-SMOKE = {**geo.PAPER_GEOMETRY, **C.load_table()["scales"]["smoke"]["scene"]}
+# The paper's nozzle in a short cavity (8 mm x 6 mm, co-flow slit 2 mm).
+SMOKE = {**geo.PAPER_GEOMETRY, "cavity_length": 8e-3, "cavity_height": 6e-3, "coflow_height": 2e-3}
 
 
 def _config(**scene) -> dict:
@@ -132,7 +133,9 @@ def test_particles_kinds_phases_and_primed_ducts():
     nozzle = (kind == WALL_NO_SLIP) & (np.abs(y) > gl.r_g)
     assert np.all(phase[nozzle] == gas)
     rho0 = np.array([ph["density"] for ph in config["phases"]])
-    np.testing.assert_allclose(p["m"], rho0[phase] * base.lattice_volume(2e-4))
+    np.testing.assert_allclose(
+        p["m"], rho0[phase] * base.lattice_volume(config["scene"]["spacing"])
+    )
 
 
 BAD = [
@@ -142,7 +145,7 @@ BAD = [
     ({"gas_velocity": 100.0}, r"phases\[1\].sound_speed"),
     ({"liquid_velocity": 2.0}, r"phases\[0\].sound_speed"),
     ({"spacing": 1e-3}, "scene.spacing"),
-    ({"nozzle_protrusion": 5e-4}, "scene.nozzle_protrusion"),  # shorter than the chamfer
+    ({"nozzle_protrusion": 2e-4}, "scene.nozzle_protrusion"),  # shorter than the chamfer
     ({"tip_land": 2e-3}, "scene.tip_land"),
     ({"liquid_duct_length": 2e-2}, "scene.liquid_duct_length"),
 ]
@@ -234,7 +237,8 @@ def test_info_prints_numbers_beside_table_2(capsys):
     out = capsys.readouterr().out
     we = next(line for line in out.splitlines() if line.startswith("We "))
     assert we.split()[1:3] == ["124.5", "125"] and we.split()[3] == "-0.4%"
-    count = len(geo.layout(C.cases("A", "smoke")[0].geometry, 2e-4, 3).x)
+    case = C.cases("A", "smoke")[0]
+    count = len(geo.layout(case.geometry, case.spacing, 3).x)
     assert f" {count} " in out
     assert main(["-q", "info", "Z"]) == EXIT_INPUT
 

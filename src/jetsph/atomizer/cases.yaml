@@ -82,13 +82,15 @@ cases:
 # coarsest); `scene` overrides the paper geometry of the scene's defaults; probes sampled
 # every probe_interval (2 us: delays of 10 us are resolved to a fifth).
 scales:
-  smoke:                       # CI: seconds, every feature on
-    spacing_factor: 10.0
+  smoke:                       # CI: seconds, every feature on; a small nozzle and cavity at
+    spacing_factor: 2.5        # 50 um, where the separator is two spacings (no pair across it)
     coarsest_only: true
-    scene: {cavity_length: 8.0e-3, cavity_height: 6.0e-3, coflow_height: 2.0e-3}
-    end: 1.0e-4
+    scene: {liquid_duct_length: 1.0e-3, gas_duct_length: 1.5e-3, nozzle_wall: 5.0e-4,
+            nozzle_protrusion: 1.0e-3, cavity_length: 4.5e-3, cavity_height: 3.8e-3,
+            coflow_height: 5.0e-4}
+    end: 1.0e-5
     probe_interval: 1.0e-6
-    snapshot_interval: 5.0e-5
+    snapshot_interval: 5.0e-6
   demo:                        # the campaign on this machine (provisional: cost from info)
     spacing_factor: 10.0
     coarsest_only: false

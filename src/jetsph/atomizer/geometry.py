@@ -20,10 +20,11 @@ the cavity height and side-wall angle (defaults reproduce the paper's 5.83 M par
 the dashed rectangle of no-slip walls in the paper's Fig. 5).
 
 Particles are laid out on lattices fitted to the walls (`layout`): x on (i + 1/2) dx from the
-exit plane; y in bands, each anchored at its lower wall: the liquid rows (j + 1/2) dx from the
-axis, the gas rows from the separator's gas face, the outer rows from the annulus' outer
-wall. Lengths are snapped to whole spacings (the separator thickness is kept as given: it may
-be thinner than a spacing), so every fluid row lies half a spacing from its walls and the
+exit plane; upstream of it y in bands, each anchored at its lower wall: the liquid rows
+(j + 1/2) dx from the axis, the gas rows from the separator's gas face, the outer rows from
+the annulus' outer wall; downstream of it the rows (j + 1/2) dx from the axis. Lengths are
+snapped to whole spacings (the separator thickness is kept as given: it may be thinner than
+a spacing), so every fluid row lies half a spacing from its walls and the
 inflow buffers' rows continue the ducts' rows. Wall particles are the lattice points inside
 a solid within `wall_layers` spacings of a fluid or buffer point (the kernel support, 3 h).
 """
@@ -126,8 +127,9 @@ class Geometry:
         return self.r_o + self.coflow_height
 
     def side_wall(self, x: np.ndarray | float) -> np.ndarray | float:
-        """Radius of the cavity's side wall at x (it opens at cavity_half_angle)."""
-        return self.cavity_height + (x - self.x_back) * math.tan(
+        """Radius of the cavity's side wall at x: it opens at cavity_half_angle up to the
+        outlet and runs parallel to the axis beside the outlet's buffer."""
+        return self.cavity_height + (np.minimum(x, self.x_out) - self.x_back) * math.tan(
             math.radians(self.cavity_half_angle)
         )
 
@@ -294,15 +296,13 @@ class Layout:
 
 
 def _rows(g: Geometry, dx: float, y_max: float) -> np.ndarray:
-    """Lattice rows y > 0 of the upper half: the liquid rows from the axis, the separator's
-    rows (where it is a spacing or more thick; fluid downstream of it), the gas rows from its
-    gas face, the outer rows from the annulus' outer wall."""
-    n_s = int(round(g.separator_thickness / dx))
+    """Lattice rows y > 0 of the upper half upstream of the exit: the liquid rows from the
+    axis, the gas rows from the separator's gas face, the outer rows from the annulus'
+    outer wall (the separator's own points: separator_points)."""
     liquid = (np.arange(round(g.r_l / dx)) + 0.5) * dx
-    lip = g.r_l + (np.arange(n_s) + 0.5) * dx
     gas = g.r_i + (np.arange(round(g.gas_height / dx)) + 0.5) * dx
     outer = g.r_g + (np.arange(int(math.ceil((y_max - g.r_g) / dx))) + 0.5) * dx
-    return np.concatenate([liquid, lip, gas, outer])
+    return np.concatenate([liquid, gas, outer])
 
 
 def separator_points(g: Geometry, dx: float, x0: float) -> tuple[np.ndarray, np.ndarray]:
@@ -325,8 +325,11 @@ def layout(geometry: Geometry, dx: float, wall_layers: int) -> Layout:
     depth = wall_layers * dx
     x0, x1, y_max = g.extent(dx, wall_layers)
     cols = (np.arange(math.floor(x0 / dx), math.ceil(x1 / dx)) + 0.5) * dx
-    X, Y = np.meshgrid(cols, _rows(g, dx, y_max))
-    x, y = X.ravel(), Y.ravel()
+    # Upstream of the exit the rows of the bands; downstream the rows from the axis, so that
+    # the cavity has no gap where the separator's rows end (a shift at x = 0 instead).
+    X, Y = np.meshgrid(cols[cols < 0.0], _rows(g, dx, y_max))
+    X2, Y2 = np.meshgrid(cols[cols > 0.0], (np.arange(math.ceil(y_max / dx)) + 0.5) * dx)
+    x, y = np.concatenate([X.ravel(), X2.ravel()]), np.concatenate([Y.ravel(), Y2.ravel()])
     region = classify(g, x, y, depth)
     keep = (region != OUTSIDE) & (region != LIP)
     x, y, region = x[keep], y[keep], region[keep]

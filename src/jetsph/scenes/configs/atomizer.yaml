@@ -1,12 +1,13 @@
 # The atomizer (paper Fig. 1 and 5): case A (Table 2: 1 bar, U_g = 58.3 m/s, liquid L1) at
-# the smoke scale (200 um, a short cavity; every feature on). Written by
+# the smoke scale (50 um, a small nozzle and cavity; every feature on). Written by
 # jetsph.atomizer.cases.run_config("A", "smoke") (tests/test_atomizer.py keeps them equal):
 # edit atomizer/cases.yaml, not this file. Geometry fields absent here take the paper's
 # dimensions (scene schema defaults); sound speeds follow c >= 10 u_max with one Tait
 # stiffness; the probes are P0..P29 on y = +D_l/2 and P0_low..P29_low on y = -D_l/2.
 name: atomizer
-scene: {type: atomizer, spacing: 0.0002, cavity_length: 0.008, cavity_height: 0.006, coflow_height: 0.002,
-  liquid_velocity: 0.8574, gas_velocity: 58.3, coflow_velocity: 10.0, gas_profile_exponent: 7.0}
+scene: {type: atomizer, spacing: 5.0e-05, liquid_duct_length: 0.001, gas_duct_length: 0.0015, nozzle_wall: 0.0005,
+  nozzle_protrusion: 0.001, cavity_length: 0.0045, cavity_height: 0.0038, coflow_height: 0.0005, liquid_velocity: 0.8574,
+  gas_velocity: 58.3, coflow_velocity: 10.0, gas_profile_exponent: 7.0}
 phases:
 - {name: liquid, density: 1233.0, viscosity: 0.2, sound_speed: 20.786}
 - {name: gas, density: 1.2, viscosity: 1.8e-05, sound_speed: 666.286}
@@ -19,10 +20,10 @@ physics:
     curvature: {enabled: true}
     cylindrical_viscosity: {enabled: true}
     radial_velocity: {enabled: true}
-time: {end: 0.0001}
+time: {end: 1.0e-05}
 output:
   directory: results/scenes/atomizer
-  snapshot_interval: 5.0e-05
+  snapshot_interval: 5.0e-06
   fields: [position, velocity, pressure, density, kind, phase]
 probes:
   interval: 1.0e-06
