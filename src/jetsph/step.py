@@ -1,9 +1,10 @@
-"""One time step as a fixed sequence of neighbour passes (stages) with sync points.
+"""One time step as a sequence of neighbour passes (stages) with sync points.
 
-Stages: neighbours (bin, sort, lists) -> density (Eq. 6, 9) -> walls (Adami 2012, scenes with
-walls only) -> velocity_gradient (Eq. 13 and, for Cross phases, Eq. 11, 12, 1; for the
-cylindrical viscosity Eq. 15 its du/dy, dv/dy; scenes with either only) -> interface (colour
-gradient and normals) -> curvature (both for scenes with surface tension only) -> forces
+The method fixes the order of the stages (STAGE_ORDER); a scene runs those its models name
+(Model.stages), the neighbour search and the force pass always. Stages: neighbours (bin,
+sort, lists) -> density (Eq. 6, 9) -> walls (Adami 2012) -> velocity_gradient (Eq. 13 and,
+for Cross phases, Eq. 11, 12, 1; for the cylindrical viscosity Eq. 15 its du/dy, dv/dy) ->
+interface (colour gradient and normals) -> curvature (both for surface tension) -> forces
 (Eq. 7, 8a, 8b, 8c, 10 and the slice corrections Eq. 14-16). After each stage sits a sync
 point that refreshes the halo copies of the fields the stage wrote, so that halo copies
 equal their owners' particles at every sync point: nothing to do in a serial run. Under MPI
@@ -20,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .domain import Domain
+from .kernel_options import KernelOptions
 from .kernels.density import density_pass
 from .kernels.forces import make_force_pass
 from .kernels.integration import damp_velocities, kick, kick_drift, shift_particles
@@ -35,7 +37,6 @@ from .models import (
     VelocityDamping,
 )
 from .neighbours import NeighbourSearch
-from .options import Options
 from .parallel import SerialSync
 from .particles import ParticleStore
 from .phases import PhaseTable
@@ -43,6 +44,32 @@ from .phases import PhaseTable
 
 def _first(models: Sequence[Model], kind: type) -> Model | None:
     return next((m for m in models if isinstance(m, kind)), None)
+
+
+# The order of the stages is the method's; which of them run is the scene's: a stage runs
+# when some model names it (Model.stages), the neighbour search and the force pass always.
+# Stages that change the particle set (open-boundary buffers) belong before "neighbours", so
+# that a particle made or removed there is binned, migrated and given a halo in the same
+# step: add the name at the front and a `_<name>` method to Stepper.
+STAGE_ORDER = (
+    "neighbours", "density", "walls", "velocity_gradient", "interface", "curvature", "forces",
+)  # fmt: skip
+ALWAYS = frozenset({"neighbours", "forces"})
+
+# Fields each stage writes, refreshed on the halo copies after it (sync point). Halo copies
+# arrive with the whole particle state, so the neighbours stage has none. Only mu is read
+# at the neighbours from the velocity-gradient stage (Eq. 10), but copies get everything a
+# stage wrote, so that they equal their owners; accelerations too, so that the kick moves a
+# copy exactly as its owner and maxima over a rank's particles equal those over its own.
+HALO_FIELDS = {
+    "neighbours": (),
+    "density": ("rho", "p", "vol"),
+    "walls": ("rho", "p", "vol", "u", "v"),
+    "velocity_gradient": ("shear_rate", "mu", "dudy", "dvdy"),
+    "interface": ("cx", "cy", "nx", "ny"),
+    "curvature": ("kappa",),
+    "forces": ("ax", "ay"),
+}
 
 
 @dataclass
@@ -71,7 +98,7 @@ class Stepper:
         self.h = h
         self.inv_h = 1.0 / h
         self.phases = phases
-        self.options = options = Options.from_models(models)
+        self.options = options = KernelOptions.from_models(models)
         self.body_force = _first(models, BodyForce) or BodyForce()
         self.p_back = background_pressure
         self.shifting = _first(models, ParticleShifting)
@@ -80,37 +107,27 @@ class Stepper:
         self._shift_gradients = np.zeros((store.capacity if self.shifting else 0, 6))
         self.sync = sync or SerialSync()
         self.search = NeighbourSearch(domain, h, store.n)
-        self._force_pass = make_force_pass(
-            options.has_walls, options.viscous, options.viscous_operator, options.shifting,
-            options.surface_tension, options.pressure_operator, options.artificial_viscosity,
-            options.cross, options.cylindrical_viscosity, options.slice_curvature,
-            options.radial_velocity,
-        )  # fmt: skip
+        self._force_pass = make_force_pass(options)
         curvature = _first(models, SliceCurvature)
         self.inv_lc = 1.0 / curvature.potential_core_length if curvature else 0.0
         self.alpha = (_first(models, ArtificialViscosity) or ArtificialViscosity()).alpha
         self._empty = np.zeros(0)  # the force pass has one signature: absent fields are empty
-        # Halo copies arrive with the whole particle state, so the neighbours stage has no
-        # fields to refresh.
-        self.stages = [Stage("neighbours", self._neighbours, ())]
-        self.stages.append(Stage("density", self._density, ("rho", "p", "vol")))
-        if options.has_walls:
-            self.stages.append(Stage("walls", self._walls, ("rho", "p", "vol", "u", "v")))
-        if options.velocity_gradient:
-            # Only mu is read at the neighbours (Eq. 10), but copies get everything the stage
-            # wrote, so that they equal their owners.
-            written = ("shear_rate", "mu", "dudy", "dvdy")
-            halo = tuple(f for f in written if f in store)
-            self.stages.append(Stage("velocity_gradient", self._velocity_gradient, halo))
-        if options.surface_tension:
-            self.stages.append(Stage("interface", self._colour_gradient, ("cx", "cy", "nx", "ny")))
-            self.stages.append(Stage("curvature", self._curvature, ("kappa",)))
-        # Accelerations of halo copies are refreshed too: then the kick moves a copy exactly
-        # as its owner, and maxima over a rank's particles equal those over its own.
-        self.stages.append(Stage("forces", self._forces, ("ax", "ay")))
+        asked = {name for m in models for name in m.stages}
+        unknown = asked - set(STAGE_ORDER) - {"update"}
+        if unknown:
+            raise ValueError(f"models ask for unknown stages {sorted(unknown)}")
+        self.stages = [
+            Stage(name, getattr(self, f"_{name}"), self._halo_fields(name))
+            for name in STAGE_ORDER
+            if name in asked or name in ALWAYS
+        ]
         self.kick_seconds = 0.0
 
-    # -- stages ---------------------------------------------------------------------------
+    def _halo_fields(self, name: str) -> tuple[str, ...]:
+        """What stage `name` wrote, among the fields this run has."""
+        return tuple(f for f in HALO_FIELDS[name] if f in self.store)
+
+    # -- stages (looked up by name: `_<name>` runs stage <name>) ---------------------------
     def _neighbours(self, t: float) -> None:
         self.sync.redistribute(self.store)
         self.search.update(self.store)
@@ -142,7 +159,7 @@ class Stepper:
             s.get("shear_rate", e), s.get("mu", e), s.get("dudy", e), s.get("dvdy", e),
         )  # fmt: skip
 
-    def _colour_gradient(self, t: float) -> None:
+    def _interface(self, t: float) -> None:
         s, ph, ns = self.store, self.phases, self.search
         colour_gradient_pass(
             s["kind"], s["phase"], s["x"], s["y"], s["rho"], s["vol"], ns.nbr, ns.nbr_count,
@@ -158,17 +175,22 @@ class Stepper:
         )  # fmt: skip
 
     def _forces(self, t: float) -> None:
-        s, ns, e = self.store, self.search, self._empty
+        s, ns, ph, e = self.store, self.search, self.phases, self._empty
         gx, gy = self.body_force.at(t)
         if self.shifting is not None and self._shift_gradients.shape[0] < s.n:
             self._shift_gradients = np.zeros((s.capacity, 6))
-        interface = tuple(s.get(f, e) for f in ("cx", "cy", "nx", "ny", "kappa"))
+        # By keyword: the dispatcher binds the names against the kernel's signature, so a
+        # swapped, missing or misspelt argument is an error, not a silent mix-up.
         self._force_pass(
-            s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"], s["vol"],
-            ns.nbr, ns.nbr_count, self.inv_h, ns.period_x, ns.period_y, gx, gy,
-            self.phases.mu, s["ax"], s["ay"], self._shift_gradients[: s.n], self.phases.partner,
-            self.phases.sigma, *interface, self.alpha, self.phases.sound_speed,
-            s.get("mu", e), s.get("dudy", e), s.get("dvdy", e), self.inv_lc,
+            kind=s["kind"], phase=s["phase"], x=s["x"], y=s["y"], u=s["u"], v=s["v"],
+            rho=s["rho"], p=s["p"], vol=s["vol"], nbr=ns.nbr, nbr_count=ns.nbr_count,
+            inv_h=self.inv_h, period_x=ns.period_x, period_y=ns.period_y, gx=gx, gy=gy,
+            mu=ph.mu, ax=s["ax"], ay=s["ay"], gc=self._shift_gradients[: s.n],
+            partner=ph.partner, sigma=ph.sigma, colour_gx=s.get("cx", e),
+            colour_gy=s.get("cy", e), nx=s.get("nx", e), ny=s.get("ny", e),
+            kappa=s.get("kappa", e), alpha=self.alpha, sound_speed=ph.sound_speed,
+            mu_p=s.get("mu", e), dudy=s.get("dudy", e), dvdy=s.get("dvdy", e),
+            inv_lc=self.inv_lc,
         )  # fmt: skip
 
     # -- the step -------------------------------------------------------------------------

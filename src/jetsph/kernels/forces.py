@@ -43,8 +43,11 @@ sheet's jump unchanged at a density ratio of 1000 (6.6 % vs 6.7 % at R = 10 dx; 
 R = 20 dx), so that error is not the sampling of 1/|y| (docs/numerics.md).
 """
 
+from __future__ import annotations
+
 import math
 from functools import cache
+from typing import TYPE_CHECKING
 
 from numba import njit, prange
 
@@ -53,44 +56,130 @@ from .capabilities import accelerates, exerts_shear, has_fluid_state
 from .cells import wrap_delta
 from .quintic import f_value, w_value
 
+if TYPE_CHECKING:
+    from ..kernel_options import KernelOptions
+
 VISCOUS_K_2D = 8.0
 ETA_OVER_H = 0.1
 
 
+# -- pair and particle terms -----------------------------------------------------------------
+# Each optional term is one inline helper: numba inlines it at the IR level, so the compiled
+# pass is the same as if it were written out in the loop (same operations in the same order:
+# the results are bitwise those of the hand-inlined pass). A helper returns its contribution;
+# the pass decides, from the compile-time options, which helpers it calls.
+
+
+@njit(inline="always", cache=True)
+def pressure_sum(vb, pa, pb, F):
+    """Pair factor of Eq. 8a, -V_b (p_a + p_b) F_ab (grad W_ab = F_ab r_ab)."""
+    return -vb * (pa + pb) * F
+
+
+@njit(inline="always", cache=True)
+def pressure_density_weighted(va, vb, inv_va, rhoa, rhob, pa, pb, inv_rho_sum, F):
+    """Pair factor of the inter-particle averaged pressure of Hu & Adams (2006),
+    -(V_a^2 + V_b^2) / V_a (rho_b p_a + rho_a p_b) / (rho_a + rho_b) F_ab."""
+    return -(va + vb * vb * inv_va) * (rhob * pa + rhoa * pb) * inv_rho_sum * F
+
+
+@njit(inline="always", cache=True)
+def artificial_viscosity(alpha, ca, cb, inv_h, du_dot_dr, r2, eps2, rhoa, rhob, inv_rho_sum, vb, F):
+    """Pair factor of the artificial viscosity of Monaghan (1992), approaching pairs only,
+    alpha c_ab h min(u_ab . r_ab, 0) / (r^2 + 0.01 h^2) 2 rho_a rho_b / (rho_a + rho_b) V_b F.
+
+    The min() is branch-free: the sign of u_ab . r_ab is unpredictable, and min() costs less
+    than a mispredict."""
+    du_dot_dr = min(du_dot_dr, 0.0)
+    c_ab = 0.5 * (ca + cb)
+    return (
+        alpha * c_ab / inv_h * du_dot_dr / (r2 + eps2)
+        * 2.0 * rhoa * rhob * inv_rho_sum * vb * F
+    )  # fmt: skip
+
+
+@njit(inline="always", cache=True)
+def pair_viscosity(rhoa, rhob, mua, mub, inv_rho_sum):
+    """rho_a rho_b / (rho_a + rho_b) (nu_a + nu_b) of Eq. 10 (half of mu_ab), one division."""
+    return (rhob * mua + rhoa * mub) * inv_rho_sum
+
+
+@njit(inline="always", cache=True)
+def viscous_monaghan(vb, mu_ab, du_dot_dr, r2, eta2, F):
+    """Pair factor of Eq. 8b, K V_b mu_ab (u_ab . r_ab) / (r_ab^2 + eta^2) F_ab, K = 8 (2D)."""
+    return VISCOUS_K_2D * vb * mu_ab * du_dot_dr / (r2 + eta2) * F
+
+
+@njit(inline="always", cache=True)
+def viscous_morris(vb, mu_ab, F, du, dv):
+    """Pair force of Morris, Fox & Zhu (1997), 2 V_b mu_ab F_ab u_ab (the Laplacian of Eq. 5b
+    times mu_ab). F is finite at r = 0: this form needs no eta (which would bias the
+    viscosity low by ~0.6 % at h = dx)."""
+    m_ab = 2.0 * vb * mu_ab * F
+    return m_ab * du, m_ab * dv
+
+
+@njit(inline="always", cache=True)
+def shifting_gradients(vb, F, wr, dx, dy, du, dv):
+    """Pair terms of the shift (Lind et al. 2012): of the concentration gradient,
+    V_b (1 + 0.2 (W_ab / W(dx))^4) F_ab r_ab, and of the velocity gradient of Eq. 13,
+    V_b (u_b - u_a) (x) F_ab r_ab (du = u_b - u_a, dv = v_b - v_a).
+    Returns (dC/dx, dC/dy, du/dx, du/dy, dv/dx, dv/dy)."""
+    c = vb * (1.0 + 0.2 * wr * wr * wr * wr) * F
+    dub = vb * F * du
+    dvb = vb * F * dv
+    return c * dx, c * dy, dub * dx, dub * dy, dvb * dx, dvb * dy
+
+
+@njit(inline="always", cache=True)
+def cylindrical_viscosity(mua, y, v, dudy, dvdy, inv_h):
+    """The axisymmetric viscous terms of a slice, Eq. 15a, b:
+    mu_a eps_y ((1/y) du/dy, (1/y) dv/dy - v/y^2)."""
+    ey, ey2 = eps_y_over_y(y, inv_h)
+    return mua * ey * dudy, mua * (ey * dvdy - ey2 * v)
+
+
+@njit(inline="always", cache=True)
+def radial_velocity(y, v, inv_h):
+    """eps_y v_a^2 / y_a, which Eq. 16 subtracts from dv_a/dt (U_r(y + dy) = U_y (1 - dy/y)
+    along the path)."""
+    ey, _ = eps_y_over_y(y, inv_h)
+    return ey * v * v
+
+
 @cache
-def make_force_pass(
-    has_walls: bool,
-    viscous: bool,
-    viscous_operator: str = "morris",
-    shifting: bool = False,
-    surface_tension: bool = False,
-    pressure_operator: str = "sum",
-    artificial_viscosity: bool = False,
-    cross: bool = False,
-    cylindrical: bool = False,
-    slice_curvature: bool = False,
-    radial_velocity: bool = False,
-):
-    """Compile the force pass for one set of flags (cached per process).
+def make_force_pass(options: KernelOptions):
+    """Compile the force pass for one set of kernel options (once per process; on disk, the
+    compiled pass is cached per distinct options, see `numba_cache_key`).
 
     With shifting, the pass also accumulates the particle-concentration gradient of Lind et
-    al. (2012), grad C_a = sum_b V_b (1 + 0.2 (W_ab / W(dx))^4) grad W_ab, into gc[:, 0:2],
-    and the velocity gradient of Eq. 13, grad u_a = sum_b V_b (u_b - u_a) (x) grad W_ab,
-    into gc[:, 2:6] (du/dx, du/dy, dv/dx, dv/dy), so the shift can carry the velocity along.
+    al. (2012) into gc[:, 0:2] and the velocity gradient of Eq. 13 into gc[:, 2:6] (du/dx,
+    du/dy, dv/dx, dv/dy), so the shift can carry the velocity along.
     """
-    K = VISCOUS_K_2D
-    monaghan = viscous_operator == "monaghan"
-    weighted_pressure = pressure_operator == "density_weighted"
+    # Plain bools and strings as closure variables: numba folds them as constants (a switched
+    # off term compiles away) and keys its disk cache on their values.
+    has_walls = options.has_walls
+    viscous = options.viscous
+    monaghan = options.viscous_operator == "monaghan"
+    shifting = options.shifting
+    surface_tension = options.surface_tension
+    weighted_pressure = options.pressure_operator == "density_weighted"
+    artificial = options.artificial_viscosity
+    cross = options.cross
+    cylindrical = options.cylindrical_viscosity
+    slice_curvature = options.slice_curvature
+    radial = options.radial_velocity
 
-    @njit(parallel=True, fastmath=set(FASTMATH))
+    @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
     def force_pass(
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
-        gx, gy, mu, ax, ay, gc, partner, sigma, cgx, cgy, nx, ny, kappa, alpha, sound_speed,
-        mu_p, dudy, dvdy, inv_lc,
+        gx, gy, mu, ax, ay, gc, partner, sigma, colour_gx, colour_gy, nx, ny, kappa, alpha,
+        sound_speed, mu_p, dudy, dvdy, inv_lc,
     ):  # fmt: skip
         """Acceleration of every fluid particle; mu is the dynamic viscosity per phase (mu_p
         per particle with `cross`), partner and sigma the surface-tension partner phase and
-        coefficient per phase; inv_lc = 1 / L_c of Eq. 14 (0: eps_x = 1)."""
+        coefficient per phase, colour_gx, colour_gy the colour gradient grad C of the
+        interface stage; inv_lc = 1 / L_c of Eq. 14 (0: eps_x = 1)."""
         eta2 = (ETA_OVER_H / inv_h) ** 2
         eps2 = 0.01 / (inv_h * inv_h)
         inv_h2 = inv_h * inv_h
@@ -105,8 +194,9 @@ def make_force_pass(
             ca = sound_speed[phase[i]]
             fx = 0.0
             fy = 0.0
-            cx = 0.0
-            cy = 0.0
+            # the shift's concentration gradient and velocity gradient
+            conc_gx = 0.0
+            conc_gy = 0.0
             uxx = 0.0
             uxy = 0.0
             uyx = 0.0
@@ -128,33 +218,28 @@ def make_force_pass(
                 # One reciprocal per pair serves the pressure, viscosity and damping terms.
                 inv_rho_sum = 1.0 / (rhoa + rhob)
                 if weighted_pressure:
-                    # (va^2 + vb^2) / va (rhob pa + rhoa pb) / (rhoa + rhob), Hu & Adams 2006
-                    s = -(vol[i] + vb * vb * inv_va) * (rhob * pa + rhoa * p[k]) * inv_rho_sum * F
+                    s = pressure_density_weighted(
+                        vol[i], vb, inv_va, rhoa, rhob, pa, p[k], inv_rho_sum, F
+                    )
                 else:
-                    s = -vb * (pa + p[k]) * F
-                if artificial_viscosity:
-                    # Approaching pairs only (Monaghan 1992), without a branch: the sign of
-                    # u_ab . r_ab is unpredictable, and min() costs less than a mispredict.
-                    du_dot_dr = min((u[i] - u[k]) * dx + (v[i] - v[k]) * dy, 0.0)
-                    c_ab = 0.5 * (ca + sound_speed[phase[k]])
-                    s += (
-                        alpha * c_ab / inv_h * du_dot_dr / (r2 + eps2)
-                        * 2.0 * rhoa * rhob * inv_rho_sum * vb * F
+                    s = pressure_sum(vb, pa, p[k], F)
+                if artificial:
+                    s += artificial_viscosity(
+                        alpha, ca, sound_speed[phase[k]], inv_h,
+                        (u[i] - u[k]) * dx + (v[i] - v[k]) * dy, r2, eps2, rhoa, rhob,
+                        inv_rho_sum, vb, F,
                     )  # fmt: skip
                 # Free-slip walls exert no shear (Adami et al. 2012).
                 if viscous and (not has_walls or exerts_shear(kind[k])):
                     mub = (mu_p[k] if has_fluid_state(kind[k]) else mua) if cross else mu[phase[k]]
-                    # rhoa rhob / (rhoa + rhob) (nu_a + nu_b) of Eq. 10, with one division
-                    mu_ab = (rhob * mua + rhoa * mub) * inv_rho_sum
+                    mu_ab = pair_viscosity(rhoa, rhob, mua, mub, inv_rho_sum)
                     if monaghan:
                         du_dot_dr = (u[i] - u[k]) * dx + (v[i] - v[k]) * dy
-                        s += K * vb * mu_ab * du_dot_dr / (r2 + eta2) * F
+                        s += viscous_monaghan(vb, mu_ab, du_dot_dr, r2, eta2, F)
                     else:
-                        # F is finite at r = 0: this form needs no eta (which would bias
-                        # the viscosity low by ~0.6% at h = dx).
-                        m_ab = 2.0 * vb * mu_ab * F
-                        fx += m_ab * (u[i] - u[k])
-                        fy += m_ab * (v[i] - v[k])
+                        vfx, vfy = viscous_morris(vb, mu_ab, F, u[i] - u[k], v[i] - v[k])
+                        fx += vfx
+                        fy += vfy
                 fx += s * dx
                 fy += s * dy
                 # The curvature average over neighbours with a reliable normal, on a's
@@ -166,45 +251,55 @@ def make_force_pass(
                     and (nx[k] != 0.0 or ny[k] != 0.0)
                     and (phase[k] == pha or phase[k] == q)  # noqa: PLR1714 (numba)
                 ):
-                    wk = vb * w_value(r2**0.5 * inv_h, inv_h2)
+                    wk, wkk = curvature_average_weights(
+                        vb, r2, inv_h, inv_h2, kappa[k], phase[k] == pha
+                    )
                     ws += wk
-                    ks += wk * kappa[k] if phase[k] == pha else -wk * kappa[k]
+                    ks += wkk
                 if shifting:
                     wr = w_value(r2**0.5 * inv_h, inv_h2) * inv_w_dx
-                    c = vb * (1.0 + 0.2 * wr * wr * wr * wr) * F
-                    cx += c * dx
-                    cy += c * dy
-                    dub = vb * F * (u[k] - u[i])
-                    dvb = vb * F * (v[k] - v[i])
-                    uxx += dub * dx
-                    uxy += dub * dy
-                    uyx += dvb * dx
-                    uyy += dvb * dy
+                    gcx, gcy, dxx, dxy, dyx, dyy = shifting_gradients(
+                        vb, F, wr, dx, dy, u[k] - u[i], v[k] - v[i]
+                    )
+                    conc_gx += gcx
+                    conc_gy += gcy
+                    uxx += dxx
+                    uxy += dxy
+                    uyx += dyx
+                    uyy += dyy
             if surface_tension:
                 curv = ks / ws if curved else 0.0
                 if slice_curvature and curved:
                     curv += slice_curvature_term(x[i], y[i], ny[i], inv_h, inv_lc)
                 st = -sigma[pha] * curv
-                fx += st * cgx[i]
-                fy += st * cgy[i]
+                fx += st * colour_gx[i]
+                fy += st * colour_gy[i]
             if viscous and cylindrical:
-                ey, ey2 = eps_y_over_y(y[i], inv_h)
-                fx += mua * ey * dudy[i]
-                fy += mua * (ey * dvdy[i] - ey2 * v[i])
+                cfx, cfy = cylindrical_viscosity(mua, y[i], v[i], dudy[i], dvdy[i], inv_h)
+                fx += cfx
+                fy += cfy
             ax[i] = fx / rhoa + gx
             ay[i] = fy / rhoa + gy
-            if radial_velocity:
-                ey, _ = eps_y_over_y(y[i], inv_h)
-                ay[i] -= ey * v[i] * v[i]
+            if radial:
+                ay[i] -= radial_velocity(y[i], v[i], inv_h)
             if shifting:
-                gc[i, 0] = cx
-                gc[i, 1] = cy
+                gc[i, 0] = conc_gx
+                gc[i, 1] = conc_gy
                 gc[i, 2] = uxx
                 gc[i, 3] = uxy
                 gc[i, 4] = uyx
                 gc[i, 5] = uyy
 
     return force_pass
+
+
+@njit(inline="always", cache=True)
+def curvature_average_weights(vb, r2, inv_h, inv_h2, kappa_b, same_phase):
+    """Neighbour b's terms of the curvature average of Eq. 8c,
+    kappa~_a = sum_b V_b W_ab s_ab kappa_b / sum_b V_b W_ab (s_ab = +1 same phase, -1 the
+    partner): returns (V_b W_ab, V_b W_ab s_ab kappa_b)."""
+    wk = vb * w_value(r2**0.5 * inv_h, inv_h2)
+    return wk, wk * kappa_b if same_phase else -wk * kappa_b
 
 
 @njit(inline="always", cache=True)

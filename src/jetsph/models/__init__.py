@@ -16,9 +16,10 @@ from ..particles import FieldSpec
 
 @dataclass(frozen=True)
 class Model:
-    """Base: a named piece of physics acting in one stage of the step."""
+    """Base: a named piece of physics acting in the stages it names (step.STAGE_ORDER, or
+    'update' for the kick-drift-kick); the stepper runs only the stages some model names."""
 
-    stage: ClassVar[str] = ""
+    stages: ClassVar[tuple[str, ...]] = ()
 
     def fields(self) -> tuple[FieldSpec, ...]:
         return ()
@@ -35,7 +36,7 @@ class TaitEOS(Model):
     lets each side see the light phase's pressure, where the density-weighted surface
     force puts the interface (see docs/numerics.md)."""
 
-    stage: ClassVar[str] = "density"
+    stages: ClassVar[tuple[str, ...]] = ("density",)
     pressure_operator: str = "sum"
 
 
@@ -50,7 +51,7 @@ class NewtonianViscosity(Model):
     for why the default is 'morris' (lattice error of Eq. 8b at h = dx).
     """
 
-    stage: ClassVar[str] = "forces"
+    stages: ClassVar[tuple[str, ...]] = ("forces",)
     operator: str = "morris"
 
 
@@ -58,7 +59,7 @@ class NewtonianViscosity(Model):
 class BodyForce(Model):
     """Uniform body force g [m/s^2], ramped as in Adami et al. (2012) over `ramp` seconds."""
 
-    stage: ClassVar[str] = "forces"
+    stages: ClassVar[tuple[str, ...]] = ("forces",)
     g: tuple[float, float] = (0.0, 0.0)
     ramp: float = 0.0
 
@@ -74,7 +75,7 @@ class BodyForce(Model):
 class AdamiWalls(Model):
     """Generalized wall boundary (Adami, Hu & Adams 2012) with prescribed wall velocity."""
 
-    stage: ClassVar[str] = "walls"
+    stages: ClassVar[tuple[str, ...]] = ("walls",)
 
     def fields(self) -> tuple[FieldSpec, ...]:
         return (
@@ -90,7 +91,7 @@ class ParticleShifting(Model):
     |dr| <= max_shift * h. Not part of the paper's method: an option against the particle
     disorder of standard SPH in flows with stagnation points (Taylor-Green vortex)."""
 
-    stage: ClassVar[str] = "forces"
+    stages: ClassVar[tuple[str, ...]] = ("forces",)
     coefficient: float = 0.5
     max_shift: float = 0.1
 
@@ -102,7 +103,7 @@ class SurfaceTensionCSF(Model):
     the reproducing divergence (their Eq. 20). Coefficients per phase pair come from the
     phase table; only scenes with a surface-tension pair carry these fields."""
 
-    stage: ClassVar[str] = "interface"
+    stages: ClassVar[tuple[str, ...]] = ("interface", "curvature", "forces")
 
     def fields(self) -> tuple[FieldSpec, ...]:
         return (
@@ -121,7 +122,7 @@ class VelocityDamping(Model):
     whose staircase interface excites an undamped acoustic breathing at a density ratio of
     1000) settle before it is measured."""
 
-    stage: ClassVar[str] = "update"
+    stages: ClassVar[tuple[str, ...]] = ("update",)
     duration: float = 0.0
     timescale: float = 0.01
 
@@ -135,7 +136,7 @@ class ArtificialViscosity(Model):
     Eq. 10, so a liquid/gas pair is damped at the gas's density. An option against the
     acoustic instability of a gas layer between a wall and a liquid (docs/numerics.md)."""
 
-    stage: ClassVar[str] = "forces"
+    stages: ClassVar[tuple[str, ...]] = ("forces",)
     alpha: float = 0.0
 
 
@@ -156,7 +157,7 @@ class CrossViscosity(Model):
     per particle in Eq. 10. Only scenes with a Cross phase carry it: Newtonian scenes have
     neither the fields nor the stage, and the force pass is compiled without them."""
 
-    stage: ClassVar[str] = "velocity_gradient"
+    stages: ClassVar[tuple[str, ...]] = ("velocity_gradient",)
 
     def fields(self) -> tuple[FieldSpec, ...]:
         return (
@@ -171,7 +172,7 @@ class CylindricalViscosity(Model):
     viscous force gains mu_a eps_y ((1/y) du/dy, (1/y) dv/dy - v/y^2), eps_y of Eq. 14, with
     du/dy and dv/dy from the velocity-gradient stage."""
 
-    stage: ClassVar[str] = "velocity_gradient"
+    stages: ClassVar[tuple[str, ...]] = ("velocity_gradient",)
 
     def fields(self) -> tuple[FieldSpec, ...]:
         return (
@@ -188,7 +189,7 @@ class SliceCurvature(Model):
     s_a = sign(n_a,y y) makes it the curvature of a's phase (+ for the jet, - for the gas
     around it). L_c = inf: eps_x = 1 everywhere."""
 
-    stage: ClassVar[str] = "forces"
+    stages: ClassVar[tuple[str, ...]] = ("forces",)
     potential_core_length: float = math.inf
 
 
@@ -198,4 +199,4 @@ class RadialVelocityCorrection(Model):
     particle path dv/dt = -eps_y v^2 / y, which keeps y v (the radial mass flux of an
     axisymmetric source flow) constant; eps_y of Eq. 14 guards the axis."""
 
-    stage: ClassVar[str] = "forces"
+    stages: ClassVar[tuple[str, ...]] = ("forces",)

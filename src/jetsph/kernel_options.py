@@ -1,4 +1,5 @@
-"""Frozen, hashable run options: what the kernels are compiled for."""
+"""The kernels' compile-time options: one frozen, hashable object per run, derived from the
+scene's models. The force pass is compiled (and cached on disk) once per distinct value."""
 
 from __future__ import annotations
 
@@ -21,7 +22,7 @@ from .models import (
 
 
 @dataclass(frozen=True)
-class Options:
+class KernelOptions:
     """Compile-time switches; a switched-off term is absent from the compiled step."""
 
     has_walls: bool = False
@@ -36,13 +37,8 @@ class Options:
     slice_curvature: bool = False  # Eq. 14
     radial_velocity: bool = False  # Eq. 16
 
-    @property
-    def velocity_gradient(self) -> bool:
-        """Whether the step has the velocity-gradient stage (kernels/rheology.py)."""
-        return self.cross or self.cylindrical_viscosity
-
     @classmethod
-    def from_models(cls, models: Iterable[Model]) -> Options:
+    def from_models(cls, models: Iterable[Model]) -> KernelOptions:
         models = tuple(models)
         eos = [m for m in models if isinstance(m, TaitEOS)]
         viscosity = [m for m in models if isinstance(m, NewtonianViscosity)]
