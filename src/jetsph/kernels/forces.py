@@ -41,6 +41,10 @@ sides of the interface push the same way, as the two sides of Eq. 8c do. It is t
 the particle itself: averaging it across the interface as kappa~_a is (tried) leaves the
 sheet's jump unchanged at a density ratio of 1000 (6.6 % vs 6.7 % at R = 10 dx; 3.2 % at
 R = 20 dx), so that error is not the sampling of 1/|y| (docs/numerics.md).
+
+Each optional term is an inline helper below; adding one (the model, its flag in
+kernel_options.KernelOptions, its helper and call here, its arrays in Stepper._forces) is
+described in docs/numerics.md, "The step's structure".
 """
 
 from __future__ import annotations
