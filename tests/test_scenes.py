@@ -1,10 +1,16 @@
 """Scenes ask for their models; only those models' fields are allocated and compiled."""
 
+from dataclasses import dataclass
+from pathlib import Path
+from typing import ClassVar
+
 import numpy as np
 import pytest
 
 from jetsph.driver import Simulation
+from jetsph.models import Model
 from jetsph.particles import FLUID, WALL_NO_SLIP
+from jetsph.step import STAGE_ORDER, Stepper
 
 SIZES = {
     "taylor_green": {"particles_across": 12},
@@ -75,3 +81,41 @@ def test_free_slip_channel_accelerates_as_a_plug(make_config):
     print(f"\nfree-slip plug flow: max relative deviation from F t {err:.2e}, max|v| {vmax:.1e}")
     assert err < 1e-6
     assert vmax < 1e-5 * exact  # round-off of the pressure sums (p ~ rho0 c^2 = 0.1 Pa)
+
+
+@pytest.mark.parametrize(
+    ("scene", "stages"),
+    [
+        ("taylor_green", ["neighbours", "density", "forces"]),
+        ("poiseuille", ["neighbours", "density", "walls", "forces"]),
+    ],
+)
+def test_stages_are_those_the_models_name(scene, stages, make_config):
+    """The stepper runs, in the method's order, only the stages the scene's models name."""
+    sim = Simulation(make_config(scene, scene=SIZES[scene]))
+    assert [st.name for st in sim.stepper.stages] == stages
+    asked = {name for m in sim.setup.models for name in m.stages}
+    assert asked <= set(STAGE_ORDER) | {"update"}
+
+
+def test_a_stage_nobody_registered_is_an_error(make_config):
+    @dataclass(frozen=True)
+    class Unregistered(Model):
+        stages: ClassVar[tuple[str, ...]] = ("nope",)
+
+    sim = Simulation(make_config("taylor_green", scene=SIZES["taylor_green"]))
+    with pytest.raises(ValueError, match="nope"):
+        Stepper(
+            sim.store, sim.setup.domain, sim.setup.dx, sim.phases,
+            [*sim.setup.models, Unregistered()], 0.0,
+        )  # fmt: skip
+
+
+def test_force_pass_is_cached_on_disk(make_config):
+    """The pass built for the scene's kernel options goes through numba's disk cache (a
+    fresh process loads it instead of compiling it)."""
+    sim = Simulation(make_config("taylor_green", scene=SIZES["taylor_green"]))
+    sim.initialise()
+    cache = sim.stepper._force_pass._cache
+    assert type(cache).__name__ == "FunctionCache"  # not numba's NullCache
+    assert Path(cache._cache_file._index_path).is_file()
