@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from jetsph.bench import WARMUP_STEPS, bench_config, measure
-from jetsph.driver import Simulation
+from jetsph.scenes import simulation
 from jetsph.verify.multiphase import with_density_ratio
 from jetsph.verify.shape import radius_spread
 
@@ -248,7 +248,7 @@ def _pysph_droplet_class():
 def check_jetsph(case: str, side: int, t_end: float, variant: str = "") -> dict:
     """jetsph to t_end: Taylor-Green kinetic energy ratio, droplet radius spread."""
     with tempfile.TemporaryDirectory() as tmp:
-        sim = Simulation(bench_config(case, side, 1, tmp, jetsph_edit(case, variant)))
+        sim = simulation(bench_config(case, side, 1, tmp, jetsph_edit(case, variant)))
         sim.initialise()
         s = sim.store
         if case == "taylor_green":

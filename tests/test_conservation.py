@@ -13,7 +13,7 @@ import pytest
 
 from jetsph.config import validate_config
 from jetsph.driver import Simulation
-from jetsph.scenes import scene_schemas
+from jetsph.scenes import scene_schemas, simulation
 
 N_ACROSS = 24
 
@@ -27,7 +27,7 @@ def taylor_green(directory, viscosity: float, operator: str = "morris", end: flo
         "output": {"directory": str(directory)},
         "run": {"progress_interval": 0},
     }
-    return Simulation(validate_config(raw, scene_schemas()))
+    return simulation(validate_config(raw, scene_schemas()))
 
 
 def perturb(sim: Simulation, seed: int, position: float, velocity: float) -> None:

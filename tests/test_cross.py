@@ -11,13 +11,12 @@ import pytest
 
 from jetsph.config import ConfigError, validate_config
 from jetsph.domain import Domain
-from jetsph.driver import Simulation
 from jetsph.kernels.rheology import cross_viscosity, velocity_gradient_pass
 from jetsph.models import L2_CROSS
 from jetsph.neighbours import NeighbourSearch
 from jetsph.particles import CORE_FIELDS, FieldSpec, ParticleStore
 from jetsph.phases import PhaseTable
-from jetsph.scenes import scene_schemas
+from jetsph.scenes import scene_schemas, simulation
 from jetsph.scenes.base import lattice_volume
 
 L2 = {"mu0": L2_CROSS["mu0"], "mu_inf": L2_CROSS["mu_inf"]}  # tau, m: the defaults
@@ -121,11 +120,11 @@ def _cross_channel(make_config, n: int = 20, **physics):
 
 
 def test_cross_scene_allocates_the_stage_and_newtonian_does_not(make_config):
-    newtonian = Simulation(make_config("poiseuille", scene={"particles_across": 10}))
+    newtonian = simulation(make_config("poiseuille", scene={"particles_across": 10}))
     assert "mu" not in newtonian.store and "shear_rate" not in newtonian.store
     assert "velocity_gradient" not in [st.name for st in newtonian.stepper.stages]
     assert not newtonian.options.cross
-    sim = Simulation(_cross_channel(make_config, 10))
+    sim = simulation(_cross_channel(make_config, 10))
     names = [st.name for st in sim.stepper.stages]
     assert names.index("walls") < names.index("velocity_gradient") < names.index("forces")
     stage = sim.stepper.stages[names.index("velocity_gradient")]
@@ -136,7 +135,7 @@ def test_cross_scene_allocates_the_stage_and_newtonian_does_not(make_config):
 def test_viscous_time_step_follows_the_current_viscosity(make_config):
     """Once sheared, the fluid is thinner than mu0: the viscous limit is h^2/8 over the
     largest current mu/rho, longer than with mu0."""
-    sim = Simulation(_cross_channel(make_config, 20))
+    sim = simulation(_cross_channel(make_config, 20))
     sim.advance_to(1e-3)
     s, f = sim.store, sim.fluid
     assert s["shear_rate"][f].max() > 100.0
@@ -203,7 +202,7 @@ def test_cross_defaults_and_output_fields(make_config):
     with pytest.raises(ConfigError, match=r"output.fields: 'shear_rate' needs a phase with"):
         validate_config(newtonian, scene_schemas())
     config["output"]["fields"] = ["position", "shear_rate", "viscosity"]
-    sim = Simulation(validate_config(config, scene_schemas()))
+    sim = simulation(validate_config(config, scene_schemas()))
     sim.initialise()
     fields = sim.snapshot_fields()
     assert set(fields) == {"position", "shear_rate", "viscosity"}
@@ -220,7 +219,7 @@ def test_shear_rate_next_to_a_no_slip_wall(make_config):
         {"name": "l2", "density": 1006.0, "sound_speed": 5.0, "viscosity_model": "cross",
          "cross": dict(L2)}
     ]  # fmt: skip
-    sim = Simulation(validate_config(config, scene_schemas()))
+    sim = simulation(validate_config(config, scene_schemas()))
     s, f, dx = sim.store, sim.fluid, sim.setup.dx
     rate = config["scene"]["wall_velocity"] / config["scene"]["width"]
     s["u"][f] = rate * s["y"][f]

@@ -4,9 +4,9 @@ last good checkpoint."""
 import numpy as np
 import pytest
 
-from jetsph.driver import Simulation
 from jetsph.health import SimulationError
 from jetsph.io import latest_checkpoint, load_checkpoint, read_snapshot
+from jetsph.scenes import simulation
 
 
 def test_too_large_time_step_is_caught_and_last_good_checkpoint_kept(make_config):
@@ -16,7 +16,7 @@ def test_too_large_time_step_is_caught_and_last_good_checkpoint_kept(make_config
         time={"end": 0.5, "dt": 0.01},  # 20 x the acoustic limit 0.25 dx / (c + U)
         output={"checkpoint_interval": 0.02},
     )
-    sim = Simulation(cfg)
+    sim = simulation(cfg)
     with pytest.raises(SimulationError) as info:
         sim.run()
     message = str(info.value)
@@ -33,7 +33,7 @@ def test_too_large_time_step_is_caught_and_last_good_checkpoint_kept(make_config
 
 
 def test_nan_is_diagnosed(make_config):
-    sim = Simulation(make_config("couette", scene={"particles_across": 10}, time={"end": 1.0}))
+    sim = simulation(make_config("couette", scene={"particles_across": 10}, time={"end": 1.0}))
     sim.initialise()
     sim.store["u"][np.flatnonzero(sim.fluid)[3]] = np.nan
     with pytest.raises(SimulationError, match="non-finite state"):
@@ -43,7 +43,7 @@ def test_nan_is_diagnosed(make_config):
 def test_particle_through_a_wall_is_diagnosed(make_config):
     # A fixed time step: the adaptive one would shorten to keep the particle within 0.25 h.
     cfg = make_config("couette", scene={"particles_across": 10}, time={"end": 1.0, "dt": 1e-3})
-    sim = Simulation(cfg)
+    sim = simulation(cfg)
     sim.initialise()
     i = np.flatnonzero(sim.fluid)[0]
     sim.store["v"][i] = -1.0  # one step of 1 ms carries it 10 dx, through the lower wall
@@ -55,7 +55,7 @@ def test_a_run_without_checkpoint_interval_still_keeps_a_good_state(make_config)
     """Checkpoints default to ten per run, so a failure keeps a recent healthy state."""
     cfg = make_config("taylor_green", scene={"particles_across": 20}, time={"end": 0.5, "dt": 0.01})
     del cfg["output"]["checkpoint_interval"]  # the built-in config sets one
-    sim = Simulation(cfg)
+    sim = simulation(cfg)
     with pytest.raises(SimulationError) as info:
         sim.run()
     good = load_checkpoint(latest_checkpoint(sim.directory))

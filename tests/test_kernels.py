@@ -14,6 +14,7 @@ import pytest
 
 from jetsph.kernels.forces import ETA_OVER_H, VISCOUS_K_2D
 from jetsph.kernels.quintic import NORM_2D, SUPPORT_RADIUS, f_value, w_dq, w_value
+from jetsph.scenes import simulation
 
 H_VALUES = (1.0, 0.0137)
 
@@ -288,7 +289,6 @@ def test_force_pass_viscous_term_on_shear_wave(operator, tmp_path):
     printed: Morris ~0.99 (k h = 0.26), Eq. 8b ~0.82 (the 17 % of the test above).
     """
     from jetsph.config import validate_config
-    from jetsph.driver import Simulation
     from jetsph.scenes import scene_schemas
 
     n, nu = 24, 0.01
@@ -300,7 +300,7 @@ def test_force_pass_viscous_term_on_shear_wave(operator, tmp_path):
         "output": {"directory": str(tmp_path)},
         "run": {"progress_interval": 0},
     }
-    sim = Simulation(validate_config(raw, scene_schemas()))
+    sim = simulation(validate_config(raw, scene_schemas()))
     s = sim.store
     dx = h = sim.setup.dx
     k = 2.0 * math.pi  # L = 1

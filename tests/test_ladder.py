@@ -16,6 +16,7 @@ def rows(errors: dict[int, float], passed=("", True, True)) -> pd.DataFrame:
         {
             "case": "demo", "resolution": n, "particles": [r * r for r in n],
             "steps": [10 * r for r in n], "wall_time_s": [r**3 / 1e3 for r in n],
+            "particle_steps": [10 * r**3 for r in n], "cpu_time_s": [r**3 / 9e2 for r in n],
             "metric": "relative error", "error": [errors[r] for r in n],
             "tolerance": 0.02, "passed": list(passed)[::-1][: len(n)],
         }
@@ -48,6 +49,7 @@ def test_summary_reads_verdicts_back_from_csv(tmp_path):
     s = ladder_summary(read)
     assert s["finest_resolution"] == 40 and s["finest_verdict"] == "pass"
     assert s["failed_rungs"] == 1 and s["rungs"] == 3 and s["resolutions"] == "10 20 40"
+    assert s["particle_steps"] == 10 * (10**3 + 20**3 + 40**3)
 
 
 def test_figures_are_written(tmp_path):

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from jetsph.driver import Simulation
 from jetsph.health import SimulationError
+from jetsph.scenes import simulation
 from jetsph.verify.cases import case_config
 from jetsph.verify.multiphase import stratified_layer
 
@@ -29,7 +29,7 @@ def test_gas_layer_instability_without_artificial_viscosity_is_caught(make_confi
     config = make_config(
         "stratified_layer", scene={"particles_across": 20}, physics={"artificial_viscosity": 0.0}
     )
-    sim = Simulation(config)
+    sim = simulation(config)
     with pytest.raises(SimulationError) as failure:
         sim.advance_to(np.inf, max_steps=12000)
     print(f"\ndetected: {failure.value}")

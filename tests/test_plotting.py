@@ -10,10 +10,10 @@ import pytest
 from jetsph.analysis import csd_raw
 from jetsph.cli import EXIT_INPUT, main
 from jetsph.io import SnapshotWriter
+from jetsph.kernels.rheology import cross_viscosity
 from jetsph.plotting import (
     L2_CROSS,
     cross_curve_figure,
-    cross_viscosity,
     probe_figure,
     profile_figure,
     snapshot_figure,

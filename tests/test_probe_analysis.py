@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from jetsph.cli import main
-from jetsph.driver import Simulation
+from jetsph.scenes import simulation
 from jetsph.verify.cases import case_config
 from jetsph.verify.probe_advection import advection_config, probe_advection
 
@@ -25,7 +25,7 @@ def test_probes_of_an_advected_pattern_give_its_frequency_and_velocity(tmp_path)
 def test_the_analyse_commands_chain_on_a_run(tmp_path):
     config = advection_config(case_config, 16, tmp_path / "run")
     config["output"]["snapshot_interval"] = 3.0
-    Simulation(config).run()
+    simulation(config).run()
     run = Path(config["output"]["directory"])
     probes, out = run / "probes.h5", tmp_path / "analysis"
     assert main(["-q", "analyse", "spectra", str(probes), "--pairs", "P0:P4", "--pad", "4",

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from jetsph.config import ConfigError
-from jetsph.driver import Simulation
 from jetsph.kernels.quintic import w_value
 from jetsph.particles import FLUID
+from jetsph.scenes import simulation
 
 PROBES = {
     "interval": 0.01, "phase": "upper", "fields": ["u", "v", "p"],
@@ -32,7 +32,7 @@ def _config(make_config, subdir="run", end=0.06, **probes):
 
 def test_probe_sums_match_brute_force(make_config):
     """Kernel sums over the cell grid = the same sums over every fluid particle."""
-    sim = Simulation(_config(make_config))
+    sim = simulation(_config(make_config))
     sim.initialise()
     s, ns = sim.store, sim.stepper.search
     sim.probes.sample(0.0)
@@ -52,7 +52,7 @@ def test_probe_sums_match_brute_force(make_config):
 
 def test_a_run_writes_its_probe_signals(make_config):
     config = _config(make_config)
-    sim = Simulation(config)
+    sim = simulation(config)
     sim.run()
     with h5py.File(sim.directory / "probes.h5") as f:
         g = f["probes"]
@@ -71,9 +71,9 @@ def test_a_run_writes_its_probe_signals(make_config):
 def test_probe_signals_survive_a_restart(make_config):
     """Stopped at a checkpoint and restarted, the probe file equals an uninterrupted one."""
     whole = _config(make_config, "whole", end=0.06)
-    Simulation(whole).run()
-    Simulation(_config(make_config, "split", end=0.03)).run()
-    Simulation(_config(make_config, "split", end=0.06)).run(restart=True)
+    simulation(whole).run()
+    simulation(_config(make_config, "split", end=0.03)).run()
+    simulation(_config(make_config, "split", end=0.06)).run(restart=True)
     with (
         h5py.File(f"{whole['output']['directory']}/probes.h5") as a,
         h5py.File(f"{whole['output']['directory'].replace('whole', 'split')}/probes.h5") as b,
@@ -93,10 +93,10 @@ def test_probe_signals_survive_a_restart(make_config):
 )
 def test_bad_probe_config_names_the_field(make_config, probes, message):
     if message is None:
-        Simulation(_config(make_config, **probes))
+        simulation(_config(make_config, **probes))
         return
     with pytest.raises(ConfigError, match=message):
-        Simulation(_config(make_config, **probes))
+        simulation(_config(make_config, **probes))
 
 
 def test_probe_outside_the_fluid_region_is_refused(make_config):
@@ -105,4 +105,4 @@ def test_probe_outside_the_fluid_region_is_refused(make_config):
         probes={"interval": 0.01, "phase": "water", "points": [[0.0, 2.0]]},
     )  # fmt: skip
     with pytest.raises(ConfigError, match="outside the fluid region"):
-        Simulation(config)
+        simulation(config)

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from jetsph.driver import Simulation
 from jetsph.io import latest_checkpoint, load_checkpoint, read_snapshot
+from jetsph.scenes import simulation
 
 CASES = {
     # periodic, with particle shifting (its gradients are recomputed, not checkpointed)
@@ -27,12 +27,12 @@ def test_restart_is_bit_identical(scene, make_config):
     end = over["time"]["end"]
     output = {"checkpoint_interval": end / 2, "snapshot_interval": end / 4}
     whole = make_config(scene, "whole", **over, output=output)
-    Simulation(whole).run()
+    simulation(whole).run()
 
     first = make_config(scene, "split", **{**over, "time": {"end": end / 2}}, output=output)
-    Simulation(first).run()
+    simulation(first).run()
     second = make_config(scene, "split", **over, output=output)
-    resumed = Simulation(second)
+    resumed = simulation(second)
     resumed.run(restart=True)
 
     a = load_checkpoint(latest_checkpoint(whole["output"]["directory"]))
@@ -43,7 +43,7 @@ def test_restart_is_bit_identical(scene, make_config):
     # the snapshot series of the restarted run is complete and ends on the same state
     steps = resumed.writer.steps
     assert len(steps) == 5
-    fa, _ = read_snapshot(Simulation(whole).writer.path_for(a.step))
+    fa, _ = read_snapshot(simulation(whole).writer.path_for(a.step))
     fb, _ = read_snapshot(resumed.writer.path_for(b.step))
     np.testing.assert_array_equal(fa["velocity"], fb["velocity"])
     print(f"\n{scene}: {a.step} steps, restart at step {steps[2]} bit-identical")
@@ -53,12 +53,12 @@ def test_restart_refuses_a_changed_scene(make_config):
     from jetsph.config import ConfigError
 
     cfg = make_config("couette", scene={"particles_across": 10}, time={"end": 0.002})
-    Simulation(cfg).run()
+    simulation(cfg).run()
     changed = make_config(
         "couette", scene={"particles_across": 10, "wall_velocity": 1.0e-5}, time={"end": 0.004}
     )
     with pytest.raises(ConfigError, match="scene: differs from the checkpoint"):
-        Simulation(changed).run(restart=True)
+        simulation(changed).run(restart=True)
 
 
 def test_thread_count_does_not_change_the_result(make_config):
@@ -70,7 +70,7 @@ def test_thread_count_does_not_change_the_result(make_config):
             "taylor_green", f"t{threads}", scene={"particles_across": 20},
             time={"end": 0.02}, run={"threads": threads},
         )  # fmt: skip
-        sim = Simulation(cfg)
+        sim = simulation(cfg)
         sim.advance_to(0.02)
         results.append({k: sim.store[k].copy() for k in sim.store.state_fields})
     for name, values in results[0].items():
@@ -81,10 +81,10 @@ def test_a_fresh_run_replaces_the_outputs_of_an_earlier_one(make_config):
     scene = {"particles_across": 10}
     output = {"snapshot_interval": 0.001, "checkpoint_interval": 0.002}
     first = make_config("couette", scene=scene, time={"end": 0.004}, output=output)
-    Simulation(first).run()
+    simulation(first).run()
     output = {"snapshot_interval": 0.002}
     second = make_config("couette", scene=scene, time={"end": 0.002}, output=output)
-    sim = Simulation(second)
+    sim = simulation(second)
     sim.run()
     assert len(sim.writer.steps) == 2  # t = 0 and t = 0.002 of the second run only
     assert load_checkpoint(latest_checkpoint(sim.directory)).time == 0.002

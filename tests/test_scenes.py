@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from jetsph.driver import Simulation
 from jetsph.particles import FLUID, WALL_NO_SLIP
+from jetsph.scenes import simulation
 
 SIZES = {
     "taylor_green": {"particles_across": 12},
@@ -16,7 +16,7 @@ SIZES = {
 
 @pytest.mark.parametrize("scene", sorted(SIZES))
 def test_fields_follow_the_models(scene, make_config):
-    sim = Simulation(make_config(scene, scene=SIZES[scene]))
+    sim = simulation(make_config(scene, scene=SIZES[scene]))
     walls = scene != "taylor_green"
     assert sim.options.has_walls is walls
     assert ("u_wall" in sim.store) is walls
@@ -30,7 +30,7 @@ def test_fields_follow_the_models(scene, make_config):
 
 def test_channel_geometry(make_config):
     """40 x 12 fluid particles, 3 wall layers above and below, walls at y = 0 and y = L."""
-    sim = Simulation(make_config("poiseuille", scene={"particles_across": 40}))
+    sim = simulation(make_config("poiseuille", scene={"particles_across": 40}))
     s = sim.store
     fluid = s["kind"] == FLUID
     assert fluid.sum() == 40 * 12
@@ -42,7 +42,7 @@ def test_channel_geometry(make_config):
 
 
 def test_couette_lid_moves(make_config):
-    sim = Simulation(make_config("couette", scene={"particles_across": 10}))
+    sim = simulation(make_config("couette", scene={"particles_across": 10}))
     s = sim.store
     top = (s["kind"] != FLUID) & (s["y"] > 1e-3)
     assert np.all(s["u_wall"][top] == 2.5e-5) and np.all(s["u_wall"][~top] == 0.0)
@@ -50,7 +50,7 @@ def test_couette_lid_moves(make_config):
 
 def test_taylor_green_initial_pressure_is_exact(make_config):
     """initial_pressure: exact sets the masses so Eq. 6 and 9 give the analytical field."""
-    sim = Simulation(make_config("taylor_green", scene={"particles_across": 32}))
+    sim = simulation(make_config("taylor_green", scene={"particles_across": 32}))
     sim.initialise()
     s = sim.store
     x, y = s["x"], s["y"]
@@ -63,7 +63,7 @@ def test_taylor_green_initial_pressure_is_exact(make_config):
 def test_free_slip_channel_accelerates_as_a_plug(make_config):
     """Free-slip walls exert no shear: under a body force F the channel flow is a plug,
     u = F t everywhere, v = 0 (exact solution)."""
-    sim = Simulation(
+    sim = simulation(
         make_config("poiseuille", scene={"particles_across": 10, "walls": "free-slip"})
     )
     sim.advance_to(0.05)

@@ -11,10 +11,9 @@ import numpy as np
 import pytest
 
 from jetsph.config import ConfigError, validate_config
-from jetsph.driver import Simulation
 from jetsph.kernels.forces import eps_x, eps_y_over_y, slice_curvature_term
 from jetsph.models import SliceCurvature
-from jetsph.scenes import scene_schemas
+from jetsph.scenes import scene_schemas, simulation
 from jetsph.verify.slice import radial_flux
 
 
@@ -45,7 +44,7 @@ def test_potential_core_length_from_config(make_config):
         physics={"slice_corrections": {"curvature": {
             "enabled": True, "jet_diameter": 2e-3, "momentum_flux_ratio": 4.5}}},
     )  # fmt: skip
-    sim = Simulation(config)
+    sim = simulation(config)
     (model,) = [m for m in sim.setup.models if isinstance(m, SliceCurvature)]
     assert model.potential_core_length == pytest.approx(6 * 2e-3 / math.sqrt(4.5))
     assert sim.stepper.inv_lc == pytest.approx(1.0 / model.potential_core_length)
@@ -53,7 +52,7 @@ def test_potential_core_length_from_config(make_config):
 
 
 def test_corrections_compile_away_when_off(make_config):
-    sim = Simulation(make_config("poiseuille", scene={"particles_across": 10}))
+    sim = simulation(make_config("poiseuille", scene={"particles_across": 10}))
     o = sim.options
     assert not (o.slice_curvature or o.cylindrical_viscosity or o.radial_velocity)
     assert "dudy" not in sim.store
@@ -61,7 +60,7 @@ def test_corrections_compile_away_when_off(make_config):
         "poiseuille", scene={"particles_across": 10, "centred": True},
         physics={"slice_corrections": {"cylindrical_viscosity": {"enabled": True}}},
     )  # fmt: skip
-    sim = Simulation(cyl)
+    sim = simulation(cyl)
     stages = {st.name: st for st in sim.stepper.stages}
     assert stages["velocity_gradient"].halo_fields == ("dudy", "dvdy")  # what it wrote
     assert "dudy" in sim.store and "mu" not in sim.store
@@ -101,7 +100,7 @@ def test_cylindrical_viscosity_needs_the_axis_on_the_centreline(make_config):
         physics={"slice_corrections": {"cylindrical_viscosity": {"enabled": True}}},
     )  # fmt: skip
     with pytest.raises(ConfigError, match="scene.centred: the Hagen-Poiseuille check"):
-        Simulation(config)
+        simulation(config)
 
 
 def test_radial_flux_is_not_restored_without_eq16(tmp_path):

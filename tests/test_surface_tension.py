@@ -10,10 +10,10 @@ import pytest
 
 from jetsph.config import ConfigError
 from jetsph.domain import Domain
-from jetsph.driver import Simulation
 from jetsph.kernels.surface_tension import curvature_pass
 from jetsph.neighbours import NeighbourSearch
 from jetsph.particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
+from jetsph.scenes import simulation
 from jetsph.time_step import TimeStepControl
 
 
@@ -85,7 +85,7 @@ def test_colour_gradient_of_a_flat_interface_at_density_ratio_1000(make_config):
     """Across a flat interface the surface delta |grad C| integrates to 1 (Adami et al.
     2010), split between the phases as rho_a / (rho_a + rho_b): the light side carries
     1/1001 of it; the normals are the exact +-y."""
-    sim = Simulation(_ratio_1000_layer(make_config))
+    sim = simulation(_ratio_1000_layer(make_config))
     sim.initialise()
     s, dx = sim.store, sim.setup.dx
     width = sim.setup.domain.hi[0] - sim.setup.domain.lo[0]
@@ -113,7 +113,7 @@ def test_surface_force_on_a_sinusoidal_interface(make_config):
             "shear_layer", f"s{sigma}", scene={"particles_across": 64},
             physics={"surface_tension": [{"phases": ["upper", "lower"], "coefficient": sigma}]},
         )  # fmt: skip
-        sim = Simulation(config)
+        sim = simulation(config)
         s, info = sim.store, sim.setup.info
         k, a = info["wavenumber"], 0.02
         for yi in info["interfaces"]:
@@ -141,12 +141,12 @@ def test_capillary_time_step_limit():
 def test_scenes_without_an_interface_do_not_pay_for_it(make_config):
     """No surface-tension pair (or a single-phase scene): no colour or curvature fields and
     no interface stages."""
-    plain = Simulation(make_config("taylor_green", "tg", scene={"particles_across": 10}))
-    no_pair = Simulation(
+    plain = simulation(make_config("taylor_green", "tg", scene={"particles_across": 10}))
+    no_pair = simulation(
         make_config("static_droplet", "d", scene={"particles_across": 16, "radius": 0.2},
                     physics={"surface_tension": []})
     )  # fmt: skip
-    with_pair = Simulation(
+    with_pair = simulation(
         make_config("static_droplet", "e", scene={"particles_across": 16, "radius": 0.2})
     )
     for sim in (plain, no_pair):

@@ -4,6 +4,7 @@ ladders run with `jetsph verify`."""
 
 import pytest
 
+from jetsph.scenes import simulation
 from jetsph.verify.cases import CASES
 from jetsph.verify.runner import run_case
 
@@ -23,13 +24,12 @@ def test_case_within_tolerance(name, resolution, tmp_path):
 def test_paper_viscous_operator_misses_poiseuille(make_config):
     """The paper's Eq. 8b (K = 8) on the square lattice of a channel flow: a known lattice
     error at h = dx (docs/numerics.md), measured here so that a change to it is noticed."""
-    from jetsph.driver import Simulation
     from jetsph.exact_solutions import relative_l2
 
     config = make_config(
         "poiseuille", scene={"particles_across": 20}, physics={"viscous_operator": "monaghan"}
     )
-    sim = Simulation(config)
+    sim = simulation(config)
     sim.advance_to(1.0)
     f = sim.fluid
     s = sim.store
@@ -46,8 +46,6 @@ def test_taylor_green_without_shifting_loses_the_vortex(make_config):
 
     import numpy as np
 
-    from jetsph.driver import Simulation
-
     cfg = make_config(
         "taylor_green",
         scene={"particles_across": 25},
@@ -55,7 +53,7 @@ def test_taylor_green_without_shifting_loses_the_vortex(make_config):
         time={"end": 0.5},
         run={"max_density_deviation": 1.0},
     )
-    sim = Simulation(cfg)
+    sim = simulation(cfg)
     sim.advance_to(0.5)
     s = sim.store
     ue, ve = sim.setup.exact(s["x"], s["y"], 0.0)
@@ -66,7 +64,8 @@ def test_taylor_green_without_shifting_loses_the_vortex(make_config):
 
 
 def test_verify_command_writes_the_csv(tmp_path):
-    """`jetsph verify` on one rung: a CSV row with error, wall time and verdict."""
+    """`jetsph verify` on one rung: a CSV row with error, cost (wall, particle-steps, CPU)
+    and verdict."""
     import csv
 
     from jetsph.cli import main
@@ -76,3 +75,6 @@ def test_verify_command_writes_the_csv(tmp_path):
     (row,) = list(csv.DictReader(path.open()))
     assert row["case"] == "couette" and row["resolution"] == "40" and row["passed"] == "True"
     assert float(row["error"]) < 0.02 and float(row["wall_time_s"]) > 0
+    # The deterministic cost axis, and CPU time (which covers at least the timed loop's work).
+    assert int(row["particle_steps"]) == int(row["particles"]) * int(row["steps"])
+    assert float(row["cpu_time_s"]) > 0

@@ -19,8 +19,7 @@ import time
 from collections.abc import Callable
 
 from .config import load_config, validate_config
-from .driver import Simulation
-from .scenes import builtin_config, scene_schemas
+from .scenes import builtin_config, scene_schemas, simulation
 
 log = logging.getLogger(__name__)
 
@@ -58,7 +57,7 @@ def measure(
     """Time `steps` steps of a scene with side x side particles on `threads` threads (after
     WARMUP_STEPS untimed ones); `edit` changes the config (see bench_config)."""
     with tempfile.TemporaryDirectory() as tmp:
-        sim = Simulation(bench_config(scene, side, threads, tmp, edit))
+        sim = simulation(bench_config(scene, side, threads, tmp, edit))
         sim.advance_to(math.inf, max_steps=WARMUP_STEPS)
         profile0 = sim.stepper.profile()
         t0 = time.perf_counter()

@@ -52,10 +52,10 @@ def read_config(arg: str, output: str | None = None, threads: int | None = None)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from .driver import Simulation
+    from .scenes import simulation
 
     config = read_config(args.config, args.output, args.threads)
-    sim = Simulation(config)
+    sim = simulation(config)
     log.info(
         "%s: %d particles (%d fluid), dx = %.4g m, output in %s",
         config["name"], sim.store.n, sim.n_fluid, sim.setup.dx, sim.directory,

@@ -37,7 +37,7 @@ from .parallel import make_sync, threads_per_rank
 from .particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
 from .phases import PhaseTable
 from .probe_sampler import ProbeSampler
-from .scenes import SCENES
+from .scene_setup import SceneSetup
 from .step import Stepper
 from .time_step import TimeStepControl
 
@@ -54,6 +54,7 @@ OUTPUT_FIELDS = {
     "mass": ("m",),
     "kind": ("kind",),
     "phase": ("phase",),
+    "gid": ("gid",),
     "shear_rate": ("shear_rate",),
     "viscosity": ("mu",),
 }
@@ -81,16 +82,17 @@ class _Event:
 
 
 class Simulation:
-    """One run of one scene. Use `run()` for a whole run, `advance_to(t)` to drive it.
+    """One run of one scene, from its validated config and the scene's setup (build both with
+    `jetsph.scenes.simulation(config)`). Use `run()` for a whole run, `advance_to(t)` to
+    drive it.
 
     Under MPI every rank builds the same scene and keeps the particles of its box; outputs
     are gathered to rank 0 in global-id order, so that they do not depend on the ranks.
     """
 
-    def __init__(self, config: Mapping, scene_setup=None):
+    def __init__(self, config: Mapping, scene_setup: SceneSetup):
         self.config = config
-        scene = SCENES[config["scene"]["type"]]
-        self.setup = scene_setup or scene.build(config)
+        self.setup = scene_setup
         models = self.setup.models
         run = config["run"]
         self.sync = make_sync(
@@ -208,6 +210,12 @@ class Simulation:
             out[name] = np.column_stack([s[c] for c in cols]) if len(cols) == 2 else s[cols[0]]
         out.setdefault("position", np.column_stack([s["x"], s["y"]]))
         return out
+
+    def fields(self, names=("position", "velocity")) -> dict[str, np.ndarray] | None:
+        """Output fields (names of OUTPUT_FIELDS) of every particle by global id: "gid" in
+        increasing order and each field in that order. On rank 0 (None on the others; under
+        MPI a collective that every rank must call)."""
+        return self.snapshot_fields([*dict.fromkeys([*names, "gid"])])
 
     def write_snapshot(self) -> Path | None:
         attrs = {"scene": self.config["scene"]["type"], "name": self.config["name"]}

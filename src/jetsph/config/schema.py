@@ -23,6 +23,7 @@ OUTPUT_FIELDS = [
     "mass",
     "kind",
     "phase",
+    "gid",
     "shear_rate",
     "viscosity",
 ]

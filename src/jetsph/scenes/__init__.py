@@ -6,10 +6,13 @@ build(config) -> SceneSetup.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from ..driver import Simulation
+from ..scene_setup import SceneSetup
 from . import (
     couette,
     hydrostatic,
@@ -32,6 +35,12 @@ SCENES: dict[str, Any] = {
     "stratified_layer": stratified_layer,
     "taylor_green": taylor_green,
 }
+
+
+def simulation(config: Mapping, setup: SceneSetup | None = None) -> Simulation:
+    """A Simulation of the config's scene: built by the scene unless a setup is given (e.g. a
+    built scene whose initial fields a script has changed)."""
+    return Simulation(config, setup or SCENES[config["scene"]["type"]].build(config))
 
 
 def scene_schemas() -> dict[str, dict]:

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -41,19 +41,6 @@ class Wall:
 
     kind: str = "no-slip"
     velocity: tuple[float, float] = (0.0, 0.0)
-
-
-@dataclass
-class SceneSetup:
-    """Initial particles, the box, the spacing (h = dx) and the models the scene needs."""
-
-    particles: dict[str, np.ndarray]
-    domain: Domain
-    dx: float
-    models: list[Model]
-    # Reference solution for verification, when the scene has one: (x, y, t) -> fields.
-    exact: Callable | None = None
-    info: dict = field(default_factory=dict)
 
 
 def phase_index(config: Mapping) -> int:

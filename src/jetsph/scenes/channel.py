@@ -7,11 +7,11 @@ from collections.abc import Mapping
 
 from ..domain import Domain
 from ..kernels.quintic import SUPPORT_RADIUS
+from ..scene_setup import SceneSetup
 from .base import (
     PHASE_SCHEMA,
     WALL_LAYERS,
     WALL_SCHEMA,
-    SceneSetup,
     Wall,
     box_particles,
     common_models,

@@ -7,7 +7,7 @@ from collections.abc import Mapping
 
 from ..exact_solutions import couette_startup
 from ..phases import zero_shear_viscosity
-from .base import SceneSetup
+from ..scene_setup import SceneSetup
 from .channel import build_channel, channel_schema
 
 SCHEMA = channel_schema(

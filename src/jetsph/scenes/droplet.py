@@ -23,8 +23,8 @@ import numpy as np
 from ..config import ConfigError
 from ..domain import Domain
 from ..kernels.eos import tait_density
+from ..scene_setup import SceneSetup
 from .base import (
-    SceneSetup,
     box_particles,
     common_models,
     inner_and_ambient,

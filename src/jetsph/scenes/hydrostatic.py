@@ -11,11 +11,11 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from ..domain import Domain
+from ..scene_setup import SceneSetup
 from .base import (
     PHASE_SCHEMA,
     WALL_LAYERS,
     WALL_SCHEMA,
-    SceneSetup,
     Wall,
     box_particles,
     common_models,

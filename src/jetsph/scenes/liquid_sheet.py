@@ -13,8 +13,8 @@ from collections.abc import Mapping
 
 from ..config import ConfigError
 from ..domain import Domain
+from ..scene_setup import SceneSetup
 from .base import (
-    SceneSetup,
     box_particles,
     common_models,
     inner_and_ambient,

@@ -18,7 +18,7 @@ import numpy as np
 from ..config import ConfigError
 from ..exact_solutions import cross_channel, hagen_poiseuille, poiseuille_startup
 from ..phases import is_cross_phase
-from .base import SceneSetup
+from ..scene_setup import SceneSetup
 from .channel import build_channel, channel_schema
 
 SCHEMA = channel_schema(

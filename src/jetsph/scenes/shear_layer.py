@@ -21,8 +21,8 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..domain import Domain
+from ..scene_setup import SceneSetup
 from .base import (
-    SceneSetup,
     box_particles,
     common_models,
     lattice_volume,

@@ -16,10 +16,10 @@ import numpy as np
 from ..domain import Domain
 from ..kernels.eos import tait_density
 from ..particles import fluid_mask
+from ..scene_setup import SceneSetup
 from .base import (
     WALL_LAYERS,
     WALL_SCHEMA,
-    SceneSetup,
     Wall,
     box_particles,
     common_models,

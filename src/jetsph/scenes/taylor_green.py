@@ -15,7 +15,8 @@ import numpy as np
 from ..config import ConfigError
 from ..domain import Domain
 from ..phases import zero_shear_viscosity
-from .base import PHASE_SCHEMA, SceneSetup, box_particles, common_models, phase_index
+from ..scene_setup import SceneSetup
+from .base import PHASE_SCHEMA, box_particles, common_models, phase_index
 
 SCHEMA = {
     "type": "object",

@@ -31,6 +31,7 @@ from ..config.schema import RUN_SCHEMA
 from ..driver import Simulation
 from ..health import SimulationError
 from ..particles import FLUID
+from ..scenes import simulation
 
 log = logging.getLogger(__name__)
 
@@ -132,7 +133,7 @@ def run_point(config: dict, audit_interval: int = 200) -> PointResult:
     budget_steps = int(config["time"].get("max_steps", 0)) or math.inf
     end = float(config["time"]["end"])
     wall0 = time.perf_counter()
-    sim = Simulation(config)
+    sim = simulation(config)
     sim.initialise()
     bound = max(energy_bound(sim), 1e-300)
     outcome, by, diagnosis = OUTCOME_STABLE, "", ""

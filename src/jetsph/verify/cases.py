@@ -19,7 +19,7 @@ from ..config import load_config
 from ..driver import Simulation
 from ..exact_solutions import relative_l2
 from ..kernels.interpolation import interpolate_at_particles
-from ..scenes import builtin_config, scene_schemas
+from ..scenes import builtin_config, scene_schemas, simulation
 from . import multiphase as mp
 from . import slice as sl
 from .probe_advection import probe_advection
@@ -70,7 +70,7 @@ def channel_startup(scene: str) -> Callable[[int, Path], dict]:
     times and the steady state."""
 
     def run(resolution: int, directory: Path) -> dict:
-        sim = Simulation(case_config(scene, resolution, directory))
+        sim = simulation(case_config(scene, resolution, directory))
         times = (*MORRIS_TIMES, STEADY_TIME)
         states, wall = _timed(sim, times)
         out = {"particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall}
@@ -92,7 +92,7 @@ def taylor_green(resolution: int, directory: Path) -> dict:
       projection; the maximum of the fitted field): the error that is claimed;
     - the largest speed of the SPH velocity field (Eq. 4 interpolation at the particles);
     - the largest speed of a single particle, which carries the particle-scale noise."""
-    sim = Simulation(case_config("taylor_green", resolution, directory))
+    sim = simulation(case_config("taylor_green", resolution, directory))
     times = np.linspace(0.05, 1.0, 20)
     rate = -sim.setup.info["decay_rate"]
     s, ns = sim.store, sim.stepper.search
@@ -125,7 +125,7 @@ def hydrostatic(resolution: int, directory: Path) -> dict:
     """Settled column: p(0) - p(H) from a linear fit of p(y) over the fluid, against
     rho0 |g| H; the largest speed left, as a fraction of sqrt(g H), is the spurious velocity."""
     config = case_config("hydrostatic", resolution, directory)
-    sim = Simulation(config)
+    sim = simulation(config)
     (st,), wall = _timed(sim, (config["time"]["end"],))
     info = sim.setup.info
     slope = np.polyfit(st["y"], st["p"], 1)[0]

@@ -52,7 +52,8 @@ def _verdict(passed) -> str:
 
 
 def ladder_summary(table: pd.DataFrame) -> dict:
-    """One case: its finest rung's error and verdict, the fitted order, the total cost."""
+    """One case: its finest rung's error and verdict, the fitted order, the total cost (wall,
+    particle-steps, CPU)."""
     finest = table.sort_values("resolution").iloc[-1]
     return {
         "case": finest["case"],
@@ -66,4 +67,6 @@ def ladder_summary(table: pd.DataFrame) -> dict:
         "fitted_order": fitted_order(table),
         "failed_rungs": int(sum(_verdict(p) == "FAIL" for p in table["passed"])),
         "wall_time_s": float(table["wall_time_s"].sum()),
+        "particle_steps": int(table["particle_steps"].sum()),
+        "cpu_time_s": float(table["cpu_time_s"].sum()),
     }

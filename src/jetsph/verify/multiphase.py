@@ -13,6 +13,7 @@ import numpy as np
 
 from ..driver import Simulation
 from ..particles import fluid_mask
+from ..scenes import simulation
 from .shape import radius_spread
 
 # Density ratio 1: the ambient phase gets the droplet's density, sound speed and viscosity.
@@ -56,7 +57,7 @@ def static_droplet(ratio: int, case_config) -> Callable[[int, Path], dict]:
         config["physics"]["relaxation"] = {"duration": RELAX_TIME, "timescale": RELAX_TIMESCALE}
         window = LAPLACE_WINDOW[ratio]
         config["time"]["end"] = RELAX_TIME + window
-        sim = Simulation(config)
+        sim = simulation(config)
         info, dx, s = sim.setup.info, sim.setup.dx, sim.store
         (cx, cy), radius = info["centre"], info["radius"]
         mu = config["phases"][info["droplet_phase"]]["viscosity"]
@@ -87,7 +88,7 @@ def square_droplet(ratio: int, case_config) -> Callable[[int, Path], dict]:
     def run(resolution: int, directory: Path) -> dict:
         config = with_density_ratio(case_config("square_droplet", resolution, directory), ratio)
         config["time"]["end"] = SQUARE_END[ratio]
-        sim = Simulation(config)
+        sim = simulation(config)
         info, s = sim.setup.info, sim.store
 
         def measure() -> dict:
@@ -155,11 +156,11 @@ def kelvin_helmholtz(
 
     def run(resolution: int, directory: Path) -> dict:
         config = case_config("shear_layer", resolution, directory, amplitude=amplitude)
-        sim0 = Simulation(config)
+        sim0 = simulation(config)
         cutoff = sim0.setup.info["sigma_cutoff"]
         pair = config["physics"]["surface_tension"][0]
         pair["coefficient"] = sigma_over_cutoff * cutoff
-        sim = Simulation(config)
+        sim = simulation(config)
         info = sim.setup.info
         s_exact = info["growth_rate"]
         end = KH_FIT_EFOLDS / s_exact if s_exact > 0 else KH_STABLE_TIME
@@ -192,7 +193,7 @@ def stratified_layer(steps: int, case_config) -> Callable[[int, Path], dict]:
     def run(resolution: int, directory: Path) -> dict:
         config = case_config("stratified_layer", resolution, directory)
         config["time"]["end"] = 1.0e9
-        sim = Simulation(config)
+        sim = simulation(config)
         info, s, dx = sim.setup.info, sim.store, sim.setup.dx
         yi = info["interface"]
         crossed, u_max, energies = 0.0, 0.0, []

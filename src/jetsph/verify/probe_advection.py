@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 
 from ..analysis import convective_velocity, csd_raw, find_fundamental, load_probes, time_delay
-from ..driver import Simulation
+from ..scenes import simulation
 
 SPEED = 1.0  # m/s, the advection velocity U
 PERIODS = 6.0  # record length in periods (the analysis wants at least 4 for a peak)
@@ -40,7 +40,7 @@ def probe_advection(case_config):
 
     def run(resolution: int, directory: Path) -> dict:
         config = advection_config(case_config, resolution, directory)
-        sim = Simulation(config)
+        sim = simulation(config)
         t0 = time.perf_counter()
         sim.run()
         wall = time.perf_counter() - t0

@@ -7,6 +7,7 @@ import io
 import logging
 import math
 import tempfile
+import time
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -15,15 +16,22 @@ from .cases import CASES, numba_threads
 
 log = logging.getLogger(__name__)
 
-LEADING_COLUMNS = ("case", "resolution", "particles", "steps", "wall_time_s", "metric",
-                   "error", "observed_order", "tolerance", "passed")  # fmt: skip
+LEADING_COLUMNS = ("case", "resolution", "particles", "steps", "wall_time_s", "particle_steps",
+                   "cpu_time_s", "metric", "error", "observed_order", "tolerance",
+                   "passed")  # fmt: skip
 
 
 def run_case(name: str, resolution: int, directory: Path | None = None) -> dict:
-    """One verification run: the case's measured quantities plus its verdict."""
+    """One verification run: the case's measured quantities plus its verdict and its cost:
+    wall_time_s (the case's timed loop), particle_steps (particles x steps: deterministic, the
+    cost axis of the charts, which a loaded machine cannot reorder) and cpu_time_s (CPU
+    seconds of the whole case in this process, all threads: set-up, stepping, measures)."""
     case = CASES[name]
+    cpu0 = time.process_time()
     with tempfile.TemporaryDirectory(prefix=f"verify-{name}-") as tmp:
         out = case.run(resolution, Path(directory or tmp))
+    out["particle_steps"] = int(out["particles"]) * int(out["steps"])
+    out["cpu_time_s"] = time.process_time() - cpu0
     row = {"case": name, "resolution": resolution, "metric": case.metric, **out}
     row["tolerance"] = case.tolerance
     # Below the resolution the tolerance is claimed for, a rung only feeds the convergence.
@@ -76,14 +84,15 @@ def run_verification(
 
 
 def summary(rows: list[dict]) -> str:
-    """One line per run: case, resolution, error, observed order, verdict, wall time."""
-    lines = [f"{'case':26s} {'n':>5s} {'error':>10s} {'order':>6s} {'verdict':>11s} {'wall s':>7s}"]
+    """One line per run: case, resolution, error, observed order, verdict, wall and CPU time."""
+    lines = [f"{'case':26s} {'n':>5s} {'error':>10s} {'order':>6s} {'verdict':>11s} {'wall s':>7s}"
+             f" {'CPU s':>7s}"]  # fmt: skip
     for r in rows:
         order = f"{r['observed_order']:.2f}" if r["observed_order"] != "" else ""
         verdict = {True: "pass", False: "FAIL", "": "not claimed"}[r["passed"]]
         lines.append(
             f"{r['case']:26s} {r['resolution']:5d} {r['error']:10.3e} {order:>6s} "
-            f"{verdict:>11s} {r['wall_time_s']:7.1f}"
+            f"{verdict:>11s} {r['wall_time_s']:7.1f} {r['cpu_time_s']:7.1f}"
         )
     return "\n".join(lines)
 

@@ -29,8 +29,8 @@ from ..driver import Simulation
 from ..exact_solutions import relative_l2
 from ..kernels.quintic import SUPPORT_RADIUS, w_value
 from ..models import L2_CROSS, RadialVelocityCorrection, TaitEOS
-from ..scenes import scene_schemas
-from ..scenes.base import SceneSetup
+from ..scene_setup import SceneSetup
+from ..scenes import scene_schemas, simulation
 
 # Cross channel: L = 1 mm of liquid L2 at F = 250 m/s^2: wall shear stress 126 Pa, wall
 # shear rate 1140 1/s, mu from 0.42 (centre) to 0.11 Pa s (wall), u_max 0.219 m/s.
@@ -59,7 +59,7 @@ def cross_channel(case_config) -> Callable[[int, Path], dict]:
         width = config["scene"]["width"]
         end = CROSS_STEADY * width**2 * L2_DENSITY / L2_CROSS["mu0"]
         config["time"]["end"] = end
-        sim = Simulation(config)
+        sim = simulation(config)
         t0 = time.perf_counter()
         sim.advance_to(end)
         wall = time.perf_counter() - t0
@@ -86,7 +86,7 @@ def hagen_poiseuille(cylindrical: bool, case_config) -> Callable[[int, Path], di
         config = case_config("poiseuille", resolution, directory, centred=True)
         config["physics"]["slice_corrections"]["cylindrical_viscosity"]["enabled"] = cylindrical
         config["time"]["end"] = PIPE_STEADY
-        sim = Simulation(config)
+        sim = simulation(config)
         t0 = time.perf_counter()
         sim.advance_to(PIPE_STEADY)
         wall = time.perf_counter() - t0
@@ -122,7 +122,7 @@ def liquid_sheet(curvature: bool, ratio: int, case_config) -> Callable[[int, Pat
             )
         relax = config["physics"]["relaxation"]["duration"]
         config["time"]["end"] = relax + SHEET_WINDOW
-        sim = Simulation(config)
+        sim = simulation(config)
         info, dx, s = sim.setup.info, sim.setup.dx, sim.store
         R, jump = info["half_width"], info["jet_jump"]
 
