@@ -22,8 +22,8 @@ scenes: venv          ## run every built-in scene at its default config into res
 	for scene in poiseuille couette taylor_green hydrostatic static_droplet square_droplet shear_layer stratified_layer liquid_sheet; do $(BIN)/jetsph run $$scene || exit 1; done
 
 test: venv            ## lint and the test suite
-	$(BIN)/ruff check src tests benchmarks
-	$(BIN)/ruff format --check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks docs/examples
+	$(BIN)/ruff format --check src tests benchmarks docs/examples
 	$(BIN)/python -m pytest -q || { rc=$$?; [ $$rc -eq 5 ] && echo "pytest collected no tests" >&2; exit $$rc; }
 
 verify: venv          ## the verification suite over the full resolution ladders
