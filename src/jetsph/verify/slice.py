@@ -29,6 +29,7 @@ from ..driver import Simulation
 from ..exact_solutions import relative_l2
 from ..kernels.quintic import SUPPORT_RADIUS, w_value
 from ..models import L2_CROSS, RadialVelocityCorrection, TaitEOS
+from ..particles import FLUID
 from ..scene_setup import SceneSetup
 from ..scenes import scene_schemas, simulation
 
@@ -196,7 +197,7 @@ def _tracers(per_side: int, corrected: bool, directory: Path) -> tuple[SceneSetu
     domain = Domain((0.0, -40.0 * h), (count * spacing, 40.0 * h), (True, True))
     particles = {
         "x": (k + 0.5) * spacing, "y": y0, "u": np.zeros(count), "v": v0,
-        "m": np.full(count, mass), "kind": np.zeros(count, dtype=np.int8),
+        "m": np.full(count, mass), "kind": np.full(count, FLUID, dtype=np.int8),
         "phase": np.zeros(count, dtype=np.int8),
     }  # fmt: skip
     models = [TaitEOS(), *([RadialVelocityCorrection()] if corrected else [])]
