@@ -29,10 +29,10 @@ from ..domain import Domain
 from ..models import SliceCurvature
 from ..particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
 from ..probe_sampler import probe_points
+from ..scene_setup import SceneSetup
 from .base import (
     BYTES_PER_PARTICLE,
     WALL_LAYERS,
-    SceneSetup,
     common_models,
     lattice_volume,
     phase_named,
