@@ -249,7 +249,7 @@ def test_info_writes_a_valid_run_config(tmp_path):
     config = load_config(path, scene_schemas())
     assert config["phases"][0]["viscosity_model"] == "cross"
     assert {"shear_rate", "viscosity"} <= set(config["output"]["fields"])
-    assert config["scene"]["spacing"] == pytest.approx(2e-4)
+    assert config["scene"]["spacing"] == pytest.approx(5e-5)  # 2.5 x 20 um
 
 
 def test_info_does_not_import_numba():

@@ -91,13 +91,15 @@ scales:
     end: 1.0e-5
     probe_interval: 1.0e-6
     snapshot_interval: 5.0e-6
-  demo:                        # the campaign on this machine (provisional: cost from info)
-    spacing_factor: 10.0
-    coarsest_only: false
-    scene: {cavity_length: 1.6e-2, cavity_height: 1.0e-2, coflow_height: 4.0e-3}
-    end: 5.0e-3
+  demo:                        # the campaign on this 2-core machine: about 22 min a case at
+    spacing_factor: 2.5        # 1.46 M particle-steps/s (jetsph info), 50 um as the smoke,
+    coarsest_only: true        # 1 ms; E's finer spacing would cost 8 times that
+    scene: {gas_duct_length: 3.0e-3, liquid_duct_length: 2.0e-3, nozzle_wall: 5.0e-4,
+            nozzle_protrusion: 1.0e-3, cavity_length: 6.0e-3, cavity_height: 4.5e-3,
+            coflow_height: 1.0e-3}
+    end: 1.0e-3
     probe_interval: 2.0e-6
-    snapshot_interval: 5.0e-4
+    snapshot_interval: 1.0e-4
   paper:                       # Table 2 resolutions, the full domain, 45 ms (a cluster)
     spacing_factor: 1.0
     coarsest_only: false
