@@ -15,8 +15,8 @@ at x = 0), y radial (the axis at y = 0), both halves. From the axis outwards, fo
 
 Choices the paper leaves open (its Fig. 5 is a sketch without dimensions), with defaults in
 the scene config: the nozzle wall thickness, the tip land and chamfer angle, the protrusion,
-the cavity height and side-wall angle (defaults reproduce the paper's 5.83 M particles at
-20 um within a few per cent), the back wall (a slip wall, as the side walls: it is outside
+the cavity height and side-wall angle (with the defaults the layout has 5.80 M particles
+at 20 um, the paper 5.83 M), the back wall (a slip wall, as the side walls: it is outside
 the dashed rectangle of no-slip walls in the paper's Fig. 5).
 
 Particles are laid out on lattices fitted to the walls (`layout`): x on (i + 1/2) dx from the
