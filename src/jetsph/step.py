@@ -31,6 +31,7 @@ from .models import (
     BodyForce,
     Model,
     ParticleShifting,
+    SidedWalls,
     SliceCurvature,
     VelocityDamping,
 )
@@ -79,7 +80,8 @@ class Stepper:
         # grad C and grad u for the shift: only allocated when the scene shifts particles.
         self._shift_gradients = np.zeros((store.capacity if self.shifting else 0, 6))
         self.sync = sync or SerialSync()
-        self.search = NeighbourSearch(domain, h, store.n)
+        sided = _first(models, SidedWalls)
+        self.search = NeighbourSearch(domain, h, store.n, bodies=sided.bodies if sided else ())
         self._force_pass = make_force_pass(
             options.has_walls, options.viscous, options.viscous_operator, options.shifting,
             options.surface_tension, options.pressure_operator, options.artificial_viscosity,

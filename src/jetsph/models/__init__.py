@@ -84,6 +84,43 @@ class AdamiWalls(Model):
 
 
 @dataclass(frozen=True)
+class WallBody:
+    """A thin wall (a lip): its mid-line as a polyline of (x, y) points [m] and its thickness
+    [m]. Wall particles of the body carry its index and the side they serve (+1: the left of
+    the polyline's direction, -1: the right)."""
+
+    points: tuple[tuple[float, float], ...]
+    thickness: float
+
+    def __post_init__(self) -> None:
+        pts = self.points
+        if len(pts) < 2 or any(a == b for a, b in zip(pts[:-1], pts[1:], strict=True)):
+            raise ValueError(f"wall body {pts}: needs two or more points, none repeated")
+        if not self.thickness > 0.0:
+            raise ValueError(f"wall body thickness {self.thickness}: must be > 0")
+
+
+@dataclass(frozen=True)
+class SidedWalls(Model):
+    """Walls with sides: a wall thinner than twice the kernel support (WallBody) has, on each
+    side, a full support of wall particles that serve that side's fluid only (ghost layers
+    that may overlap the other side in space), and no pair of particles sees through it: a
+    pair whose segment crosses a body's mid-line is dropped from the neighbour lists
+    (kernels/visibility.py), so every pass after the neighbour search is that of the plain
+    Adami walls. A wall particle of a body is seen at the point of the body's surface on
+    its side nearest to it (see docs/numerics.md "Walls")."""
+
+    stage: ClassVar[str] = "neighbours"
+    bodies: tuple[WallBody, ...] = ()
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return (
+            FieldSpec("body", "int16", state=True, doc="thin wall body (-1: none)", fill=-1),
+            FieldSpec("side", "int8", state=True, doc="side served: +1 left, -1 right"),
+        )
+
+
+@dataclass(frozen=True)
 class ParticleShifting(Model):
     """Particle shifting after each step, dr = -D grad C (Lind et al. 2012), with the
     diffusion coefficient D = coefficient * h * |u|_max * dt of Skillen et al. (2013) and

@@ -235,6 +235,31 @@ def box_particles(
     return out
 
 
+def sided_wall_layers(
+    start: tuple[float, float], end: tuple[float, float], thickness: float, dx: float
+) -> dict[str, np.ndarray]:
+    """Wall particles of a straight thin wall (a lip) from `start` to `end`, its mid-line, of
+    `thickness`: on each side WALL_LAYERS layers (the support) inside the wall as seen from
+    that side, the first half a spacing behind its surface, at (i + 1/2) dx along it. For a
+    lip thinner than two supports the layers of the two sides overlap each other and the
+    fluid beyond in space; each serves its own side only (models.SidedWalls). Returns
+    x, y and side (+1: the left of start -> end, -1: the right)."""
+    a, b = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    length = float(np.hypot(*(b - a)))
+    t = (b - a) / length
+    n = np.array([-t[1], t[0]])
+    along = (np.arange(round(length / dx)) + 0.5) * dx
+    depth = (np.arange(WALL_LAYERS) + 0.5) * dx
+    x, y, side = [], [], []
+    for s in (1, -1):
+        offset = s * (0.5 * thickness - depth)
+        pts = a + along[:, None, None] * t + offset[None, :, None] * n
+        x.append(pts[..., 0].ravel())
+        y.append(pts[..., 1].ravel())
+        side.append(np.full(pts.shape[0] * pts.shape[1], s, dtype=np.int8))
+    return {"x": np.concatenate(x), "y": np.concatenate(y), "side": np.concatenate(side)}
+
+
 WALL_SCHEMA = {
     "type": "string",
     "enum": sorted(WALL_KINDS),
