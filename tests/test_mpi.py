@@ -161,6 +161,22 @@ def test_walls_cross_viscosity_and_slice_corrections_agree_bitwise_on_three_rank
     assert_bitwise(out[1], out[3], "Cross channel in the slice, 3 ranks")
 
 
+def test_a_thin_wall_with_sides_agrees_bitwise_on_three_ranks(tmp_path):
+    """A lip of half a spacing between liquid and gas (models.SidedWalls): its wall
+    particles' body and side travel with them, and the pairs it hides are dropped on every
+    rank alike, halo copies included."""
+    out = {}
+    for ranks in (1, 3):
+        directory = tmp_path / str(ranks)
+        directory.mkdir()
+        config = write_config(
+            directory, "separated_layers", 16, 300, scene={"separator_thickness": 0.5 / 16}
+        )
+        run(ranks, "run", str(config))
+        out[ranks] = last_snapshot(directory / "out")
+    assert_bitwise(out[1], out[3], "separated layers, 3 ranks")
+
+
 def test_probes_on_three_ranks_equal_the_serial_ones_to_round_off(tmp_path):
     """Probe sums are added over the ranks, so their order differs: round-off, not bits."""
     from jetsph.analysis import load_probes
