@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from jetsph.driver import Simulation
-from jetsph.kernels.visibility import crosses_body
+from jetsph.kernels.visibility import crosses_body, seen_at
 from jetsph.models import SidedWalls, WallBody
 from jetsph.neighbours import NeighbourSearch, body_segments
 from jetsph.particles import FLUID
@@ -75,6 +75,11 @@ def test_crossing_test_respects_the_ends_and_vertices():
     assert crosses_body(1.0, 0.3, 1.0, -0.3, seg)  # through the shared vertex (1, 0)
     assert not crosses_body(-0.1, 0.2, -0.1, -0.2, seg)  # around the free end (0, 0)
     assert not crosses_body(0.2, 0.1, 0.8, 0.1, seg)  # along one side
+    # A wall particle is seen on the surface of the side it serves, wherever it lies.
+    body, side = np.array([0, 0], dtype=np.int16), np.array([-1, 1], dtype=np.int8)
+    x, y = np.array([0.5, 0.5]), np.array([0.2, -0.3])
+    seen = [seen_at(i, x, y, body, side, seg, np.array([0, 2]), np.array([0.005])) for i in (0, 1)]
+    assert seen == [(0.5, -0.005), (0.5, 0.005)]
 
 
 def test_no_pair_across_the_lip(config):
@@ -189,3 +194,31 @@ def test_short_run_each_side_as_alone(config):
             f" error {err:.2e} of the jump across the lip; largest |v| {speed:.2e} m/s"
         )
         assert err < 0.01
+
+
+def test_a_probe_beside_the_lip_samples_its_own_side(make_config):
+    """Probes half a spacing below and above the lip: the liquid fraction is 0 in the gas
+    and 1 in the liquid, the pressure that side's; without sides the gas probe sees liquid."""
+    ys = 0.5
+    points = [[0.5, ys - 0.5 * DX], [0.5, ys + 1.0 * DX]]
+    config = make_config(
+        "separated_layers",
+        scene={"particles_across": ACROSS, "separator_thickness": 0.5 * DX},
+        probes={"interval": 1.0, "phase": "liquid", "points": points, "fields": ["p"]},
+    )
+    setup = separated_layers.build(config)
+    assert setup.info["separator"][0] == ys
+    out = {}
+    for label, scene in (("sides", setup), ("no sides", without_sides(setup))):
+        sim = Simulation(config, scene)
+        sim.initialise()
+        sim.probes.sample(0.0)
+        out[label] = sim.probes.recorder.fraction[-1], sim.probes.recorder.values[-1][0]
+    (fraction, p), (mixed, _) = out["sides"], out["no sides"]
+    print(f"liquid fraction below/above the lip {fraction}, p {p} Pa; without sides {mixed}")
+    assert np.array_equal(fraction, [0.0, 1.0])
+    # The gas's own hydrostatic range is 0.5 Pa; the liquid's Shepard average next to the
+    # wall lies within a spacing of weight of the probe's height.
+    exact = 100.0 + 1000.0 * 1.0 * (setup.info["height"] - points[1][1])
+    assert abs(p[0] - 100.0) < 1.0 and abs(p[1] - exact) < 1000.0 * 1.0 * DX
+    assert mixed[0] > 0.01

@@ -53,10 +53,12 @@ class NeighbourSearch:
         self._capacity = capacity
         self._allocate(n)
         self.bodies = tuple(bodies)
+        # The bodies' mid-line segments (also read by the probes); none without bodies.
+        self.segments = np.zeros((0, 4))
         if self.bodies:
-            self._segments, self._seg_start = body_segments(self.bodies)
+            self.segments, self._seg_start = body_segments(self.bodies)
             self._half_thickness = np.array([0.5 * b.thickness for b in self.bodies])
-            self.near_cell = near_cells(self.grid, domain, self._segments, self.reach)
+            self.near_cell = near_cells(self.grid, domain, self.segments, self.reach)
 
     @property
     def reach(self) -> float:
@@ -119,7 +121,7 @@ class NeighbourSearch:
         if self.bodies:
             drop_hidden_pairs(
                 x, y, store["body"], store["side"], self.cell_of, self.near_cell,
-                self._segments, self._seg_start, self._half_thickness,
+                self.segments, self._seg_start, self._half_thickness,
                 self.period_x, self.period_y, self.nbr, self.nbr_count,
             )  # fmt: skip
 

@@ -80,7 +80,7 @@ class ProbeSampler:
             px, py, s["x"], s["y"], s["vol"], s["kind"], s["phase"], self.signal_phase,
             values, owner, self.sync.rank, ns.cell_start, g.origin[0], g.origin[1], 1.0 / g.cell[0],
             1.0 / g.cell[1], g.shape[0], g.shape[1], ns.period_x, ns.period_y, 1.0 / ns.h,
-            ns.support, self._sums,
+            ns.support, ns.segments, self._sums,
         )  # fmt: skip
         self.sync.sum_array(self._sums)
         weight = self._sums[:, 0]

@@ -3,7 +3,9 @@
 For a probe at r_p, over the fluid particles b within the support (walls excluded):
   S_0 = sum_b V_b W(r_p - r_b),  S_c = sum_b V_b c_b W,  S_f = sum_b V_b f_b W,
 with c_b = 1 on the signal phase. The fraction of the signal phase is S_c / S_0 and a field
-value S_f / S_0 (the Shepard-normalised Eq. 4). The sums are returned, not the ratios, so
+value S_f / S_0 (the Shepard-normalised Eq. 4). A thin wall body hides the particles behind
+it, as in the neighbour lists (kernels/visibility.py): a probe beside a lip samples its own
+side only. The sums are returned, not the ratios, so
 that ranks of a decomposed run can add theirs before dividing.
 """
 
@@ -12,20 +14,22 @@ from numba import njit, prange
 from .capabilities import has_fluid_state
 from .cells import CELL_REACH, wrap_delta
 from .quintic import w_value
+from .visibility import crosses_body
 
 
 @njit(parallel=True, cache=True)
 def probe_sums(
     px, py, x, y, vol, kind, phase, signal_phase, values, owner, rank, cell_start, origin_x,
     origin_y,
-    inv_cell_x, inv_cell_y, nx, ny, period_x, period_y, inv_h, support, sums,
+    inv_cell_x, inv_cell_y, nx, ny, period_x, period_y, inv_h, support, segments, sums,
 ):  # fmt: skip
     """sums[p] = (S_0, S_c, S_f for each row of `values`) of probe p (see module doc).
 
     The store must be sorted by cell (cell_start from the last neighbour search). Under
     MPI only the rank's own particles count (owner[k] == rank); an empty owner array means
-    all of them.
+    all of them. `segments` are the thin wall bodies' mid-lines (none: an empty array).
     """
+    hidden = segments.shape[0] > 0
     check_owner = owner.shape[0] > 0
     inv_h2 = inv_h * inv_h
     support2 = support * support
@@ -55,6 +59,8 @@ def probe_sums(
                     dy = wrap_delta(py[p] - y[k], period_y)
                     r2 = dx * dx + dy * dy
                     if r2 >= support2:
+                        continue
+                    if hidden and crosses_body(px[p], py[p], px[p] - dx, py[p] - dy, segments):
                         continue
                     w = vol[k] * w_value(r2**0.5 * inv_h, inv_h2)
                     sums[p, 0] += w
