@@ -18,6 +18,12 @@ CASES = {
         "time": {"end": 0.002},
         "physics": {"relaxation": {"duration": 0.001, "timescale": 0.01}},
     },
+    # a lip of half a spacing between liquid and gas (walls with sides: body and side are
+    # checkpointed, the pairs the lip hides are dropped again after the restart)
+    "separated_layers": {
+        "scene": {"particles_across": 16, "separator_thickness": 0.5 / 16},
+        "time": {"end": 0.004},
+    },
 }
 
 
