@@ -23,11 +23,11 @@ from ..kernels.eos import tait_density
 from ..kernels.quintic import SUPPORT_RADIUS
 from ..models import SidedWalls, WallBody
 from ..particles import FLUID
+from ..scene_setup import SceneSetup
 from .base import (
     WALL_KINDS,
     WALL_LAYERS,
     WALL_SCHEMA,
-    SceneSetup,
     common_models,
     lattice,
     lattice_volume,
