@@ -14,11 +14,12 @@ import dataclasses
 import numpy as np
 import pytest
 
+from jetsph.domain import Domain
 from jetsph.driver import Simulation
 from jetsph.kernels.visibility import crosses_body, seen_at
 from jetsph.models import SidedWalls, WallBody
 from jetsph.neighbours import NeighbourSearch, body_segments
-from jetsph.particles import FLUID
+from jetsph.particles import CORE_FIELDS, FLUID, ParticleStore
 from jetsph.scenes import separated_layers
 
 ACROSS = 20
@@ -80,6 +81,48 @@ def test_crossing_test_respects_the_ends_and_vertices():
     x, y = np.array([0.5, 0.5]), np.array([0.2, -0.3])
     seen = [seen_at(i, x, y, body, side, seg, np.array([0, 2]), np.array([0.005])) for i in (0, 1)]
     assert seen == [(0.5, -0.005), (0.5, 0.005)]
+
+
+def segment_crosses(p, q, a, b) -> np.ndarray:
+    """numpy twin of crosses_body for one segment a-b and arrays of pairs p-q."""
+
+    def orient(a, b, c):
+        return (b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1]) - (b[..., 1] - a[..., 1]) * (
+            c[..., 0] - a[..., 0]
+        )
+
+    return (orient(a, b, p) * orient(a, b, q) < 0) & (orient(p, q, a) * orient(p, q, b) <= 0)
+
+
+def test_a_lip_with_an_end_hides_exactly_the_pairs_through_it():
+    """A lattice of fluid with a lip along half its width (no walls, not periodic): the
+    search drops exactly the pairs whose segment crosses the lip, those round its free end
+    are kept, and the cells it filters hold every particle of a hidden pair."""
+    n, dx = 30, 1.0 / 30
+    X, Y = np.meshgrid((np.arange(n) + 0.5) * dx, (np.arange(n) + 0.5) * dx)
+    lip = WallBody(((-0.1, 0.5), (0.5 + 0.3 * dx, 0.5)), 0.5 * dx)
+    domain = Domain((0.0, 0.0), (1.0, 1.0), (False, False))
+    specs = list(CORE_FIELDS) + list(SidedWalls((lip,)).fields())
+    results = {}
+    for bodies in ((), (lip,)):
+        store = ParticleStore(X.size, specs)
+        store.load({"x": X.ravel(), "y": Y.ravel(), "m": np.arange(X.size, dtype=float)})
+        search = NeighbourSearch(domain, dx, store.n, bodies=bodies)
+        search.update(store)
+        pairs = {(int(store["m"][i]), int(store["m"][k]))
+                 for i in range(store.n) for k in search.nbr[i, : search.nbr_count[i]]}  # fmt: skip
+        results[bool(bodies)] = pairs, search
+    (plain, _), (kept, search) = results[False], results[True]
+    xy = np.column_stack([X.ravel(), Y.ravel()])
+    pairs = np.array(sorted(plain))
+    through = segment_crosses(xy[pairs[:, 0]], xy[pairs[:, 1]], *np.array(lip.points))
+    hidden = {tuple(p) for p in pairs[through]}
+    round_end = [p for p in kept if max(xy[p[0], 0], xy[p[1], 0]) > 0.5 and
+                 (xy[p[0], 1] - 0.5) * (xy[p[1], 1] - 0.5) < 0]  # fmt: skip
+    print(f"pairs {len(plain)}, through the lip {len(hidden)}, kept across its line beyond"
+          f" the end {len(round_end)}")  # fmt: skip
+    assert kept == plain - hidden and len(hidden) > 0 and len(round_end) > 0
+    assert search.near_cell.sum() < search.near_cell.size
 
 
 def test_no_pair_across_the_lip(config):
