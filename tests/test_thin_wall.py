@@ -37,7 +37,7 @@ def config(make_config):
     )
 
 
-def side_of(setup, x, y, body, side) -> np.ndarray:
+def side_of(setup, y, body, side) -> np.ndarray:
     """+1 above the lip's mid-line, -1 below; a lip wall particle: the side it serves."""
     mid = 0.5 * sum(setup.info["separator"])
     geometric = np.where(y > mid, 1, -1)
@@ -53,13 +53,19 @@ def crossing_pairs(search: NeighbourSearch, sides: np.ndarray) -> int:
     return count
 
 
+def without_sides(setup):
+    """The scene with its lip made of two ordinary walls (no sides, no visibility rule)."""
+    parts = {k: v for k, v in setup.particles.items() if k not in ("body", "side")}
+    models = [m for m in setup.models if not isinstance(m, SidedWalls)]
+    return dataclasses.replace(setup, particles=parts, models=models)
+
+
 def alone(setup, phase: int):
     """The same scene with only the particles of one phase (its fluid, its thick wall and
     its side of the lip, which is then an ordinary wall): one phase beside its wall."""
+    plain = without_sides(setup)
     keep = setup.particles["phase"] == phase
-    parts = {k: v[keep] for k, v in setup.particles.items() if k not in ("body", "side")}
-    models = [m for m in setup.models if not isinstance(m, SidedWalls)]
-    return dataclasses.replace(setup, particles=parts, models=models)
+    return dataclasses.replace(plain, particles={k: v[keep] for k, v in plain.particles.items()})
 
 
 def by_gid(sim: Simulation, keep: np.ndarray, names) -> dict[str, np.ndarray]:
@@ -130,7 +136,7 @@ def test_no_pair_across_the_lip(config):
     sim = Simulation(config, setup)
     s, search = sim.store, sim.stepper.search
     search.update(s)
-    sides = side_of(setup, s["x"], s["y"], s["body"], s["side"])
+    sides = side_of(setup, s["y"], s["body"], s["side"])
     hidden = crossing_pairs(search, sides)
     # The same particles without the visibility rule: the lip hides that many pairs.
     plain = NeighbourSearch(setup.domain, setup.dx, s.n)
@@ -145,13 +151,6 @@ def test_no_pair_across_the_lip(config):
     assert seen > 1000
     # Only pairs across the lip are dropped: every other pair is kept.
     assert search.nbr_count.sum() == plain.nbr_count.sum() - seen
-
-
-def without_sides(setup):
-    """The scene with its lip made of two ordinary walls (no sides, no visibility rule)."""
-    parts = {k: v for k, v in setup.particles.items() if k not in ("body", "side")}
-    models = [m for m in setup.models if not isinstance(m, SidedWalls)]
-    return dataclasses.replace(setup, particles=parts, models=models)
 
 
 def test_each_side_served_by_its_own_fluid(config):
