@@ -2,22 +2,20 @@
 
 from __future__ import annotations
 
-import copy
-
 import pytest
 
-from jetsph.config import load_config, validate_config
+from jetsph.config import load_config, overlay, validate_config
 from jetsph.scenes import builtin_config, scene_schemas
 
 
 def scene_config(scene_type: str, directory, /, **overrides) -> dict:
-    """The built-in config of `scene_type`, output in `directory`, with nested overrides
-    given as block=dict (e.g. scene={"particles_across": 10}, time={"end": 0.1})."""
-    config = copy.deepcopy(load_config(builtin_config(scene_type), scene_schemas()))
-    config["output"]["directory"] = str(directory)
-    config["run"]["progress_interval"] = 0.0
-    for block, values in overrides.items():
-        config.setdefault(block, {}).update(values)
+    """The built-in config of `scene_type`, output in `directory`, with overrides merged at
+    every depth, given as block=dict (e.g. scene={"particles_across": 10}, time={"end": 0.1})."""
+    config = overlay(
+        load_config(builtin_config(scene_type), scene_schemas()),
+        {"output": {"directory": str(directory)}, "run": {"progress_interval": 0.0}},
+        overrides,
+    )
     return validate_config(config, scene_schemas())
 
 

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from jetsph.config import RUN_SCHEMA, ConfigError, load_config, validate_config
+from jetsph.config import RUN_SCHEMA, ConfigError, load_config, overlay, validate_config
 from jetsph.config.validation import format_path
 
 SCENES = {
@@ -474,3 +474,38 @@ def test_random_text_through_load_config_raises_only_config_error(tmp_path_facto
         load_config(path, SCENES)
     except ConfigError as error:
         assert str(error)
+
+
+def test_overlay_merges_at_every_depth():
+    """Issue 13: an overlay of physics.shifting.max_shift keeps the rest of physics.shifting
+    (a one-level update replaced the block, and the defaults then disabled shifting)."""
+    base = validate_config(
+        overlay(VALID, {"physics": {"shifting": {"enabled": True, "coefficient": 5.0}}}), SCENES
+    )
+    layer = {"physics": {"shifting": {"max_shift": 0.05}}, "phases": [VALID["phases"][0]]}
+    merged = validate_config(overlay(base, layer), SCENES)
+    assert merged["physics"]["shifting"] == {"enabled": True, "coefficient": 5.0, "max_shift": 0.05}
+    assert merged["physics"]["body_force"] == [0.0, -9.81]
+    assert [p["name"] for p in merged["phases"]] == ["water"]  # a list replaces a list
+    assert base["physics"]["shifting"]["max_shift"] == 0.1  # the base is not modified
+    assert len(base["phases"]) == 2
+
+
+def test_scene_defaults_are_filled_at_every_depth():
+    """Scene schemas get their defaults inside nested objects too (not the top level only)."""
+    scenes = {
+        **SCENES,
+        "taylor_green": {
+            **SCENES["taylor_green"],
+            "properties": {
+                **SCENES["taylor_green"]["properties"],
+                "perturbation": {
+                    "type": "object",
+                    "default": {},
+                    "properties": {"amplitude": {"type": "number", "default": 0.01}},
+                },
+            },
+        },
+    }
+    config = validate_config(VALID, scenes)
+    assert config["scene"]["perturbation"] == {"amplitude": 0.01}

@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 import yaml
 
+from jetsph.config import overlay
 from jetsph.io.snapshots import read_snapshot
 
 MPIEXEC = Path(sys.executable).parent / "mpiexec"
@@ -47,11 +48,12 @@ def write_config(directory: Path, name: str, across: int, steps: int, **blocks) 
     config["time"]["max_steps"] = steps
     config["output"] = {"directory": str(directory / "out"), "checkpoint_interval": 1.0e3}
     # Re-cut often (every 50 steps at 1 % imbalance) so that rebalancing is exercised too.
-    config["run"].update(
-        progress_interval=0, decomposition={"rebalance_interval": 50, "imbalance": 0.01}
+    config = overlay(
+        config,
+        {"run": {"progress_interval": 0}},
+        {"run": {"decomposition": {"rebalance_interval": 50, "imbalance": 0.01}}},
+        blocks,
     )
-    for block, values in blocks.items():
-        config.setdefault(block, {}).update(values)
     path = directory / "config.yaml"
     path.write_text(yaml.safe_dump(config))
     return path

@@ -10,7 +10,7 @@ import yaml
 from common import log_to
 
 from jetsph.cli import resolve_config_path
-from jetsph.config import load_config, validate_config
+from jetsph.config import load_config, overlay, validate_config
 from jetsph.scenes import scene_schemas
 from jetsph.verify.cases import CASES
 
@@ -29,13 +29,13 @@ if run["type"] == "verification":
     )
     resolved = run
 else:
-    resolved = load_config(resolve_config_path(run["scene"]), scene_schemas())
-    for block, values in run["set"].items():
-        resolved.setdefault(block, {}).update(values)
     block, key = run["resolution_key"].split(".")
-    resolved.setdefault(block, {})[key] = run["resolution"]
-    resolved.setdefault("output", {})["directory"] = run["output"]
-    resolved.setdefault("run", {})["threads"] = run["threads"]
+    resolved = overlay(
+        load_config(resolve_config_path(run["scene"]), scene_schemas()),
+        run["set"],
+        {block: {key: run["resolution"]}},
+        {"output": {"directory": run["output"]}, "run": {"threads": run["threads"]}},
+    )
     resolved = validate_config(resolved, scene_schemas())
 with open(snakemake.output[0], "w") as f:  # noqa: F821
     f.write("# resolved by the campaign's resolve_run rule; do not edit (edit config/)\n")

@@ -175,7 +175,7 @@ def validate_config(raw: object, scene_schemas: Mapping[str, dict]) -> dict:
     config = copy.deepcopy(raw)
     _fill_defaults(config, RUN_SCHEMA)
     config.setdefault("name", config["scene"]["type"])
-    _fill_defaults(config["scene"], scene_schemas[config["scene"]["type"]], recurse=False)
+    _fill_defaults(config["scene"], scene_schemas[config["scene"]["type"]])
     _raise(_cross_field_issues(config))
     return config
 
@@ -327,18 +327,16 @@ def _range(schema: Mapping[str, Any], path: tuple[str | int, ...]) -> str:
     return f"{name} {below[upper]} {schema[upper]}"
 
 
-def _fill_defaults(instance: object, schema: Mapping[str, Any], recurse: bool = True) -> None:
-    """Insert the ``default`` of every absent property, into nested objects and list items too.
-
-    With ``recurse=False`` only the properties of the top-level object are filled.
-    """
+def _fill_defaults(instance: object, schema: Mapping[str, Any]) -> None:
+    """Insert the ``default`` of every absent property, at every depth: nested objects (a
+    default itself gets the defaults of its properties) and list items too."""
     if isinstance(instance, dict):
         for key, subschema in schema.get("properties", {}).items():
             if key not in instance and "default" in subschema:
                 instance[key] = copy.deepcopy(subschema["default"])
-            if recurse and key in instance:
+            if key in instance:
                 _fill_defaults(instance[key], subschema)
-    elif isinstance(instance, list) and recurse and isinstance(schema.get("items"), dict):
+    elif isinstance(instance, list) and isinstance(schema.get("items"), dict):
         for item in instance:
             _fill_defaults(item, schema["items"])
 

@@ -12,13 +12,12 @@ Everything is checked here, before any run, with the field and what is allowed.
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..config import ConfigError, load_config, validate_config
+from ..config import ConfigError, load_config, overlay, validate_config
 from ..scenes import SCENES, builtin_config, scene_schemas
 from .knobs import KNOBS, apply_knobs, knob_named
 
@@ -108,11 +107,9 @@ def point_config(
     base: Mapping, settings: Mapping[str, Any], directory: str, threads: int = 1
 ) -> dict:
     """The validated run config of one point: the base scene's config, `set` merged over it
-    block by key, the knobs applied, the step and time budget, outputs in `directory` (only
+    at every depth, the knobs applied, the step and time budget, outputs in `directory` (only
     a failure's state is written)."""
-    config = copy.deepcopy(load_config(_base_path(base["scene"]), scene_schemas()))
-    for block, values in base.get("set", {}).items():
-        config.setdefault(block, {}).update(copy.deepcopy(values))
+    config = overlay(load_config(_base_path(base["scene"]), scene_schemas()), base.get("set", {}))
     config = validate_config(config, scene_schemas())
     names = [p["name"] for p in config["phases"]]
     heavy_name = base.get("heavy_phase", names[0])

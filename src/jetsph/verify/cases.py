@@ -4,7 +4,6 @@ whole resolution ladder and writes error and wall time per run to a CSV."""
 
 from __future__ import annotations
 
-import copy
 import math
 import time
 from collections.abc import Callable, Iterator
@@ -15,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import load_config
+from ..config import load_config, overlay
 from ..driver import Simulation
 from ..kernels.interpolation import interpolate_at_particles
 from ..scenes import builtin_config, scene_schemas
@@ -41,16 +40,15 @@ def numba_threads(threads: int | None) -> Iterator[None]:
 
 def case_config(scene: str, resolution: int, directory: Path, **scene_overrides) -> dict:
     """The built-in config of a scene at `resolution`, with outputs only at the end."""
-    config = load_config(builtin_config(scene), scene_schemas())
-    config = copy.deepcopy(config)
-    config["scene"]["particles_across"] = resolution
-    config["scene"].update(scene_overrides)
-    config["output"] = {**config["output"], "directory": str(directory)}
+    config = overlay(
+        load_config(builtin_config(scene), scene_schemas()),
+        {"scene": {"particles_across": resolution, **scene_overrides}},
+        # verification runs are not restarted
+        {"output": {"directory": str(directory), "checkpoint_interval": math.inf}},
+        {"run": {"progress_interval": 0.0}},
+        {"run": {"threads": _THREADS.get()}} if _THREADS.get() is not None else {},
+    )
     config["output"].pop("snapshot_interval", None)
-    config["output"]["checkpoint_interval"] = math.inf  # verification runs are not restarted
-    config["run"]["progress_interval"] = 0.0
-    if _THREADS.get() is not None:
-        config["run"]["threads"] = _THREADS.get()
     return config
 
 
