@@ -346,6 +346,51 @@ def test_recursive_alias_is_rejected(tmp_path):
     assert message == "physics.body_force[1]: refers to itself (recursive YAML alias); not allowed"
 
 
+def billion_laughs(levels: int = 9) -> str:
+    """Nested aliases: level k is a list of ten level k-1, 10^levels values from ~700 bytes."""
+    lines = ['a0: &a0 "lol"']
+    for k in range(1, levels + 1):
+        lines.append(f"a{k}: &a{k} [{', '.join([f'*a{k - 1}'] * 10)}]")
+    return VALID_YAML + "\n".join(lines) + "\n"
+
+
+def test_yaml_alias_bomb_is_refused_at_its_line(tmp_path):
+    """Issue 18.4: validation walked the 10^9 expanded values for hours."""
+    text = billion_laughs()
+    assert len(text.encode()) < 900
+    message = load_errors(tmp_path, text)
+    assert "\n" not in message
+    assert message == (
+        f"{tmp_path / 'run.yaml'}: invalid YAML at line 11, column 5: aliases expand this to"
+        " 111111 values, more than the 100000 allowed"
+    )
+
+
+def test_yaml_deep_nesting_is_refused_at_its_line(tmp_path):
+    """Issue 18.4: 20 000 nested brackets ended in a RecursionError traceback."""
+    message = load_errors(tmp_path, VALID_YAML + "physics: {body_force: " + "[" * 20000 + "\n")
+    assert message == (
+        f"{tmp_path / 'run.yaml'}: invalid YAML at line 6, column 85: nested deeper than 64 levels"
+    )
+    deep = "[" * 40 + "1" + "]" * 40
+    text = VALID_YAML + f"x: &x {deep}\ny: {'[' * 30}*x{']' * 30}\n"  # each 40 deep, 70 with x
+    message = load_errors(tmp_path, text)
+    assert "aliases nest this deeper than 64 levels" in message  # aliases do not evade it
+
+
+def test_yaml_duplicate_key_is_refused_at_its_line(tmp_path):
+    """Issue 18.4: a repeated key was silently accepted, the last one winning."""
+    message = load_errors(tmp_path, VALID_YAML + "time: {end: 2.0}\n")
+    assert message == (
+        f"{tmp_path / 'run.yaml'}: invalid YAML at line 6, column 1: duplicate key 'time'"
+        " (first at line 4); allowed: each key once per mapping"
+    )
+    nested = VALID_YAML.replace("{end: 1.0}", "{end: 1.0, cfl: 0.2, end: 2.0}")
+    assert "duplicate key 'end' (first at line 4)" in load_errors(tmp_path, nested)
+    merged = VALID_YAML + "base: &b {cfl: 0.2}\nother: {<<: *b, cfl: 0.3}\n"
+    assert "duplicate" not in load_errors(tmp_path, merged)  # merge keys may be overridden
+
+
 def test_missing_file(tmp_path):
     path = tmp_path / "absent.yaml"
     with pytest.raises(ConfigError, match=re.escape(f"{path}: config file not found")):

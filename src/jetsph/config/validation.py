@@ -32,6 +32,7 @@ import yaml
 from jsonschema import Draft202012Validator, ValidationError
 
 from jetsph.config.schema import RUN_SCHEMA
+from jetsph.config.yaml_loader import load_yaml
 
 logger = logging.getLogger(__name__)
 
@@ -96,26 +97,12 @@ def format_path(path_elements: Iterable[str | int]) -> str:
     return text or "config"
 
 
-class _ConfigLoader(yaml.SafeLoader):
-    """SafeLoader that also reads YAML 1.2 floats such as 1e-3 and 2E5 as numbers.
-
-    PyYAML follows YAML 1.1, where an exponent needs a decimal point and a sign (1.0e-3);
-    a config in SI units is full of exponents, so the 1.2 spelling is accepted too.
-    """
-
-
-_ConfigLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-    list("-+0123456789"),
-)
-
-
 def load_config(path: str | os.PathLike[str], scene_schemas: Mapping[str, dict]) -> dict:
     """Read a YAML run config from ``path`` and validate it with :func:`validate_config`.
 
     Raises :class:`ConfigError` naming the file when it cannot be read, is not valid YAML
-    (with line and column), is empty or is not a mapping at the top level.
+    or beyond the bounds of :mod:`jetsph.config.yaml_loader` (with line and column), is
+    empty or is not a mapping at the top level.
     """
     name = os.fspath(path)
     try:
@@ -126,7 +113,7 @@ def load_config(path: str | os.PathLike[str], scene_schemas: Mapping[str, dict])
     except (OSError, UnicodeDecodeError) as exc:
         raise ConfigError(f"{name}: cannot read config file: {_one_line(exc)}") from None
     try:
-        raw = yaml.load(text, Loader=_ConfigLoader)  # noqa: S506 (a SafeLoader subclass)
+        raw = load_yaml(text)
     except yaml.MarkedYAMLError as exc:
         raise ConfigError(f"{name}: invalid YAML{_yaml_problem(exc)}") from None
     except (yaml.YAMLError, ValueError) as exc:  # PyYAML raises ValueError for bad dates
