@@ -134,4 +134,166 @@ def test_bad_thread_count_and_unwritable_output(tmp_path, capsys):
     blocker.write_text("not a directory")
     code = main(["-q", "run", "couette", "--output", str(blocker / "out")])
     err = capsys.readouterr().err
-    assert code == EXIT_INPUT and "cannot read or write" in err and "Traceback" not in err
+    assert code == EXIT_INPUT and "output.directory:" in err and "Traceback" not in err
+    assert f"lies inside the file {blocker}" in err
+
+
+def _blocked_parent(tmp_path):
+    """A directory this user cannot create anything in (root may write anywhere it can
+    chmod, so root gets sysfs, where even root cannot create directories)."""
+    import os
+
+    if os.geteuid() != 0:
+        locked = tmp_path / "locked"
+        locked.mkdir(mode=0o500)
+        return locked / "out"
+    import pathlib
+
+    if not pathlib.Path("/sys/kernel").is_dir():
+        pytest.skip("running as root without /sys: no directory root cannot write")
+    return pathlib.Path("/sys/kernel/jetsph-out")
+
+
+def _output_case(kind, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    dangling = tmp_path / "dangling"
+    dangling.symlink_to(tmp_path / "gone")
+    return {
+        "is_a_file": (str(blocker), "is a file"),
+        "inside_a_file": (str(blocker / "a" / "out"), f"lies inside the file {blocker}"),
+        "parent_not_writable": (None, "cannot create it in"),
+        "name_too_long": (str(tmp_path / ("x" * 300)), "is longer than 255 bytes"),
+        "nul_character": (str(tmp_path) + "/a\0b", "contains a NUL character"),
+        "broken_symlink": (str(dangling / "out"), "is a broken symbolic link"),
+    }[kind]
+
+
+REFUSED_BEFORE_COMPUTE = {
+    # 18.5: validate said yes to each of these, run then said no
+    "droplet_wider_than_half_the_box": (
+        "square_droplet",
+        {"scene": {"side": 0.6}},
+        "scene.side: 0.6 makes the droplet wider",
+    ),
+    "probe_outside_the_domain": (
+        "couette",
+        {"probes": {"interval": 0.1, "phase": "water", "points": [[0.0, 0.5]]}},
+        "probes: P0 at (0, 0.5) m is outside the fluid region",
+    ),
+    "1e8_particles": (
+        "taylor_green",
+        {"scene": {"particles_across": 10000}},
+        "scene: 10000 x 10000 = 1e+08 particles need about 37.3 GiB",
+    ),
+    "1e9_particles": (
+        "couette",
+        {"scene": {"particles_across": 10000, "length_particles": 100000}},
+        "scene: 100000 x 10006 = 1e+09 particles need about 372.8 GiB",
+    ),
+    # 18.6: these ran, wrote snapshots and crashed in the ETA
+    "dt_1e-300": (
+        "couette",
+        {"time": {"dt": 1.0e-300}},
+        "time.dt: 1e-300 s makes 1e+300 steps to time.end = 1.0 s, more than 1e+09; allowed:"
+        " dt >= 1e-09 s",
+    ),
+    "snapshot_interval_1e-300": (
+        "couette",
+        {"output": {"snapshot_interval": 1.0e-300}},
+        "output.snapshot_interval: 1e-300 s makes 1e+300 snapshot files (and as many steps) to"
+        " time.end = 1.0 s, more than 100000; allowed: snapshot_interval >= 1e-05 s",
+    ),
+    "checkpoint_interval_1e-300": (
+        "couette",
+        {"output": {"checkpoint_interval": 1.0e-300}},
+        "output.checkpoint_interval: 1e-300 s makes 1e+300 checkpoint writes",
+    ),
+    "probe_interval_1e-300": (
+        "couette",
+        {"probes": {"interval": 1.0e-300, "phase": "water", "points": [[1.0e-4, 5.0e-4]]}},
+        "probes.interval: 1e-300 s makes 1e+300 probe samples",
+    ),
+    "adaptive_steps_beyond_reason": (
+        "couette",
+        {
+            "time": {"end": 1.0e6},
+            "output": {"snapshot_interval": 1.0e5, "checkpoint_interval": 1.0e5},
+        },
+        # the viscous limit 0.125 h^2 / nu, h = 1 mm / 40, nu = 1e-6 m^2/s: 7.81e-5 s
+        "time.end: 1000000.0 s takes at least 1.28e+10 steps of at most 7.81e-05 s (the stable"
+        " step at rest), more than 1e+09; allowed: end <= 7.81e+04 s, or time.max_steps",
+    ),
+}
+
+
+def _write(tmp_path, scene, changes, output=None):
+    from jetsph.config import overlay
+
+    cfg = overlay(SCENE_BASES[scene], {"output": {"directory": str(tmp_path / "out")}}, changes)
+    if output is not None:
+        cfg["output"]["directory"] = output
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    return path
+
+
+def _refused(capsys, *argv):
+    code = main(["-q", *argv])
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    return code, err
+
+
+@pytest.mark.parametrize("case", sorted(REFUSED_BEFORE_COMPUTE))
+def test_validate_refuses_what_run_refuses(case, tmp_path, capsys, monkeypatch):
+    """Issue 18.5 and 18.6: validate runs every check run makes before compute, and both
+    refuse a run beyond reason with one line that names the field and says what would do."""
+    import jetsph.scenes.base
+
+    monkeypatch.setattr(jetsph.scenes.base, "physical_memory", lambda: 16 * 2**30)
+    scene, changes, expected = REFUSED_BEFORE_COMPUTE[case]
+    path = _write(tmp_path, scene, changes)
+    for command in ("validate", "run"):
+        code, err = _refused(capsys, command, str(path))
+        assert code == EXIT_INPUT, (command, err)
+        assert expected in err, (command, err)
+        assert len(err.strip().splitlines()) == 2  # "config error:" and the one line
+    assert not (tmp_path / "out").exists()  # refused before anything was written
+
+
+@pytest.mark.parametrize(
+    "kind", ["is_a_file", "inside_a_file", "parent_not_writable", "name_too_long",
+             "nul_character", "broken_symlink"],
+)  # fmt: skip
+def test_validate_refuses_an_output_directory_run_cannot_use(kind, tmp_path, capsys):
+    """Issue 18.5: six output paths that validate accepted and run refused."""
+    output, expected = _output_case(kind, tmp_path)
+    if output is None:
+        output = str(_blocked_parent(tmp_path))
+    path = _write(tmp_path, "couette", {"scene": {"particles_across": 10}}, output)
+    for command in ("validate", "run"):
+        code, err = _refused(capsys, command, str(path))
+        assert code == EXIT_INPUT, (command, err)
+        assert f"output.directory: {output!r}" in err and expected in err, (command, err)
+    leftovers = [p.name for p in tmp_path.rglob(".jetsph-write-test-*")]
+    assert leftovers == []
+
+
+def test_validate_leaves_nothing_behind(tmp_path, capsys):
+    """validate checks that the output directory can be created without creating it."""
+    path = _write(tmp_path, "couette", {}, str(tmp_path / "new" / "out"))
+    assert main(["-q", "validate", str(path)]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.yaml"]
+
+
+@pytest.mark.parametrize(
+    ("seconds", "text"),
+    [(42.4, "42 s"), (725.0, "12 min 05 s"), (6 * 3600 + 12 * 60, "6 h 12 min"),
+     (30 * 3600.0, "1 d 06 h"), (1.0e300, "> 100 years"), (float("inf"), "?")],
+)  # fmt: skip
+def test_eta_in_days_and_hours(seconds, text):
+    """Issue 18.6: a 30 h ETA printed as 06:00:00 (a time of day); 1e300 s overflowed."""
+    from jetsph.driver import format_duration
+
+    assert format_duration(seconds) == text

@@ -58,7 +58,10 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
+    from .preflight import preflight
+
     config = read_config(args.config)
+    preflight(config)  # every check of run before compute: scene, probes, budget, output
     sys.stdout.write(yaml.safe_dump(copy.deepcopy(config), sort_keys=False))
     return 0
 

@@ -21,7 +21,6 @@ import yaml
 
 from . import health
 from .config import ConfigError
-from .integrator import TimeStepControl
 from .io import (
     SnapshotWriter,
     atomic_write_text,
@@ -37,6 +36,7 @@ from .kernels.rheology import max_kinematic_viscosity
 from .parallel import make_sync, threads_per_rank
 from .particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
 from .phases import PhaseTable
+from .preflight import check_output_directory, check_plan, checkpoint_interval, time_step_control
 from .probes import ProbeSampler
 from .scenes import SCENES
 from .step import Stepper
@@ -57,7 +57,6 @@ OUTPUT_FIELDS = {
     "shear_rate": ("shear_rate",),
     "viscosity": ("mu",),
 }
-DEFAULT_CHECKPOINTS = 10
 PROFILE_FILE = "run_profile.json"
 # Config blocks a restart must share with the checkpoint (the rest may change, e.g. time.end).
 RESTART_INVARIANT = ("scene", "phases", "physics")
@@ -80,6 +79,26 @@ class _Event:
         return self.interval is not None and t >= self.time
 
 
+def format_duration(seconds: float) -> str:
+    """A wall-clock duration for the progress line: '42 s', '12 min 05 s', '6 h 12 min',
+    '3 d 06 h'; '?' when unknown (not finite), '> 100 years' beyond that."""
+    if not math.isfinite(seconds):
+        return "?"
+    if seconds >= 100 * 365.25 * 86400:
+        return "> 100 years"
+    whole = int(round(max(seconds, 0.0)))
+    days, rest = divmod(whole, 86400)
+    hours, rest = divmod(rest, 3600)
+    minutes, secs = divmod(rest, 60)
+    if days:
+        return f"{days} d {hours:02d} h"
+    if hours:
+        return f"{hours} h {minutes:02d} min"
+    if minutes:
+        return f"{minutes} min {secs:02d} s"
+    return f"{secs} s"
+
+
 class Simulation:
     """One run of one scene. Use `run()` for a whole run, `advance_to(t)` to drive it.
 
@@ -91,6 +110,7 @@ class Simulation:
         self.config = config
         scene = SCENES[config["scene"]["type"]]
         self.setup = scene_setup or scene.build(config)
+        self.plan = check_plan(config, self.setup.dx)  # before anything is allocated
         models = self.setup.models
         run = config["run"]
         self.sync = make_sync(
@@ -110,13 +130,7 @@ class Simulation:
             config["physics"]["background_pressure"], self.sync,
         )  # fmt: skip
         self.options = self.stepper.options
-        tc = config["time"]
-        self.control = TimeStepControl(
-            h=self.setup.dx, c_max=self.phases.c_max, nu_max=self.phases.nu_max,
-            cfl=tc["cfl"], viscous_factor=tc["viscous_factor"], force_factor=tc["force_factor"],
-            capillary_factor=tc["capillary_factor"],
-            capillary_pairs=tuple(self.phases.capillary_pairs()), fixed_dt=tc.get("dt"),
-        )  # fmt: skip
+        self.control = time_step_control(config, self.setup.dx, self.phases)
         self.max_dev = run["max_density_deviation"]
         self.max_mach = run["max_mach"]
         self.check_interval = run["check_interval"]
@@ -125,9 +139,7 @@ class Simulation:
         self.directory = Path(out["directory"])
         self.snapshot_event = _Event(out.get("snapshot_interval"))
         # Default: ten checkpoints per run, so that a failing run keeps a recent good state.
-        self.checkpoint_event = _Event(
-            out.get("checkpoint_interval", config["time"]["end"] / DEFAULT_CHECKPOINTS)
-        )
+        self.checkpoint_event = _Event(checkpoint_interval(config))
         self.probes: ProbeSampler | None = None
         if "probes" in config:
             self.probes = ProbeSampler(
@@ -323,10 +335,9 @@ class Simulation:
         rate = steps * self.n_fluid / wall if wall > 0 else 0.0
         sim_rate = (self.t - t0) / wall if wall > 0 else 0.0
         eta = (t_stop - self.t) / sim_rate if sim_rate > 0 else math.inf
-        eta_text = time.strftime("%H:%M:%S", time.gmtime(eta)) if math.isfinite(eta) else "?"
         log.info(
             "step %d  t = %.6g s (%.1f%%)  dt = %.3g s  %.3f M particle-steps/s  ETA %s",
-            self.step, self.t, 100.0 * self.t / t_stop, dt, rate / 1e6, eta_text,
+            self.step, self.t, 100.0 * self.t / t_stop, dt, rate / 1e6, format_duration(eta),
         )  # fmt: skip
 
     def _clear_previous_outputs(self) -> None:
@@ -347,9 +358,10 @@ class Simulation:
         """The whole run: from t = 0 (or the latest checkpoint) to time.end."""
         failure = None
         if self.sync.is_root:
-            try:
-                self.directory.mkdir(parents=True, exist_ok=True)  # a bad path fails first
-            except OSError as exc:
+            try:  # a bad path fails first
+                check_output_directory(self.directory)
+                self.directory.mkdir(parents=True, exist_ok=True)
+            except (ConfigError, OSError) as exc:
                 failure = exc
         failure = self.sync.first_failure(failure)
         if failure is not None:

@@ -29,6 +29,21 @@ def probe_points(block: Mapping) -> tuple[list[str], np.ndarray]:
     return names, np.array(points, dtype=np.float64).reshape(-1, 2)
 
 
+def check_probe_points(block: Mapping, domain: Domain) -> tuple[list[str], np.ndarray]:
+    """probe_points, with a ConfigError for a probe outside the fluid region (a
+    non-periodic direction; periodic ones wrap)."""
+    names, position = probe_points(block)
+    for name, (x, y) in zip(names, position, strict=True):
+        for axis, value in enumerate((x, y)):
+            if not domain.periodic[axis] and not domain.lo[axis] <= value <= domain.hi[axis]:
+                raise ConfigError(
+                    f"probes: {name} at ({x:g}, {y:g}) m is outside the fluid region"
+                    f" [{domain.lo[0]:g}, {domain.hi[0]:g}] x [{domain.lo[1]:g},"
+                    f" {domain.hi[1]:g}] m; allowed: points inside it"
+                )
+    return names, position
+
+
 class ProbeSampler:
     """Samples the fraction of the signal phase and the chosen fields at every probe."""
 
@@ -42,15 +57,7 @@ class ProbeSampler:
         directory,
         sync=None,
     ):
-        self.names, self.position = probe_points(block)
-        for name, (x, y) in zip(self.names, self.position, strict=True):
-            for axis, value in enumerate((x, y)):
-                if not domain.periodic[axis] and not domain.lo[axis] <= value <= domain.hi[axis]:
-                    raise ConfigError(
-                        f"probes: {name} at ({x:g}, {y:g}) m is outside the fluid region"
-                        f" [{domain.lo[0]:g}, {domain.hi[0]:g}] x [{domain.lo[1]:g},"
-                        f" {domain.hi[1]:g}] m; allowed: points inside it"
-                    )
+        self.names, self.position = check_probe_points(block, domain)
         self.store, self.search = store, search
         self.sync = sync or SerialSync()
         self.fields = list(block["fields"])
