@@ -29,7 +29,7 @@ from .io import (
     remove_checkpoints_after,
     save_checkpoint,
 )
-from .io.probes import PROBE_FILE
+from .io.probe_file import PROBE_FILE
 from .kernels.integration import max_speed_and_acceleration
 from .kernels.quintic import SUPPORT_RADIUS
 from .kernels.rheology import max_kinematic_viscosity
@@ -37,7 +37,7 @@ from .parallel import make_sync, threads_per_rank
 from .particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
 from .phases import PhaseTable
 from .preflight import check_output_directory, check_plan, checkpoint_interval, time_step_control
-from .probes import ProbeSampler
+from .probe_sampler import ProbeSampler
 from .scenes import SCENES
 from .step import Stepper
 

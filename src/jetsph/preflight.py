@@ -21,9 +21,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .config import ConfigError
-from .integrator import TimeStepControl
+from .time_step import TimeStepControl
 from .phases import PhaseTable
-from .probes import check_probe_points
+from .probe_sampler import check_probe_points
 from .scenes import SCENES
 from .scenes.base import SceneSetup
 
@@ -57,7 +57,7 @@ class RunPlan:
 
 
 def time_step_control(config: Mapping, dx: float, phases: PhaseTable) -> TimeStepControl:
-    """The run's time-step limits (integrator.py) from the time block, h = dx."""
+    """The run's time-step limits (time_step.py) from the time block, h = dx."""
     tc = config["time"]
     return TimeStepControl(
         h=dx, c_max=phases.c_max, nu_max=phases.nu_max, cfl=tc["cfl"],

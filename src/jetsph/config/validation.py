@@ -33,6 +33,7 @@ from jsonschema import Draft202012Validator, ValidationError
 
 from jetsph.config.schema import RUN_SCHEMA
 from jetsph.config.yaml_loader import load_yaml
+from jetsph.errors import ConfigError
 
 logger = logging.getLogger(__name__)
 
@@ -56,15 +57,6 @@ _TYPE_NAMES = {
     "array": ("a list", "lists"),
     "null": ("null", "nulls"),
 }
-
-
-class ConfigError(ValueError):
-    """A problem in a run config that the user has to fix.
-
-    The message has one line per problem, each starting with the dotted path of the field
-    (``time.cfl``, ``phases[0].density``; ``config`` for the document itself) or, for problems
-    reading the file, with the file name.
-    """
 
 
 @dataclass(frozen=True)
