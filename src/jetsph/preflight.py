@@ -21,11 +21,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .config import ConfigError
-from .time_step import TimeStepControl
 from .phases import PhaseTable
 from .probe_sampler import check_probe_points
 from .scenes import SCENES
 from .scenes.base import SceneSetup
+from .time_step import TimeStepControl
 
 log = logging.getLogger(__name__)
 
