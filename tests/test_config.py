@@ -554,3 +554,47 @@ def test_scene_defaults_are_filled_at_every_depth():
     }
     config = validate_config(VALID, scenes)
     assert config["scene"]["perturbation"] == {"amplitude": 0.01}
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            {"phases": [{"name": "l", "density": 1.0, "sound_speed": 1.0,
+                         "viscosity_model": "cross"}]},
+            "phases[0]: missing required key 'cross' (the constants mu0, mu_inf, tau, m of"
+            " Eq. 1, needed by viscosity_model 'cross')",
+        ),
+        (
+            {"phases": [{**VALID["phases"][0], "cross": {"mu0": 1.0, "mu_inf": 0.1}}]},
+            "phases[0].cross: only for a Cross phase; allowed: remove it or set"
+            " viscosity_model: cross",
+        ),
+        (
+            {"output": {"fields": ["position", "viscosity"]}},
+            "output.fields: 'viscosity' needs a phase with viscosity_model: cross; allowed"
+            " without one: the other fields",
+        ),
+        (
+            {"physics": {"slice_corrections": {"curvature": {"jet_diameter": 1.0e-3}}}},
+            "physics.slice_corrections.curvature: 'jet_diameter' without its partner"
+            " momentum_flux_ratio; allowed: both or neither",
+        ),
+        (
+            {"physics": {"slice_corrections": {"curvature": {"enabled": True}}}},
+            "physics.slice_corrections.curvature.enabled: the curvature force of Eq. 14 needs a"
+            " surface-tension pair; allowed: false, or add physics.surface_tension",
+        ),
+    ],
+    ids=["cross-without-constants", "newtonian-with-constants", "cross-field", "lone-D_l",
+         "curvature-without-sigma"],
+)  # fmt: skip
+def test_rules_between_fields_are_in_the_schema(change, message):
+    """Issue 13: the rules JSON Schema can say (if/then, dependentRequired) are in RUN_SCHEMA
+    itself, so any JSON Schema validator enforces them; the messages keep path and values."""
+    import jsonschema
+
+    raw = overlay(VALID, change)
+    schema = copy.deepcopy(RUN_SCHEMA)
+    assert not jsonschema.Draft202012Validator(schema).is_valid(raw)
+    assert errors_of(raw) == message

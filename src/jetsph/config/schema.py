@@ -6,6 +6,12 @@ units and allowed range; :mod:`jetsph.config.validation` quotes it in error mess
 ``scene.type`` is a plain string here: the set of scene types is only known at run time, so
 :func:`jetsph.config.validate_config` inserts the enum of registered scenes before validating.
 The rest of the ``scene`` block is validated against the schema of the selected scene.
+
+Rules between fields are in the schema where JSON Schema can say them (``if``/``then`` for a
+phase's viscosity model and the fields it allows, ``dependentRequired`` for pairs); a
+forbidden value (:func:`_forbidden`) carries its whole error message in ``description``.
+Rules that compare values (mu_inf < mu0, dt <= time.end, unique phase names, names of
+defined phases) stay in :mod:`jetsph.config.validation`.
 """
 
 from __future__ import annotations
@@ -62,6 +68,13 @@ _CROSS: dict[str, Any] = {
 
 _SWITCH = {"type": "boolean", "default": False, "description": "apply the correction"}
 
+
+def _forbidden(message: str, what: dict[str, Any] | None = None) -> dict[str, Any]:
+    """A value that must not be `what` (by default: must not be there at all), for the
+    rules between fields; `message` is the whole error after the field's path."""
+    return {"not": what or {}, "description": message}
+
+
 _SLICE_CORRECTIONS: dict[str, Any] = {
     "type": "object",
     "additionalProperties": False,
@@ -88,6 +101,11 @@ _SLICE_CORRECTIONS: dict[str, Any] = {
                     "description": "momentum flux ratio M (Eq. 2) for L_c = 6 D_l / sqrt(M)",
                 },
             },
+            # L_c = 6 D_l / sqrt(M) needs both
+            "dependentRequired": {
+                "jet_diameter": ["momentum_flux_ratio"],
+                "momentum_flux_ratio": ["jet_diameter"],
+            },
         },
         "cylindrical_viscosity": {
             "type": "object",
@@ -104,6 +122,11 @@ _SLICE_CORRECTIONS: dict[str, Any] = {
             "properties": {"enabled": _SWITCH},
         },
     },
+}
+
+_CROSS_PHASE = {
+    "properties": {"viscosity_model": {"const": "cross"}},
+    "required": ["viscosity_model"],
 }
 
 _PHASE: dict[str, Any] = {
@@ -148,7 +171,54 @@ _PHASE: dict[str, Any] = {
             "description": "polytropic exponent of the Tait equation of state, 1 <= gamma <= 10",
         },
     },
+    # A Cross phase has 'cross' and no 'viscosity'; a Newtonian phase the reverse.
+    "if": _CROSS_PHASE,
+    "then": {
+        "required": ["cross"],
+        "properties": {
+            "cross": {"description": "the constants mu0, mu_inf, tau, m of Eq. 1, needed by"
+                      " viscosity_model 'cross'"},
+            "viscosity": _forbidden("not used by a Cross phase (its viscosity is Eq. 1 of"
+                                    " cross.mu0, mu_inf, tau, m); allowed: remove it"),
+        },
+    },
+    "else": {
+        "required": ["viscosity"],
+        "properties": {
+            "viscosity": {"description": "dynamic viscosity in Pa s, viscosity >= 0 (Newtonian"
+                          " phases)"},
+            "cross": _forbidden("only for a Cross phase; allowed: remove it or set"
+                                " viscosity_model: cross"),
+        },
+    },
+}  # fmt: skip
+
+_CROSS_PHASE = {
+    "properties": {"viscosity_model": {"const": "cross"}},
+    "required": ["viscosity_model"],
 }
+
+
+def _needs_cross_phase(field: str) -> dict[str, Any]:
+    """Output field `field` only when some phase is a Cross phase."""
+    return {
+        "if": {"properties": {"phases": {"not": {"contains": _CROSS_PHASE}}}},
+        "then": {"properties": {"output": {"properties": {"fields": _forbidden(
+            f"{field!r} needs a phase with viscosity_model: cross; allowed without one: the"
+            " other fields", {"contains": {"const": field}})}}}},
+    }  # fmt: skip
+
+
+# Eq. 14 needs a surface-tension pair: without a non-empty physics.surface_tension, the
+# curvature correction must not be enabled.
+_CURVATURE_NEEDS_SURFACE_TENSION = {
+    "if": {"properties": {"physics": {"not": {
+        "required": ["surface_tension"], "properties": {"surface_tension": {"minItems": 1}}}}}},
+    "then": {"properties": {"physics": {"properties": {"slice_corrections": {"properties": {
+        "curvature": {"properties": {"enabled": _forbidden(
+            "the curvature force of Eq. 14 needs a surface-tension pair; allowed: false, or add"
+            " physics.surface_tension", {"const": True})}}}}}}}},
+}  # fmt: skip
 
 _POINT: dict[str, Any] = {
     "type": "array",
@@ -164,6 +234,11 @@ RUN_SCHEMA: dict[str, Any] = {
     "type": "object",
     "additionalProperties": False,
     "required": ["scene", "phases", "time", "output"],
+    "allOf": [
+        _needs_cross_phase("shear_rate"),
+        _needs_cross_phase("viscosity"),
+        _CURVATURE_NEEDS_SURFACE_TENSION,
+    ],
     "properties": {
         "name": {
             "type": "string",

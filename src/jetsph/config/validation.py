@@ -4,10 +4,12 @@ Validation runs in levels; all problems of a level are reported together, sorted
 
 1. the document itself: mapping keys must be strings, no recursive YAML aliases, and every
    number finite (YAML ``.nan``/``.inf``);
-2. the top-level schema :data:`RUN_SCHEMA` (``scene.type`` restricted to the registered scenes)
-   and, when the scene block passed that, the scene block against its scene's schema;
-3. cross-field checks that a schema cannot express (unique phase names, intervals <= end time,
-   the scene's ``phase`` naming a defined phase).
+2. the top-level schema :data:`RUN_SCHEMA` (``scene.type`` restricted to the registered scenes),
+   with the rules between fields that JSON Schema can say (a phase's viscosity model, the
+   output fields it allows, pairs of keys), and, when the scene block passed that, the scene
+   block against its scene's schema;
+3. cross-field checks that compare values, which a schema cannot express (unique phase
+   names, dt <= end time, mu_inf < mu0, names of defined phases).
 
 Non-finite numbers are reported together with level 2; level 2 is skipped only when level 1
 found keys that are not strings or a recursive alias, which the schema validator cannot walk.
@@ -246,6 +248,16 @@ def _issues(error: ValidationError, prefix: tuple[str | int, ...] = ()) -> Itera
         yield _Issue(path, f"must be {bound!r}, got {_show(value)}")
     elif kind == "anyOf":  # the alternatives are spelled out in the description
         yield _Issue(path, f"{_show(value)} is not allowed; allowed: {schema['description']}")
+    elif kind == "not" and "description" in schema:  # a rule between fields (schema.py)
+        yield _Issue(path, schema["description"])
+    elif kind == "dependentRequired":
+        for key, partners in bound.items():
+            missing = [partner for partner in partners if partner not in value]
+            if key in value and missing:
+                listed = ", ".join(missing)
+                yield _Issue(
+                    path, f"{key!r} without its partner {listed}; allowed: both or neither"
+                )
     elif kind == "pattern":
         yield _Issue(path, f"{_show(value)} does not match the pattern {bound}{description}")
     elif kind == "minLength" and bound == 1:
@@ -357,70 +369,19 @@ def _cross_field_issues(config: dict) -> list[_Issue]:
     issues.extend(_surface_tension_issues(config["physics"]["surface_tension"], names))
     issues.extend(_probe_issues(config.get("probes"), names))
     issues.extend(_viscosity_issues(config))
-    issues.extend(_slice_issues(config))
     return issues
 
 
 def _viscosity_issues(config: dict) -> list[_Issue]:
-    """A Newtonian phase has 'viscosity' and no 'cross'; a Cross phase the reverse, with
-    mu_inf < mu0; the Cross output fields need a Cross phase."""
+    """A Cross phase has mu_inf < mu0 (which of the two fields exist is the schema's)."""
     issues = []
     for index, phase in enumerate(config["phases"]):
-        path = ("phases", index)
-        if phase["viscosity_model"] == "cross":
-            if "cross" not in phase:
-                issues.append(
-                    _Issue(path, "missing required key 'cross' (the constants mu0, mu_inf,"
-                           " tau, m of Eq. 1) for viscosity_model 'cross'")
-                )  # fmt: skip
-            elif phase["cross"]["mu_inf"] >= phase["cross"]["mu0"]:
-                c = phase["cross"]
-                issues.append(
-                    _Issue((*path, "cross", "mu_inf"), f"{_show(c['mu_inf'])} is not below"
-                           f" mu0 = {_show(c['mu0'])}; allowed: 0 <= mu_inf < mu0")
-                )  # fmt: skip
-            if "viscosity" in phase:
-                issues.append(
-                    _Issue((*path, "viscosity"), "not used by a Cross phase (its viscosity is"
-                           " Eq. 1 of cross.mu0, mu_inf, tau, m); allowed: remove it")
-                )  # fmt: skip
-        else:
-            if "viscosity" not in phase:
-                issues.append(
-                    _Issue(path, "missing required key 'viscosity' (dynamic viscosity in"
-                           " Pa s, viscosity >= 0 (Newtonian phases))")
-                )  # fmt: skip
-            if "cross" in phase:
-                issues.append(
-                    _Issue((*path, "cross"), "only for a Cross phase; allowed: remove it or"
-                           " set viscosity_model: cross")
-                )  # fmt: skip
-    if not any(ph["viscosity_model"] == "cross" for ph in config["phases"]):
-        for name in ("shear_rate", "viscosity"):
-            if name in config["output"]["fields"]:
-                issues.append(
-                    _Issue(("output", "fields"), f"{name!r} needs a phase with"
-                           " viscosity_model: cross; allowed without one: the other fields")
-                )  # fmt: skip
-    return issues
-
-
-def _slice_issues(config: dict) -> list[_Issue]:
-    """Eq. 14 needs a surface-tension pair; D_l and M of L_c come together."""
-    curvature = config["physics"]["slice_corrections"]["curvature"]
-    path = ("physics", "slice_corrections", "curvature")
-    issues = []
-    if curvature["enabled"] and not config["physics"]["surface_tension"]:
-        issues.append(
-            _Issue((*path, "enabled"), "the curvature force of Eq. 14 needs a surface-tension"
-                   " pair; allowed: false, or add physics.surface_tension")
-        )  # fmt: skip
-    given = [key for key in ("jet_diameter", "momentum_flux_ratio") if key in curvature]
-    if len(given) == 1:
-        issues.append(
-            _Issue(path, f"{given[0]!r} without its partner: L_c = 6 D_l / sqrt(M) needs both"
-                   " jet_diameter and momentum_flux_ratio; allowed: both or neither")
-        )  # fmt: skip
+        c = phase.get("cross")
+        if phase["viscosity_model"] == "cross" and c["mu_inf"] >= c["mu0"]:
+            issues.append(
+                _Issue(("phases", index, "cross", "mu_inf"), f"{_show(c['mu_inf'])} is not"
+                       f" below mu0 = {_show(c['mu0'])}; allowed: 0 <= mu_inf < mu0")
+            )  # fmt: skip
     return issues
 
 
