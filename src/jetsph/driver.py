@@ -21,6 +21,7 @@ import yaml
 
 from . import health
 from .config import ConfigError
+from .config.typed import RunConfig, run_config
 from .io import (
     SnapshotWriter,
     atomic_write_text,
@@ -106,15 +107,16 @@ class Simulation:
     are gathered to rank 0 in global-id order, so that they do not depend on the ranks.
     """
 
-    def __init__(self, config: Mapping, scene_setup=None):
-        self.config = config
-        scene = SCENES[config["scene"]["type"]]
-        self.setup = scene_setup or scene.build(config)
-        self.plan = check_plan(config, self.setup.dx)  # before anything is allocated
+    def __init__(self, config: Mapping | RunConfig, scene_setup=None):
+        #: the validated config, frozen and read by attribute; .to_dict() for the plain one
+        self.config = run_config(config)
+        plain = self.config.to_dict()  # for the readers of the plain dict (scenes, phases)
+        self.setup = scene_setup or SCENES[self.config.scene.type].build(plain)
+        self.plan = check_plan(self.config, self.setup.dx)  # before anything is allocated
         models = self.setup.models
-        run = config["run"]
+        run = self.config.run
         self.sync = make_sync(
-            self.setup.domain, SUPPORT_RADIUS * self.setup.dx, run["decomposition"]
+            self.setup.domain, SUPPORT_RADIUS * self.setup.dx, plain["run"]["decomposition"]
         )
         specs = list(CORE_FIELDS) + ([OWNER] if self.sync.size > 1 else [])
         for model in models:
@@ -124,26 +126,25 @@ class Simulation:
         particles = self.sync.distribute(particles)
         self.store = ParticleStore(len(particles["x"]), specs)
         self.store.load(particles)
-        self.phases = PhaseTable.from_config(config["phases"], config["physics"]["surface_tension"])
+        self.phases = PhaseTable.from_config(plain["phases"], plain["physics"]["surface_tension"])
         self.stepper = Stepper(
             self.store, self.setup.domain, self.setup.dx, self.phases, models,
-            config["physics"]["background_pressure"], self.sync,
+            self.config.physics.background_pressure, self.sync,
         )  # fmt: skip
         self.options = self.stepper.options
-        self.control = time_step_control(config, self.setup.dx, self.phases)
-        self.max_dev = run["max_density_deviation"]
-        self.max_mach = run["max_mach"]
-        self.check_interval = run["check_interval"]
-        self.progress_interval = run["progress_interval"]
-        out = config["output"]
-        self.directory = Path(out["directory"])
-        self.snapshot_event = _Event(out.get("snapshot_interval"))
+        self.control = time_step_control(self.config, self.setup.dx, self.phases)
+        self.max_dev = run.max_density_deviation
+        self.max_mach = run.max_mach
+        self.check_interval = run.check_interval
+        self.progress_interval = run.progress_interval
+        self.directory = Path(self.config.output.directory)
+        self.snapshot_event = _Event(self.config.output.snapshot_interval)
         # Default: ten checkpoints per run, so that a failing run keeps a recent good state.
-        self.checkpoint_event = _Event(checkpoint_interval(config))
+        self.checkpoint_event = _Event(checkpoint_interval(self.config))
         self.probes: ProbeSampler | None = None
-        if "probes" in config:
+        if self.config.probes is not None:
             self.probes = ProbeSampler(
-                config["probes"], self.store, self.stepper.search, self.setup.domain,
+                plain["probes"], self.store, self.stepper.search, self.setup.domain,
                 self.phases, self.directory, self.sync,
             )  # fmt: skip
         self.probe_event = _Event(self.probes.interval if self.probes else None)
@@ -156,7 +157,7 @@ class Simulation:
         self.u_max = 0.0
         self._ready = False
         self._snapshot_step = -1
-        numba.set_num_threads(threads_per_rank(run["threads"], numba.config.NUMBA_NUM_THREADS))
+        numba.set_num_threads(threads_per_rank(run.threads, numba.config.NUMBA_NUM_THREADS))
 
     # -- state ----------------------------------------------------------------------------
     @property
@@ -173,8 +174,9 @@ class Simulation:
         """Continue from a checkpoint: same particles, time, step and output counters."""
         ck = load_checkpoint(path)
         saved = yaml.safe_load(ck.config_text)
+        plain = self.config.to_dict()
         for block in RESTART_INVARIANT:
-            if saved.get(block) != self.config.get(block):
+            if saved.get(block) != plain.get(block):
                 raise ConfigError(
                     f"{block}: differs from the checkpoint {path}; a restart may only change"
                     f" the time, output and run blocks"
@@ -209,7 +211,7 @@ class Simulation:
         """The output fields of all particles in global-id order (on rank 0; None elsewhere).
 
         A collective under MPI: every rank must call it."""
-        names = list(names or self.config["output"]["fields"])
+        names = list(names or self.config.output.fields)
         columns = {c for name in {*names, "position"} for c in OUTPUT_FIELDS[name]}
         s = self.sync.gather(self.store, sorted(columns))
         if s is None:
@@ -222,7 +224,7 @@ class Simulation:
         return out
 
     def write_snapshot(self) -> Path | None:
-        attrs = {"scene": self.config["scene"]["type"], "name": self.config["name"]}
+        attrs = {"scene": self.config.scene.type, "name": self.config.name}
         fields = self.snapshot_fields()
         self._snapshot_step = self.step
         if fields is None:
@@ -240,7 +242,7 @@ class Simulation:
             self.directory, self.step, self.t, arrays,
             {"next_snapshot": self.snapshot_event.k, "next_checkpoint": self.checkpoint_event.k,
              "next_probe": self.probe_event.k},
-            yaml.safe_dump(dict(self.config), sort_keys=True),
+            yaml.safe_dump(self.config.to_dict(), sort_keys=True),
         )  # fmt: skip
 
     def write_probes(self) -> None:
@@ -318,7 +320,7 @@ class Simulation:
         try:
             self.check_health()
         except health.SimulationError as failure:
-            if self.config["output"].get("directory"):
+            if self.config.output.directory:
                 present = [k for k, cols in OUTPUT_FIELDS.items() if cols[0] in self.store]
                 fields = self.snapshot_fields(present)
                 if self.sync.is_root:
@@ -383,7 +385,7 @@ class Simulation:
                 self.write_snapshot()
         wall0 = time.perf_counter()
         step0 = self.step
-        self.advance_to(self.config["time"]["end"], self.config["time"].get("max_steps"))
+        self.advance_to(self.config.time.end, self.config.time.max_steps)
         wall = time.perf_counter() - wall0
         if self._snapshot_step != self.step:
             self.write_snapshot()

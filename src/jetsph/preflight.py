@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .config import ConfigError
+from .config.typed import RunConfig, run_config
 from .phases import PhaseTable
 from .probe_sampler import check_probe_points
 from .scenes import SCENES
@@ -56,55 +57,54 @@ class RunPlan:
     probe_samples: float
 
 
-def time_step_control(config: Mapping, dx: float, phases: PhaseTable) -> TimeStepControl:
+def time_step_control(config: RunConfig, dx: float, phases: PhaseTable) -> TimeStepControl:
     """The run's time-step limits (time_step.py) from the time block, h = dx."""
-    tc = config["time"]
+    tc = config.time
     return TimeStepControl(
-        h=dx, c_max=phases.c_max, nu_max=phases.nu_max, cfl=tc["cfl"],
-        viscous_factor=tc["viscous_factor"], force_factor=tc["force_factor"],
-        capillary_factor=tc["capillary_factor"],
-        capillary_pairs=tuple(phases.capillary_pairs()), fixed_dt=tc.get("dt"),
+        h=dx, c_max=phases.c_max, nu_max=phases.nu_max, cfl=tc.cfl,
+        viscous_factor=tc.viscous_factor, force_factor=tc.force_factor,
+        capillary_factor=tc.capillary_factor,
+        capillary_pairs=tuple(phases.capillary_pairs()), fixed_dt=tc.dt,
     )  # fmt: skip
 
 
-def checkpoint_interval(config: Mapping) -> float:
+def checkpoint_interval(config: RunConfig) -> float:
     """output.checkpoint_interval, by default time.end / DEFAULT_CHECKPOINTS."""
-    end = config["time"]["end"]
-    return config["output"].get("checkpoint_interval", end / DEFAULT_CHECKPOINTS)
+    interval = config.output.checkpoint_interval
+    return config.time.end / DEFAULT_CHECKPOINTS if interval is None else interval
 
 
-def run_plan(config: Mapping, dx: float) -> RunPlan:
+def run_plan(config: RunConfig, dx: float) -> RunPlan:
     """Estimate the steps and outputs of a run of `config` at spacing `dx`."""
-    phases = PhaseTable.from_config(config["phases"], config["physics"]["surface_tension"])
+    plain = config.to_dict()
+    phases = PhaseTable.from_config(plain["phases"], plain["physics"]["surface_tension"])
     dt_rest = time_step_control(config, dx, phases).dt(0.0, 0.0)
-    end, out = config["time"]["end"], config["output"]
-    probes = config.get("probes")
+    end, snapshot_interval = config.time.end, config.output.snapshot_interval
 
     def events(interval: float | None) -> float:
         return 0.0 if interval is None else math.floor(end / interval)
 
-    snapshots = events(out.get("snapshot_interval"))
+    snapshots = events(snapshot_interval)
     checkpoints = events(checkpoint_interval(config))
-    samples = events(probes["interval"]) if probes else 0.0
+    samples = events(config.probes.interval) if config.probes else 0.0
     steps = max(end / dt_rest, snapshots, checkpoints, samples)
-    max_steps = config["time"].get("max_steps")
-    if max_steps is not None:
-        steps = min(steps, float(max_steps))
+    if config.time.max_steps is not None:
+        steps = min(steps, float(config.time.max_steps))
     return RunPlan(
         dt_rest=dt_rest,
         steps=steps,
         # the initial state too; the end state is always written
-        snapshots=min(snapshots, steps) + 2.0 if "snapshot_interval" in out else 1.0,
+        snapshots=min(snapshots, steps) + 2.0 if snapshot_interval is not None else 1.0,
         checkpoints=min(checkpoints, steps) + 1.0,
-        probe_samples=min(samples, steps) + 1.0 if probes else 0.0,
+        probe_samples=min(samples, steps) + 1.0 if config.probes else 0.0,
     )
 
 
-def check_plan(config: Mapping, dx: float) -> RunPlan:
+def check_plan(config: RunConfig, dx: float) -> RunPlan:
     """run_plan, with one ConfigError line per count beyond its bound, naming the field to
     change and the value that would do."""
     plan = run_plan(config, dx)
-    end = config["time"]["end"]
+    end = config.time.end
     issues = []
     for count, limit, field, what in (
         (plan.snapshots, MAX_SNAPSHOTS, "output.snapshot_interval", "snapshot files"),
@@ -113,15 +113,16 @@ def check_plan(config: Mapping, dx: float) -> RunPlan:
     ):
         if count > limit:
             section, key = field.split(".")  # set: the defaults make few of them
+            value = getattr(getattr(config, section), key)
             issues.append(
-                f"{field}: {config[section][key]!r} s makes {count:.3g} {what} (and as many"
+                f"{field}: {value!r} s makes {count:.3g} {what} (and as many"
                 f" steps) to time.end = {end!r} s, more than {limit:g}; allowed: {key} >="
                 f" {end / limit:.3g} s (or a shorter time.end, or time.max_steps)"
             )
     if plan.steps > MAX_STEPS:
-        if "dt" in config["time"]:
+        if config.time.dt is not None:
             issues.append(
-                f"time.dt: {config['time']['dt']!r} s makes {plan.steps:.3g} steps to time.end ="
+                f"time.dt: {config.time.dt!r} s makes {plan.steps:.3g} steps to time.end ="
                 f" {end!r} s, more than {MAX_STEPS:g}; allowed: dt >= {end / MAX_STEPS:.3g} s"
                 " (or a shorter time.end, or time.max_steps)"
             )
@@ -188,9 +189,10 @@ def preflight(config: Mapping) -> SceneSetup:
     """Every check of `jetsph run` before compute, for a validated config: build the scene
     (its checks, and the memory refusal before a lattice is allocated), the probes, the
     budget and the output directory. Returns the scene setup."""
-    setup = SCENES[config["scene"]["type"]].build(config)
+    typed = run_config(config)
+    setup = SCENES[typed.scene.type].build(config)
     if "probes" in config:
         check_probe_points(config["probes"], setup.domain)
-    check_plan(config, setup.dx)
-    check_output_directory(config["output"]["directory"])
+    check_plan(typed, setup.dx)
+    check_output_directory(typed.output.directory)
     return setup

@@ -110,9 +110,9 @@ def energy_bound(sim: Simulation) -> float:
     s, d = sim.store, sim.setup.domain
     f = s["kind"] == FLUID
     size = np.asarray(d.hi) - np.asarray(d.lo)
-    surface = sum(float(p["coefficient"]) for p in sim.config["physics"]["surface_tension"])
+    surface = sum(pair.coefficient for pair in sim.config.physics.surface_tension)
     surface *= 2.0 * float(size.sum()) * 2.0  # two interfaces per box in the layer scenes
-    g = float(np.hypot(*sim.config["physics"]["body_force"]))
+    g = float(np.hypot(*sim.config.physics.body_force))
     gravity = g * float(np.sum(s["m"][f])) * float(size[1])
     return 2.0 * (kinetic_energy(sim) + surface + gravity)
 

@@ -1,0 +1,241 @@
+"""The run config after validation as frozen dataclasses, read by attribute.
+
+:func:`run_config` turns a validated dict (defaults filled in) into a :class:`RunConfig`;
+:meth:`RunConfig.to_dict` gives the plain dict back (what checkpoints and resolved-config
+files store, and what the overlay of :func:`jetsph.config.overlay` works on). A key the
+schema leaves optional and the config omits is ``None`` here (the schema allows no null).
+
+The ``scene`` block's class is made per scene type from the scene's schema
+(:func:`scene_parameters_class`): the schema stays the one place a scene parameter is
+declared, and ``config.scene.particles_across`` is typed and frozen like the rest.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import json
+import types
+import typing
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+
+@dataclass(frozen=True)
+class Decomposition:
+    method: str
+    rebalance_interval: int
+    imbalance: float
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    threads: int | str
+    decomposition: Decomposition
+    progress_interval: float
+    max_density_deviation: float
+    max_mach: float
+    check_interval: int
+
+
+@dataclass(frozen=True)
+class TimeSettings:
+    end: float
+    cfl: float
+    viscous_factor: float
+    force_factor: float
+    capillary_factor: float
+    dt: float | None = None
+    max_steps: int | None = None
+
+
+@dataclass(frozen=True)
+class OutputSettings:
+    directory: str
+    fields: tuple[str, ...]
+    snapshot_interval: float | None = None
+    checkpoint_interval: float | None = None
+
+
+@dataclass(frozen=True)
+class CrossConstants:
+    """Eq. 1: mu = (mu0 - mu_inf) / (1 + (tau gdot)^m) + mu_inf."""
+
+    mu0: float
+    mu_inf: float
+    tau: float
+    m: float
+
+
+@dataclass(frozen=True)
+class Phase:
+    name: str
+    density: float
+    sound_speed: float
+    gamma: float
+    viscosity_model: str
+    viscosity: float | None = None
+    cross: CrossConstants | None = None
+
+
+@dataclass(frozen=True)
+class SurfaceTensionPair:
+    phases: tuple[str, ...]
+    coefficient: float
+
+
+@dataclass(frozen=True)
+class Relaxation:
+    duration: float
+    timescale: float
+
+
+@dataclass(frozen=True)
+class Shifting:
+    enabled: bool
+    coefficient: float
+    max_shift: float
+
+
+@dataclass(frozen=True)
+class Switch:
+    enabled: bool
+
+
+@dataclass(frozen=True)
+class Curvature:
+    enabled: bool
+    jet_diameter: float | None = None
+    momentum_flux_ratio: float | None = None
+
+
+@dataclass(frozen=True)
+class SliceCorrections:
+    curvature: Curvature
+    cylindrical_viscosity: Switch
+    radial_velocity: Switch
+
+
+@dataclass(frozen=True)
+class Physics:
+    background_pressure: float
+    body_force: tuple[float, ...]
+    body_force_ramp: float
+    pressure_operator: str
+    viscous_operator: str
+    surface_tension: tuple[SurfaceTensionPair, ...]
+    artificial_viscosity: float
+    relaxation: Relaxation
+    slice_corrections: SliceCorrections
+    shifting: Shifting
+
+
+@dataclass(frozen=True)
+class ProbeLine:
+    start: tuple[float, ...]
+    step: tuple[float, ...]
+    count: int
+
+
+@dataclass(frozen=True)
+class Probes:
+    interval: float
+    phase: str
+    points: tuple[tuple[float, ...], ...]
+    lines: tuple[ProbeLine, ...]
+    fields: tuple[str, ...]
+    names: tuple[str, ...] | None = None
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """A whole validated run config. ``scene`` is an instance of the scene type's class
+    (:func:`scene_parameters_class`)."""
+
+    name: str
+    scene: Any
+    phases: tuple[Phase, ...]
+    physics: Physics
+    time: TimeSettings
+    output: OutputSettings
+    run: RunSettings
+    probes: Probes | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The plain dict (lists for tuples, absent keys for None), as validation gave it."""
+        return _plain(self)
+
+
+_JSON_TYPES: dict[str, Any] = {
+    "number": float, "integer": int, "string": str, "boolean": bool, "array": tuple,
+    "object": dict,
+}  # fmt: skip
+
+
+@functools.cache
+def _scene_class(scene_type: str, schema_text: str) -> type:
+    schema = json.loads(schema_text)
+    required = set(schema.get("required", ()))
+    fields: list[tuple[str, Any, Any]] = []
+    for key, sub in schema.get("properties", {}).items():
+        kind = _JSON_TYPES.get(sub.get("type"), str if "const" in sub else Any)
+        if key in required or "default" in sub:
+            fields.append((key, kind))
+        else:
+            fields.append((key, kind | None, dataclasses.field(default=None)))
+    fields.sort(key=len)  # fields with defaults last
+    name = "".join(part.title() for part in scene_type.split("_")) + "Parameters"
+    return dataclasses.make_dataclass(name, fields, frozen=True)
+
+
+def scene_parameters_class(scene_type: str, schema: Mapping[str, Any]) -> type:
+    """The frozen dataclass of a scene's parameters: one field per property of its schema,
+    typed from the JSON type; optional without a default: None when absent."""
+    return _scene_class(scene_type, json.dumps(schema, sort_keys=True))
+
+
+def run_config(config: Mapping[str, Any] | RunConfig) -> RunConfig:
+    """The typed view of a validated config (a RunConfig is returned as it is)."""
+    if isinstance(config, RunConfig):
+        return config
+    from ..scenes import SCENES  # the scenes import the config package
+
+    scene = config["scene"]
+    scene_class = scene_parameters_class(scene["type"], SCENES[scene["type"]].SCHEMA)
+    hints = _hints(RunConfig)
+    values = {key: _build(hints[key], value) for key, value in config.items() if key != "scene"}
+    return RunConfig(scene=_build(scene_class, scene), **values)
+
+
+@functools.cache
+def _hints(kind: type) -> dict[str, Any]:
+    return typing.get_type_hints(kind)
+
+
+def _build(kind: Any, value: Any) -> Any:
+    """Convert a plain value to `kind`: dataclasses from mappings, tuples from lists."""
+    origin = typing.get_origin(kind)
+    if origin in (typing.Union, types.UnionType):
+        options = [arg for arg in typing.get_args(kind) if arg is not type(None)]
+        return None if value is None else _build(options[0], value)
+    if dataclasses.is_dataclass(kind):
+        hints = _hints(kind)
+        return kind(**{key: _build(hints[key], item) for key, item in value.items()})
+    if origin is tuple or kind is tuple:
+        args = typing.get_args(kind)
+        item = args[0] if args else Any
+        return tuple(_build(item, element) for element in value)
+    return value
+
+
+def _plain(value: Any) -> Any:
+    if dataclasses.is_dataclass(value):
+        return {
+            f.name: _plain(getattr(value, f.name))
+            for f in dataclasses.fields(value)
+            if getattr(value, f.name) is not None
+        }
+    if isinstance(value, tuple):
+        return [_plain(item) for item in value]
+    return value
