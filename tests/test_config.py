@@ -598,3 +598,32 @@ def test_rules_between_fields_are_in_the_schema(change, message):
     schema = copy.deepcopy(RUN_SCHEMA)
     assert not jsonschema.Draft202012Validator(schema).is_valid(raw)
     assert errors_of(raw) == message
+
+
+def test_run_config_is_frozen_typed_and_gives_the_plain_dict_back(tmp_path):
+    """Issue 13: after validation the run config is frozen and read by attribute, the scene
+    block as its scene's parameter dataclass; to_dict() is the validated dict again (what
+    checkpoints and resolved-config files store)."""
+    import dataclasses
+
+    from conftest import scene_config
+    from jetsph.config.typed import RunConfig, run_config
+    from jetsph.scenes import SCENES
+
+    for name in SCENES:
+        plain = scene_config(name, tmp_path)
+        typed = run_config(plain)
+        assert isinstance(typed, RunConfig) and typed.to_dict() == plain
+        assert typed.scene.type == name and typed.scene.particles_across == plain["scene"][
+            "particles_across"]  # fmt: skip
+    typed = run_config(scene_config("taylor_green", tmp_path, time={"dt": 1.0e-3}))
+    assert typed.physics.shifting.enabled and typed.physics.shifting.coefficient == 5.0
+    assert typed.time.dt == 1.0e-3 and typed.time.max_steps is None  # absent: None
+    assert "max_steps" not in typed.to_dict()["time"]
+    assert typed.output.fields == ("position", "velocity", "pressure", "density", "kind")
+    assert type(typed.scene).__name__ == "TaylorGreenParameters"
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        typed.time.end = 2.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        typed.scene.particles_across = 10
+    assert run_config(typed) is typed

@@ -199,13 +199,20 @@ def run_config(config: Mapping[str, Any] | RunConfig) -> RunConfig:
     """The typed view of a validated config (a RunConfig is returned as it is)."""
     if isinstance(config, RunConfig):
         return config
+    hints = _hints(RunConfig)
+    values = {key: _build(hints[key], value) for key, value in config.items() if key != "scene"}
+    return RunConfig(scene=scene_parameters(config), **values)
+
+
+def scene_parameters(config: Mapping[str, Any] | RunConfig) -> Any:
+    """The scene block of a validated config as its scene's frozen parameter dataclass."""
+    if isinstance(config, RunConfig):
+        return config.scene
     from ..scenes import SCENES  # the scenes import the config package
 
     scene = config["scene"]
     scene_class = scene_parameters_class(scene["type"], SCENES[scene["type"]].SCHEMA)
-    hints = _hints(RunConfig)
-    values = {key: _build(hints[key], value) for key, value in config.items() if key != "scene"}
-    return RunConfig(scene=_build(scene_class, scene), **values)
+    return _build(scene_class, scene)
 
 
 @functools.cache

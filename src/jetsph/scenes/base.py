@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..config import ConfigError
+from ..config.typed import scene_parameters
 from ..domain import Domain
 from ..kernels.quintic import SUPPORT_RADIUS, w_value
 from ..models import (
@@ -59,13 +60,13 @@ class SceneSetup:
 def phase_index(config: Mapping) -> int:
     """Index of the phase the scene fills with (scene.phase, default the first phase)."""
     names = [ph["name"] for ph in config["phases"]]
-    return names.index(config["scene"].get("phase", names[0]))
+    return names.index(scene_parameters(config).phase or names[0])
 
 
 def phase_named(config: Mapping, key: str, default: int) -> int:
     """Index of the phase named by scene[key] (default: phases[default]), checked."""
     names = [ph["name"] for ph in config["phases"]]
-    name = config["scene"].get(key, names[min(default, len(names) - 1)])
+    name = getattr(scene_parameters(config), key) or names[min(default, len(names) - 1)]
     if name not in names:
         raise ConfigError(f"scene.{key}: {name!r} is not a defined phase; allowed: {names}")
     return names.index(name)

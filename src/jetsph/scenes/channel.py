@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from ..config.typed import scene_parameters
 from ..domain import Domain
 from ..kernels.quintic import SUPPORT_RADIUS
 from .base import (
@@ -51,14 +52,14 @@ def channel_schema(scene_type: str, extra: Mapping) -> dict:
 def build_channel(config: Mapping, lid_velocity: float = 0.0, y0: float = 0.0) -> SceneSetup:
     """Walls of type scene.walls at y = y0 (at rest) and y = y0 + width (moving at
     lid_velocity)."""
-    sc = config["scene"]
-    L, n = float(sc["width"]), int(sc["particles_across"])
+    sc = scene_parameters(config)
+    L, n = float(sc.width), int(sc.particles_across)
     dx = L / n
     ip = phase_index(config)
-    length = sc["length_particles"] * dx
+    length = sc.length_particles * dx
     domain = Domain((0.0, y0), (length, y0 + L), (True, False), margin=WALL_LAYERS * dx)
-    bottom = Wall(sc["walls"])
-    top = Wall(sc["walls"], (lid_velocity, 0.0))
+    bottom = Wall(sc.walls)
+    top = Wall(sc.walls, (lid_velocity, 0.0))
     parts = box_particles(
         domain, dx, config["phases"][ip]["density"], ip, {"bottom": bottom, "top": top}
     )

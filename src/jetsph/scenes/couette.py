@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from ..config.typed import scene_parameters
 from ..exact_solutions import couette_startup
 from ..phases import zero_shear_viscosity
 from .base import SceneSetup
@@ -23,11 +24,12 @@ SCHEMA["required"] = [*SCHEMA["required"], "wall_velocity"]
 
 
 def build(config: Mapping) -> SceneSetup:
-    U = float(config["scene"]["wall_velocity"])
+    sc = scene_parameters(config)
+    U = sc.wall_velocity
     setup = build_channel(config, lid_velocity=U)
     ph = config["phases"][int(setup.particles["phase"][0])]
     nu = zero_shear_viscosity(ph) / ph["density"]
-    width = float(config["scene"]["width"])
+    width = sc.width
     setup.exact = lambda x, y, t: couette_startup(y, t, width, nu, U)
     setup.info = {"u_max_steady": abs(U)}
     return setup

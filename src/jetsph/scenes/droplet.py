@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..config import ConfigError
+from ..config.typed import scene_parameters
 from ..domain import Domain
 from ..kernels.eos import tait_density
 from .base import (
@@ -84,8 +85,8 @@ class DropletScene:
         }  # fmt: skip
 
     def build(self, config: Mapping) -> SceneSetup:
-        sc = config["scene"]
-        L, n, size = float(sc["length"]), int(sc["particles_across"]), float(sc[self.size_key])
+        sc = scene_parameters(config)
+        L, n, size = float(sc.length), int(sc.particles_across), float(getattr(sc, self.size_key))
         extent = 2.0 * size if self.shape == "circle" else size
         if extent > 0.5 * L:
             raise ConfigError(
@@ -108,7 +109,7 @@ class DropletScene:
         rho0 = np.array([ph["density"] for ph in config["phases"]])
         parts["m"] = rho0[parts["phase"]] * lattice_volume(dx)
         sigma = surface_tension_coefficient(config, inside, outside)
-        if sc.get("initial_pressure") == "laplace":
+        if sc.initial_pressure == "laplace":
             ph = config["phases"][inside]
             p_back = config["physics"]["background_pressure"]
             rho = tait_density(

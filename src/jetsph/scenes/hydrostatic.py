@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from ..config.typed import scene_parameters
 from ..domain import Domain
 from .base import (
     PHASE_SCHEMA,
@@ -50,17 +51,17 @@ SCHEMA = {
 
 
 def build(config: Mapping) -> SceneSetup:
-    sc = config["scene"]
-    H, n = float(sc["height"]), int(sc["particles_across"])
+    sc = scene_parameters(config)
+    H, n = float(sc.height), int(sc.particles_across)
     dx = H / n
-    width = round(sc["aspect"] * n) * dx
-    periodic_x = sc["side_walls"] == "periodic"
+    width = round(sc.aspect * n) * dx
+    periodic_x = sc.side_walls == "periodic"
     ip = phase_index(config)
     domain = Domain((0.0, 0.0), (width, H), (periodic_x, False), margin=WALL_LAYERS * dx)
-    floor = Wall(sc["walls"])
+    floor = Wall(sc.walls)
     walls = {"bottom": floor, "top": floor}
     if not periodic_x:
-        walls["left"] = walls["right"] = Wall(sc["side_walls"])
+        walls["left"] = walls["right"] = Wall(sc.side_walls)
     parts = box_particles(domain, dx, config["phases"][ip]["density"], ip, walls)
     g = abs(float(config["physics"]["body_force"][1]))
     rho0 = config["phases"][ip]["density"]

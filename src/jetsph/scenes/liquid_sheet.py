@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from ..config import ConfigError
+from ..config.typed import scene_parameters
 from ..domain import Domain
 from .base import (
     SceneSetup,
@@ -51,8 +52,8 @@ SCHEMA = {
 
 
 def build(config: Mapping) -> SceneSetup:
-    sc = config["scene"]
-    H, n, R = float(sc["height"]), int(sc["particles_across"]), float(sc["half_width"])
+    sc = scene_parameters(config)
+    H, n, R = float(sc.height), int(sc.particles_across), float(sc.half_width)
     if R > 0.25 * H:
         raise ConfigError(
             f"scene.half_width: {R!r} leaves less gas than liquid across the periodic box;"
@@ -60,7 +61,7 @@ def build(config: Mapping) -> SceneSetup:
         )
     inside, outside = inner_and_ambient(config, "sheet_phase", "sheet")
     dx = H / n
-    domain = Domain((0.0, -0.5 * H), (sc["length_particles"] * dx, 0.5 * H), (True, True))
+    domain = Domain((0.0, -0.5 * H), (sc.length_particles * dx, 0.5 * H), (True, True))
     parts = box_particles(domain, dx, 1.0, outside, {})
     sheet = abs(parts["y"]) < R
     parts["phase"][sheet] = inside

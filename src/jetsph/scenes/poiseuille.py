@@ -16,6 +16,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..config import ConfigError
+from ..config.typed import scene_parameters
 from ..exact_solutions import cross_channel, hagen_poiseuille, poiseuille_startup
 from ..phases import is_cross_phase
 from .base import SceneSetup
@@ -34,8 +35,8 @@ SCHEMA = channel_schema(
 
 
 def build(config: Mapping) -> SceneSetup:
-    width = float(config["scene"]["width"])
-    centred = bool(config["scene"]["centred"])
+    sc = scene_parameters(config)
+    width, centred = sc.width, sc.centred
     y0 = -0.5 * width if centred else 0.0
     setup = build_channel(config, y0=y0)
     ph = config["phases"][int(setup.particles["phase"][0])]

@@ -20,6 +20,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from ..config.typed import scene_parameters
 from ..domain import Domain
 from .base import (
     SceneSetup,
@@ -75,9 +76,9 @@ def growth_rate(k: float, rho1: float, rho2: float, du: float, sigma: float) -> 
 
 
 def build(config: Mapping) -> SceneSetup:
-    sc = config["scene"]
-    lam, n = float(sc["wavelength"]), int(sc["particles_across"])
-    du, amp = float(sc["velocity_difference"]), float(sc["amplitude"])
+    sc = scene_parameters(config)
+    lam, n = float(sc.wavelength), int(sc.particles_across)
+    du, amp = float(sc.velocity_difference), float(sc.amplitude)
     inner = phase_named(config, "layer_phase", 0)
     outer = phase_named(config, "ambient_phase", 1)
     dx = lam / n
@@ -98,7 +99,7 @@ def build(config: Mapping) -> SceneSetup:
         decay = amp * du * np.exp(-k * np.abs(d))
         v += decay * np.sin(k * x)
         u -= np.sign(d) * decay * np.cos(k * x)
-    a = float(sc["displacement"]) * lam
+    a = float(sc.displacement) * lam
     if a > 0:  # the divergence-free displacement of the same vortex-sheet mode
         decay = [a * np.exp(-k * np.abs(y - yi)) for yi in interfaces]
         sx = sum(
@@ -106,13 +107,13 @@ def build(config: Mapping) -> SceneSetup:
         )
         sy = sum(d * np.sin(k * x) for d in decay)
         parts["x"], parts["y"] = (x + sx) % lam, (y + sy) % height
-    parts["u"], parts["v"] = u + float(sc["mean_velocity"]), v
+    parts["u"], parts["v"] = u + float(sc.mean_velocity), v
     sigma = surface_tension_coefficient(config, inner, outer)
     r1, r2 = rho0[inner], rho0[outer]
     return SceneSetup(
         parts, domain, dx, common_models(config, walls=False, phases_present={inner, outer}),
         info={"wavenumber": k, "interfaces": interfaces, "sigma": sigma,
-              "mean_velocity": float(sc["mean_velocity"]),
+              "mean_velocity": float(sc.mean_velocity),
               "growth_rate": growth_rate(k, r1, r2, du, sigma),
               "sigma_cutoff": r1 * r2 * du * du / (k * (r1 + r2)), "velocity_difference": du},
     )  # fmt: skip

@@ -13,6 +13,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from ..config.typed import scene_parameters
 from ..domain import Domain
 from ..kernels.eos import tait_density
 from ..particles import fluid_mask
@@ -58,16 +59,16 @@ SCHEMA = {
 
 
 def build(config: Mapping) -> SceneSetup:
-    sc = config["scene"]
-    H, n = float(sc["height"]), int(sc["particles_across"])
+    sc = scene_parameters(config)
+    H, n = float(sc.height), int(sc.particles_across)
     dx = H / n
-    yi = round(sc["liquid_fraction"] * n) * dx
+    yi = round(sc.liquid_fraction * n) * dx
     lower = phase_named(config, "lower_phase", 0)
     upper = phase_named(config, "upper_phase", 1)
     domain = Domain(
-        (0.0, 0.0), (round(sc["aspect"] * n) * dx, H), (True, False), margin=WALL_LAYERS * dx
+        (0.0, 0.0), (round(sc.aspect * n) * dx, H), (True, False), margin=WALL_LAYERS * dx
     )
-    wall = Wall(sc["walls"])
+    wall = Wall(sc.walls)
     parts = box_particles(domain, dx, 1.0, upper, {"bottom": wall, "top": wall})
     y = parts["y"]
     below = y < yi
@@ -89,7 +90,7 @@ def build(config: Mapping) -> SceneSetup:
         )
     fluid = fluid_mask(parts["kind"])
     rng = np.random.default_rng(1)
-    amp = float(sc["perturbation"]) / np.sqrt(2.0)
+    amp = float(sc.perturbation) / np.sqrt(2.0)
     parts["u"] = np.where(fluid, amp * rng.standard_normal(len(y)), 0.0)
     parts["v"] = np.where(fluid, amp * rng.standard_normal(len(y)), 0.0)
     return SceneSetup(

@@ -13,6 +13,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..config import ConfigError
+from ..config.typed import scene_parameters
 from ..domain import Domain
 from ..phases import zero_shear_viscosity
 from .base import PHASE_SCHEMA, SceneSetup, box_particles, common_models, phase_index
@@ -46,8 +47,8 @@ SCHEMA = {
 
 
 def build(config: Mapping) -> SceneSetup:
-    sc = config["scene"]
-    L, U, n = float(sc["length"]), float(sc["velocity"]), int(sc["particles_across"])
+    sc = scene_parameters(config)
+    L, U, n = float(sc.length), float(sc.velocity), int(sc.particles_across)
     ip = phase_index(config)
     ph = config["phases"][ip]
     dx = L / n
@@ -57,7 +58,7 @@ def build(config: Mapping) -> SceneSetup:
     x, y = parts["x"], parts["y"]
     parts["u"] = -U * np.cos(k * x) * np.sin(k * y)
     parts["v"] = U * np.sin(k * x) * np.cos(k * y)
-    if sc["initial_pressure"] == "exact":
+    if sc.initial_pressure == "exact":
         # p = -rho0 U^2/4 (cos 2kx + cos 2ky) on top of p_back, on the lattice volume.
         p = -ph["density"] * U * U / 4.0 * (np.cos(2 * k * x) + np.cos(2 * k * y))
         stiffness = ph["density"] * ph["sound_speed"] ** 2 / ph["gamma"]
