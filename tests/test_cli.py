@@ -91,7 +91,8 @@ def _apply(cfg, path, value, action):
 @given(data=st.data())
 def test_malformed_configs_get_a_clear_error(scene, tmp_path, capsys, monkeypatch, data):
     """Random edits of every leaf of each built-in config: a clear error (exit 2), or a run
-    that does its two steps (0) or is stopped with a diagnosis (3); never a traceback."""
+    that does its two steps (0) or is stopped with a diagnosis (3); never a traceback; and
+    validate refuses exactly the configs that run refuses as bad input (issue 18.5)."""
     import copy
 
     monkeypatch.chdir(tmp_path)  # an edited output.directory is relative: keep it in tmp
@@ -107,12 +108,15 @@ def test_malformed_configs_get_a_clear_error(scene, tmp_path, capsys, monkeypatc
         _apply(cfg, path, value, action)
     path = tmp_path / "m.yaml"
     path.write_text(yaml.safe_dump(cfg))
+    checked = main(["-q", "validate", str(path)])
+    checked_err = capsys.readouterr().err
     code = main(["-q", "run", str(path)])
     err = capsys.readouterr().err
     assert "Traceback" not in err
     assert code in (0, EXIT_INPUT, EXIT_UNSTABLE)
     if code == EXIT_INPUT:
         assert "config error" in err
+    assert (checked == EXIT_INPUT) == (code == EXIT_INPUT), (checked_err, err)
 
 
 @settings(max_examples=40, deadline=None, derandomize=True,
