@@ -2,6 +2,8 @@
 traceback; a good one runs and writes its outputs."""
 
 import string
+import subprocess
+import sys
 
 import pytest
 import yaml
@@ -301,3 +303,14 @@ def test_eta_in_days_and_hours(seconds, text):
     from jetsph.driver import format_duration
 
     assert format_duration(seconds) == text
+
+
+def test_help_and_analysis_load_neither_numba_nor_the_scenes():
+    """Reading a probe file or asking for --help must not compile or import the solver."""
+    code = (
+        "import sys, jetsph.cli, jetsph.plotting, jetsph.analysis.probe_data,"
+        " jetsph.analysis.spectra, jetsph.analysis.profiles; jetsph.cli.build_parser();"
+        " print(sorted(m for m in ('numba', 'jetsph.scenes', 'jetsph.driver') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

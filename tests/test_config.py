@@ -612,8 +612,9 @@ def test_run_config_is_frozen_typed_and_gives_the_plain_dict_back(tmp_path):
 
     for name in SCENES:
         plain = scene_config(name, tmp_path)
-        typed = run_config(plain)
+        typed = run_config(plain, SCENES[name].SCHEMA)
         assert isinstance(typed, RunConfig) and typed.to_dict() == plain
+        assert run_config(plain).to_dict() == plain  # the core's view, without the schema
         assert typed.scene.type == name and typed.scene.particles_across == plain["scene"][
             "particles_across"]  # fmt: skip
     typed = run_config(scene_config("taylor_green", tmp_path, time={"dt": 1.0e-3}))

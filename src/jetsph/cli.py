@@ -52,10 +52,10 @@ def read_config(arg: str, output: str | None = None, threads: int | None = None)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from .driver import Simulation
+    from .scenes import simulation
 
     config = read_config(args.config, args.output, args.threads)
-    sim = Simulation(config)
+    sim = simulation(config)
     log.info(
         "%s: %d particles (%d fluid), dx = %.4g m, output in %s",
         config["name"], sim.store.n, sim.n_fluid, sim.setup.dx, sim.directory,
@@ -65,7 +65,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    from .preflight import preflight
+    from .scenes import preflight
 
     config = read_config(args.config)
     preflight(config)  # every check of run before compute: scene, probes, budget, output

@@ -39,7 +39,7 @@ from .particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
 from .phases import PhaseTable
 from .preflight import check_output_directory, check_plan, checkpoint_interval, time_step_control
 from .probe_sampler import ProbeSampler
-from .scenes import SCENES
+from .scene_setup import SceneSetup
 from .step import Stepper
 
 log = logging.getLogger(__name__)
@@ -55,6 +55,7 @@ OUTPUT_FIELDS = {
     "mass": ("m",),
     "kind": ("kind",),
     "phase": ("phase",),
+    "gid": ("gid",),
     "shear_rate": ("shear_rate",),
     "viscosity": ("mu",),
 }
@@ -101,17 +102,19 @@ def format_duration(seconds: float) -> str:
 
 
 class Simulation:
-    """One run of one scene. Use `run()` for a whole run, `advance_to(t)` to drive it.
+    """One run of one scene, from its validated config and the scene's setup (build both with
+    `jetsph.scenes.simulation(config)`). Use `run()` for a whole run, `advance_to(t)` to
+    drive it.
 
     Under MPI every rank builds the same scene and keeps the particles of its box; outputs
     are gathered to rank 0 in global-id order, so that they do not depend on the ranks.
     """
 
-    def __init__(self, config: Mapping | RunConfig, scene_setup=None):
+    def __init__(self, config: Mapping | RunConfig, scene_setup: SceneSetup):
         #: the validated config, frozen and read by attribute; .to_dict() for the plain one
         self.config = run_config(config)
-        plain = self.config.to_dict()  # for the readers of the plain dict (scenes, phases)
-        self.setup = scene_setup or SCENES[self.config.scene.type].build(plain)
+        plain = self.config.to_dict()  # for the readers of the plain dict (phases, probes)
+        self.setup = scene_setup
         self.plan = check_plan(self.config, self.setup.dx)  # before anything is allocated
         models = self.setup.models
         run = self.config.run
@@ -222,6 +225,12 @@ class Simulation:
             out[name] = np.column_stack([s[c] for c in cols]) if len(cols) == 2 else s[cols[0]]
         out.setdefault("position", np.column_stack([s["x"], s["y"]]))
         return out
+
+    def fields(self, names=("position", "velocity")) -> dict[str, np.ndarray] | None:
+        """Output fields (names of OUTPUT_FIELDS) of every particle by global id: "gid" in
+        increasing order and each field in that order. On rank 0 (None on the others; under
+        MPI a collective that every rank must call)."""
+        return self.snapshot_fields([*dict.fromkeys([*names, "gid"])])
 
     def write_snapshot(self) -> Path | None:
         attrs = {"scene": self.config.scene.type, "name": self.config.name}

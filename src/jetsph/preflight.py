@@ -1,5 +1,6 @@
 """The checks a run makes before compute starts, shared by `jetsph run` and `jetsph validate`
-(so that validate says no wherever run would).
+(so that validate says no wherever run would; `jetsph.scenes.preflight` builds the scene and
+makes them all).
 
 - the scene: its build checks the geometry (e.g. a droplet wider than half the box) and
   refuses a lattice too large for this machine before allocating it (scenes/base.py);
@@ -24,8 +25,7 @@ from .config import ConfigError
 from .config.typed import RunConfig, run_config
 from .phases import PhaseTable
 from .probe_sampler import check_probe_points
-from .scenes import SCENES
-from .scenes.base import SceneSetup
+from .scene_setup import SceneSetup
 from .time_step import TimeStepControl
 
 log = logging.getLogger(__name__)
@@ -185,14 +185,12 @@ def _path_limit(path: Path, name: str, default: int) -> int:
         return default
 
 
-def preflight(config: Mapping) -> SceneSetup:
-    """Every check of `jetsph run` before compute, for a validated config: build the scene
-    (its checks, and the memory refusal before a lattice is allocated), the probes, the
-    budget and the output directory. Returns the scene setup."""
+def check_before_compute(config: Mapping | RunConfig, setup: SceneSetup) -> RunPlan:
+    """The checks of a run of `config` on a built scene before compute: the probes, the
+    budget and the output directory (the scene's own checks ran when it was built)."""
     typed = run_config(config)
-    setup = SCENES[typed.scene.type].build(config)
-    if "probes" in config:
-        check_probe_points(config["probes"], setup.domain)
-    check_plan(typed, setup.dx)
+    if typed.probes is not None:
+        check_probe_points(typed.to_dict()["probes"], setup.domain)
+    plan = check_plan(typed, setup.dx)
     check_output_directory(typed.output.directory)
-    return setup
+    return plan

@@ -29,6 +29,7 @@ OUTPUT_FIELDS = [
     "mass",
     "kind",
     "phase",
+    "gid",
     "shear_rate",
     "viscosity",
 ]

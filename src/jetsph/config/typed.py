@@ -6,8 +6,10 @@ files store, and what the overlay of :func:`jetsph.config.overlay` works on). A 
 schema leaves optional and the config omits is ``None`` here (the schema allows no null).
 
 The ``scene`` block's class is made per scene type from the scene's schema
-(:func:`scene_parameters_class`): the schema stays the one place a scene parameter is
-declared, and ``config.scene.particles_across`` is typed and frozen like the rest.
+(:func:`scene_parameters_class`; the scenes read theirs with :func:`scene_parameters`): the
+schema stays the one place a scene parameter is declared, and ``sc.particles_across`` is
+typed and frozen like the rest. The solver core, which imports no scene, gets a class made
+from the keys present (it reads only ``scene.type``).
 """
 
 from __future__ import annotations
@@ -150,8 +152,8 @@ class Probes:
 
 @dataclass(frozen=True)
 class RunConfig:
-    """A whole validated run config. ``scene`` is an instance of the scene type's class
-    (:func:`scene_parameters_class`)."""
+    """A whole validated run config. ``scene`` is an instance of the scene type's parameter
+    class (:func:`scene_parameters_class`)."""
 
     name: str
     scene: Any
@@ -195,24 +197,38 @@ def scene_parameters_class(scene_type: str, schema: Mapping[str, Any]) -> type:
     return _scene_class(scene_type, json.dumps(schema, sort_keys=True))
 
 
-def run_config(config: Mapping[str, Any] | RunConfig) -> RunConfig:
-    """The typed view of a validated config (a RunConfig is returned as it is)."""
+def run_config(
+    config: Mapping[str, Any] | RunConfig, scene_schema: Mapping[str, Any] | None = None
+) -> RunConfig:
+    """The typed view of a validated config (a RunConfig is returned as it is).
+
+    The scene block's class comes from `scene_schema` when given; else (the solver core,
+    which knows no scene) from the keys and values present."""
     if isinstance(config, RunConfig):
         return config
     hints = _hints(RunConfig)
     values = {key: _build(hints[key], value) for key, value in config.items() if key != "scene"}
-    return RunConfig(scene=scene_parameters(config), **values)
+    scene = config["scene"]
+    schema = _schema_of(scene) if scene_schema is None else scene_schema
+    return RunConfig(scene=_build(scene_parameters_class(scene["type"], schema), scene), **values)
 
 
 def scene_parameters(config: Mapping[str, Any] | RunConfig) -> Any:
     """The scene block of a validated config as its scene's frozen parameter dataclass."""
     if isinstance(config, RunConfig):
         return config.scene
-    from ..scenes import SCENES  # the scenes import the config package
+    from ..scenes import SCENES  # the scenes layer, above this package
 
     scene = config["scene"]
-    scene_class = scene_parameters_class(scene["type"], SCENES[scene["type"]].SCHEMA)
-    return _build(scene_class, scene)
+    return _build(scene_parameters_class(scene["type"], SCENES[scene["type"]].SCHEMA), scene)
+
+
+def _schema_of(block: Mapping[str, Any]) -> dict[str, Any]:
+    """A schema that has each key of `block` with the JSON type of its value, all required."""
+    names = {bool: "boolean", int: "integer", float: "number", str: "string", list: "array",
+             tuple: "array", dict: "object"}  # fmt: skip
+    properties = {key: {"type": names.get(type(value), "null")} for key, value in block.items()}
+    return {"properties": properties, "required": sorted(block)}
 
 
 @functools.cache

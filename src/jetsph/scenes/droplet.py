@@ -24,8 +24,8 @@ from ..config import ConfigError
 from ..config.typed import scene_parameters
 from ..domain import Domain
 from ..kernels.eos import tait_density
+from ..scene_setup import SceneSetup
 from .base import (
-    SceneSetup,
     box_particles,
     common_models,
     inner_and_ambient,

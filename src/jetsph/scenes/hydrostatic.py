@@ -12,11 +12,11 @@ from collections.abc import Mapping
 
 from ..config.typed import scene_parameters
 from ..domain import Domain
+from ..scene_setup import SceneSetup
 from .base import (
     PHASE_SCHEMA,
     WALL_LAYERS,
     WALL_SCHEMA,
-    SceneSetup,
     Wall,
     box_particles,
     common_models,

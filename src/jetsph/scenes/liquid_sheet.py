@@ -14,8 +14,8 @@ from collections.abc import Mapping
 from ..config import ConfigError
 from ..config.typed import scene_parameters
 from ..domain import Domain
+from ..scene_setup import SceneSetup
 from .base import (
-    SceneSetup,
     box_particles,
     common_models,
     inner_and_ambient,

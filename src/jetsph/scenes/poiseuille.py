@@ -19,7 +19,7 @@ from ..config import ConfigError
 from ..config.typed import scene_parameters
 from ..exact_solutions import cross_channel, hagen_poiseuille, poiseuille_startup
 from ..phases import is_cross_phase
-from .base import SceneSetup
+from ..scene_setup import SceneSetup
 from .channel import build_channel, channel_schema
 
 SCHEMA = channel_schema(

@@ -22,8 +22,8 @@ import numpy as np
 
 from ..config.typed import scene_parameters
 from ..domain import Domain
+from ..scene_setup import SceneSetup
 from .base import (
-    SceneSetup,
     box_particles,
     common_models,
     lattice_volume,

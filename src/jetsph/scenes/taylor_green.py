@@ -16,7 +16,8 @@ from ..config import ConfigError
 from ..config.typed import scene_parameters
 from ..domain import Domain
 from ..phases import zero_shear_viscosity
-from .base import PHASE_SCHEMA, SceneSetup, box_particles, common_models, phase_index
+from ..scene_setup import SceneSetup
+from .base import PHASE_SCHEMA, box_particles, common_models, phase_index
 
 SCHEMA = {
     "type": "object",
