@@ -208,7 +208,7 @@ def test_bad_enum_value():
     message = errors_of(with_change(("output", "fields"), ["position", "vorticity"]))
     assert message == (
         "output.fields[1]: 'vorticity' is not an allowed value; allowed: position, velocity, "
-        "acceleration, pressure, density, volume, mass, kind, phase, shear_rate, viscosity"
+        "acceleration, pressure, density, volume, mass, kind, phase, gid, shear_rate, viscosity"
     )
 
 
