@@ -109,7 +109,7 @@ class DropletScene:
         rho0 = np.array([ph["density"] for ph in config["phases"]])
         parts["m"] = rho0[parts["phase"]] * lattice_volume(dx)
         sigma = surface_tension_coefficient(config, inside, outside)
-        if sc.initial_pressure == "laplace":
+        if self.shape == "circle" and sc.initial_pressure == "laplace":  # a static droplet
             ph = config["phases"][inside]
             p_back = config["physics"]["background_pressure"]
             rho = tait_density(
