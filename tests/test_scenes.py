@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from jetsph.particles import FLUID, WALL_NO_SLIP
-from jetsph.scenes import simulation
+from jetsph.scenes import SCENES, preflight, simulation
 
 SIZES = {
     "taylor_green": {"particles_across": 12},
@@ -75,3 +75,13 @@ def test_free_slip_channel_accelerates_as_a_plug(make_config):
     print(f"\nfree-slip plug flow: max relative deviation from F t {err:.2e}, max|v| {vmax:.1e}")
     assert err < 1e-6
     assert vmax < 1e-5 * exact  # round-off of the pressure sums (p ~ rho0 c^2 = 0.1 Pa)
+
+
+@pytest.mark.parametrize("scene", sorted(SCENES))
+def test_every_scene_passes_the_checks_of_run(scene, make_config):
+    """Every built-in scene builds from its validated config and passes the checks `jetsph
+    run` and `jetsph validate` make before compute (scene parameters read by attribute)."""
+    config = make_config(scene)
+    setup = preflight(config)
+    assert setup.dx > 0 and len(setup.particles["x"]) > 0
+    print(f"\n{scene}: {len(setup.particles['x'])} particles, dx = {setup.dx:.3g} m")
