@@ -196,7 +196,7 @@ def test_an_output_error_on_the_root_does_not_leave_the_others_waiting(tmp_path)
     blocker.write_text("not a directory")
     config = write_config(tmp_path, "taylor_green", 24, 10)
     done = run(2, "run", str(config), "--output", str(blocker / "out"), expect=2)
-    assert "cannot read or write" in done.stderr
+    assert f"output.directory: {str(blocker / 'out')!r} lies inside the file" in done.stderr
 
 
 def descendants(pid: int) -> list[int]:
