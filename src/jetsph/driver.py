@@ -21,6 +21,7 @@ import yaml
 
 from . import health
 from .config import ConfigError
+from .config.typed import RunConfig, run_config
 from .io import (
     SnapshotWriter,
     atomic_write_text,
@@ -36,10 +37,10 @@ from .kernels.rheology import max_kinematic_viscosity
 from .parallel import make_sync, threads_per_rank
 from .particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
 from .phases import PhaseTable
+from .preflight import check_output_directory, check_plan, checkpoint_interval, time_step_control
 from .probe_sampler import ProbeSampler
 from .scene_setup import SceneSetup
 from .step import Stepper
-from .time_step import TimeStepControl
 
 log = logging.getLogger(__name__)
 
@@ -58,7 +59,6 @@ OUTPUT_FIELDS = {
     "shear_rate": ("shear_rate",),
     "viscosity": ("mu",),
 }
-DEFAULT_CHECKPOINTS = 10
 PROFILE_FILE = "run_profile.json"
 # Config blocks a restart must share with the checkpoint (the rest may change, e.g. time.end).
 RESTART_INVARIANT = ("scene", "phases", "physics")
@@ -81,6 +81,26 @@ class _Event:
         return self.interval is not None and t >= self.time
 
 
+def format_duration(seconds: float) -> str:
+    """A wall-clock duration for the progress line: '42 s', '12 min 05 s', '6 h 12 min',
+    '3 d 06 h'; '?' when unknown (not finite), '> 100 years' beyond that."""
+    if not math.isfinite(seconds):
+        return "?"
+    if seconds >= 100 * 365.25 * 86400:
+        return "> 100 years"
+    whole = int(round(max(seconds, 0.0)))
+    days, rest = divmod(whole, 86400)
+    hours, rest = divmod(rest, 3600)
+    minutes, secs = divmod(rest, 60)
+    if days:
+        return f"{days} d {hours:02d} h"
+    if hours:
+        return f"{hours} h {minutes:02d} min"
+    if minutes:
+        return f"{minutes} min {secs:02d} s"
+    return f"{secs} s"
+
+
 class Simulation:
     """One run of one scene, from its validated config and the scene's setup (build both with
     `jetsph.scenes.simulation(config)`). Use `run()` for a whole run, `advance_to(t)` to
@@ -90,13 +110,16 @@ class Simulation:
     are gathered to rank 0 in global-id order, so that they do not depend on the ranks.
     """
 
-    def __init__(self, config: Mapping, scene_setup: SceneSetup):
-        self.config = config
+    def __init__(self, config: Mapping | RunConfig, scene_setup: SceneSetup):
+        #: the validated config, frozen and read by attribute; .to_dict() for the plain one
+        self.config = run_config(config)
+        plain = self.config.to_dict()  # for the readers of the plain dict (phases, probes)
         self.setup = scene_setup
+        self.plan = check_plan(self.config, self.setup.dx)  # before anything is allocated
         models = self.setup.models
-        run = config["run"]
+        run = self.config.run
         self.sync = make_sync(
-            self.setup.domain, SUPPORT_RADIUS * self.setup.dx, run["decomposition"]
+            self.setup.domain, SUPPORT_RADIUS * self.setup.dx, plain["run"]["decomposition"]
         )
         specs = list(CORE_FIELDS) + ([OWNER] if self.sync.size > 1 else [])
         for model in models:
@@ -106,34 +129,25 @@ class Simulation:
         particles = self.sync.distribute(particles)
         self.store = ParticleStore(len(particles["x"]), specs)
         self.store.load(particles)
-        self.phases = PhaseTable.from_config(config["phases"], config["physics"]["surface_tension"])
+        self.phases = PhaseTable.from_config(plain["phases"], plain["physics"]["surface_tension"])
         self.stepper = Stepper(
             self.store, self.setup.domain, self.setup.dx, self.phases, models,
-            config["physics"]["background_pressure"], self.sync,
+            self.config.physics.background_pressure, self.sync,
         )  # fmt: skip
         self.options = self.stepper.options
-        tc = config["time"]
-        self.control = TimeStepControl(
-            h=self.setup.dx, c_max=self.phases.c_max, nu_max=self.phases.nu_max,
-            cfl=tc["cfl"], viscous_factor=tc["viscous_factor"], force_factor=tc["force_factor"],
-            capillary_factor=tc["capillary_factor"],
-            capillary_pairs=tuple(self.phases.capillary_pairs()), fixed_dt=tc.get("dt"),
-        )  # fmt: skip
-        self.max_dev = run["max_density_deviation"]
-        self.max_mach = run["max_mach"]
-        self.check_interval = run["check_interval"]
-        self.progress_interval = run["progress_interval"]
-        out = config["output"]
-        self.directory = Path(out["directory"])
-        self.snapshot_event = _Event(out.get("snapshot_interval"))
+        self.control = time_step_control(self.config, self.setup.dx, self.phases)
+        self.max_dev = run.max_density_deviation
+        self.max_mach = run.max_mach
+        self.check_interval = run.check_interval
+        self.progress_interval = run.progress_interval
+        self.directory = Path(self.config.output.directory)
+        self.snapshot_event = _Event(self.config.output.snapshot_interval)
         # Default: ten checkpoints per run, so that a failing run keeps a recent good state.
-        self.checkpoint_event = _Event(
-            out.get("checkpoint_interval", config["time"]["end"] / DEFAULT_CHECKPOINTS)
-        )
+        self.checkpoint_event = _Event(checkpoint_interval(self.config))
         self.probes: ProbeSampler | None = None
-        if "probes" in config:
+        if self.config.probes is not None:
             self.probes = ProbeSampler(
-                config["probes"], self.store, self.stepper.search, self.setup.domain,
+                plain["probes"], self.store, self.stepper.search, self.setup.domain,
                 self.phases, self.directory, self.sync,
             )  # fmt: skip
         self.probe_event = _Event(self.probes.interval if self.probes else None)
@@ -146,7 +160,7 @@ class Simulation:
         self.u_max = 0.0
         self._ready = False
         self._snapshot_step = -1
-        numba.set_num_threads(threads_per_rank(run["threads"], numba.config.NUMBA_NUM_THREADS))
+        numba.set_num_threads(threads_per_rank(run.threads, numba.config.NUMBA_NUM_THREADS))
 
     # -- state ----------------------------------------------------------------------------
     @property
@@ -163,8 +177,9 @@ class Simulation:
         """Continue from a checkpoint: same particles, time, step and output counters."""
         ck = load_checkpoint(path)
         saved = yaml.safe_load(ck.config_text)
+        plain = self.config.to_dict()
         for block in RESTART_INVARIANT:
-            if saved.get(block) != self.config.get(block):
+            if saved.get(block) != plain.get(block):
                 raise ConfigError(
                     f"{block}: differs from the checkpoint {path}; a restart may only change"
                     f" the time, output and run blocks"
@@ -199,7 +214,7 @@ class Simulation:
         """The output fields of all particles in global-id order (on rank 0; None elsewhere).
 
         A collective under MPI: every rank must call it."""
-        names = list(names or self.config["output"]["fields"])
+        names = list(names or self.config.output.fields)
         columns = {c for name in {*names, "position"} for c in OUTPUT_FIELDS[name]}
         s = self.sync.gather(self.store, sorted(columns))
         if s is None:
@@ -218,7 +233,7 @@ class Simulation:
         return self.snapshot_fields([*dict.fromkeys([*names, "gid"])])
 
     def write_snapshot(self) -> Path | None:
-        attrs = {"scene": self.config["scene"]["type"], "name": self.config["name"]}
+        attrs = {"scene": self.config.scene.type, "name": self.config.name}
         fields = self.snapshot_fields()
         self._snapshot_step = self.step
         if fields is None:
@@ -236,7 +251,7 @@ class Simulation:
             self.directory, self.step, self.t, arrays,
             {"next_snapshot": self.snapshot_event.k, "next_checkpoint": self.checkpoint_event.k,
              "next_probe": self.probe_event.k},
-            yaml.safe_dump(dict(self.config), sort_keys=True),
+            yaml.safe_dump(self.config.to_dict(), sort_keys=True),
         )  # fmt: skip
 
     def write_probes(self) -> None:
@@ -314,7 +329,7 @@ class Simulation:
         try:
             self.check_health()
         except health.SimulationError as failure:
-            if self.config["output"].get("directory"):
+            if self.config.output.directory:
                 present = [k for k, cols in OUTPUT_FIELDS.items() if cols[0] in self.store]
                 fields = self.snapshot_fields(present)
                 if self.sync.is_root:
@@ -331,10 +346,9 @@ class Simulation:
         rate = steps * self.n_fluid / wall if wall > 0 else 0.0
         sim_rate = (self.t - t0) / wall if wall > 0 else 0.0
         eta = (t_stop - self.t) / sim_rate if sim_rate > 0 else math.inf
-        eta_text = time.strftime("%H:%M:%S", time.gmtime(eta)) if math.isfinite(eta) else "?"
         log.info(
             "step %d  t = %.6g s (%.1f%%)  dt = %.3g s  %.3f M particle-steps/s  ETA %s",
-            self.step, self.t, 100.0 * self.t / t_stop, dt, rate / 1e6, eta_text,
+            self.step, self.t, 100.0 * self.t / t_stop, dt, rate / 1e6, format_duration(eta),
         )  # fmt: skip
 
     def _clear_previous_outputs(self) -> None:
@@ -355,9 +369,10 @@ class Simulation:
         """The whole run: from t = 0 (or the latest checkpoint) to time.end."""
         failure = None
         if self.sync.is_root:
-            try:
-                self.directory.mkdir(parents=True, exist_ok=True)  # a bad path fails first
-            except OSError as exc:
+            try:  # a bad path fails first
+                check_output_directory(self.directory)
+                self.directory.mkdir(parents=True, exist_ok=True)
+            except (ConfigError, OSError) as exc:
                 failure = exc
         failure = self.sync.first_failure(failure)
         if failure is not None:
@@ -379,7 +394,7 @@ class Simulation:
                 self.write_snapshot()
         wall0 = time.perf_counter()
         step0 = self.step
-        self.advance_to(self.config["time"]["end"], self.config["time"].get("max_steps"))
+        self.advance_to(self.config.time.end, self.config.time.max_steps)
         wall = time.perf_counter() - wall0
         if self._snapshot_step != self.step:
             self.write_snapshot()
