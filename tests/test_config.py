@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from jetsph.config import RUN_SCHEMA, ConfigError, load_config, validate_config
+from jetsph.config import RUN_SCHEMA, ConfigError, load_config, overlay, validate_config
 from jetsph.config.validation import format_path
 
 SCENES = {
@@ -208,7 +208,7 @@ def test_bad_enum_value():
     message = errors_of(with_change(("output", "fields"), ["position", "vorticity"]))
     assert message == (
         "output.fields[1]: 'vorticity' is not an allowed value; allowed: position, velocity, "
-        "acceleration, pressure, density, volume, mass, kind, phase, shear_rate, viscosity"
+        "acceleration, pressure, density, volume, mass, kind, phase, gid, shear_rate, viscosity"
     )
 
 
@@ -346,6 +346,51 @@ def test_recursive_alias_is_rejected(tmp_path):
     assert message == "physics.body_force[1]: refers to itself (recursive YAML alias); not allowed"
 
 
+def billion_laughs(levels: int = 9) -> str:
+    """Nested aliases: level k is a list of ten level k-1, 10^levels values from ~700 bytes."""
+    lines = ['a0: &a0 "lol"']
+    for k in range(1, levels + 1):
+        lines.append(f"a{k}: &a{k} [{', '.join([f'*a{k - 1}'] * 10)}]")
+    return VALID_YAML + "\n".join(lines) + "\n"
+
+
+def test_yaml_alias_bomb_is_refused_at_its_line(tmp_path):
+    """Issue 18.4: validation walked the 10^9 expanded values for hours."""
+    text = billion_laughs()
+    assert len(text.encode()) < 900
+    message = load_errors(tmp_path, text)
+    assert "\n" not in message
+    assert message == (
+        f"{tmp_path / 'run.yaml'}: invalid YAML at line 11, column 5: aliases expand this to"
+        " 111111 values, more than the 100000 allowed"
+    )
+
+
+def test_yaml_deep_nesting_is_refused_at_its_line(tmp_path):
+    """Issue 18.4: 20 000 nested brackets ended in a RecursionError traceback."""
+    message = load_errors(tmp_path, VALID_YAML + "physics: {body_force: " + "[" * 20000 + "\n")
+    assert message == (
+        f"{tmp_path / 'run.yaml'}: invalid YAML at line 6, column 85: nested deeper than 64 levels"
+    )
+    deep = "[" * 40 + "1" + "]" * 40
+    text = VALID_YAML + f"x: &x {deep}\ny: {'[' * 30}*x{']' * 30}\n"  # each 40 deep, 70 with x
+    message = load_errors(tmp_path, text)
+    assert "aliases nest this deeper than 64 levels" in message  # aliases do not evade it
+
+
+def test_yaml_duplicate_key_is_refused_at_its_line(tmp_path):
+    """Issue 18.4: a repeated key was silently accepted, the last one winning."""
+    message = load_errors(tmp_path, VALID_YAML + "time: {end: 2.0}\n")
+    assert message == (
+        f"{tmp_path / 'run.yaml'}: invalid YAML at line 6, column 1: duplicate key 'time'"
+        " (first at line 4); allowed: each key once per mapping"
+    )
+    nested = VALID_YAML.replace("{end: 1.0}", "{end: 1.0, cfl: 0.2, end: 2.0}")
+    assert "duplicate key 'end' (first at line 4)" in load_errors(tmp_path, nested)
+    merged = VALID_YAML + "base: &b {cfl: 0.2}\nother: {<<: *b, cfl: 0.3}\n"
+    assert "duplicate" not in load_errors(tmp_path, merged)  # merge keys may be overridden
+
+
 def test_missing_file(tmp_path):
     path = tmp_path / "absent.yaml"
     with pytest.raises(ConfigError, match=re.escape(f"{path}: config file not found")):
@@ -474,3 +519,112 @@ def test_random_text_through_load_config_raises_only_config_error(tmp_path_facto
         load_config(path, SCENES)
     except ConfigError as error:
         assert str(error)
+
+
+def test_overlay_merges_at_every_depth():
+    """Issue 13: an overlay of physics.shifting.max_shift keeps the rest of physics.shifting
+    (a one-level update replaced the block, and the defaults then disabled shifting)."""
+    base = validate_config(
+        overlay(VALID, {"physics": {"shifting": {"enabled": True, "coefficient": 5.0}}}), SCENES
+    )
+    layer = {"physics": {"shifting": {"max_shift": 0.05}}, "phases": [VALID["phases"][0]]}
+    merged = validate_config(overlay(base, layer), SCENES)
+    assert merged["physics"]["shifting"] == {"enabled": True, "coefficient": 5.0, "max_shift": 0.05}
+    assert merged["physics"]["body_force"] == [0.0, -9.81]
+    assert [p["name"] for p in merged["phases"]] == ["water"]  # a list replaces a list
+    assert base["physics"]["shifting"]["max_shift"] == 0.1  # the base is not modified
+    assert len(base["phases"]) == 2
+
+
+def test_scene_defaults_are_filled_at_every_depth():
+    """Scene schemas get their defaults inside nested objects too (not the top level only)."""
+    scenes = {
+        **SCENES,
+        "taylor_green": {
+            **SCENES["taylor_green"],
+            "properties": {
+                **SCENES["taylor_green"]["properties"],
+                "perturbation": {
+                    "type": "object",
+                    "default": {},
+                    "properties": {"amplitude": {"type": "number", "default": 0.01}},
+                },
+            },
+        },
+    }
+    config = validate_config(VALID, scenes)
+    assert config["scene"]["perturbation"] == {"amplitude": 0.01}
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            {"phases": [{"name": "l", "density": 1.0, "sound_speed": 1.0,
+                         "viscosity_model": "cross"}]},
+            "phases[0]: missing required key 'cross' (the constants mu0, mu_inf, tau, m of"
+            " Eq. 1, needed by viscosity_model 'cross')",
+        ),
+        (
+            {"phases": [{**VALID["phases"][0], "cross": {"mu0": 1.0, "mu_inf": 0.1}}]},
+            "phases[0].cross: only for a Cross phase; allowed: remove it or set"
+            " viscosity_model: cross",
+        ),
+        (
+            {"output": {"fields": ["position", "viscosity"]}},
+            "output.fields: 'viscosity' needs a phase with viscosity_model: cross; allowed"
+            " without one: the other fields",
+        ),
+        (
+            {"physics": {"slice_corrections": {"curvature": {"jet_diameter": 1.0e-3}}}},
+            "physics.slice_corrections.curvature: 'jet_diameter' without its partner"
+            " momentum_flux_ratio; allowed: both or neither",
+        ),
+        (
+            {"physics": {"slice_corrections": {"curvature": {"enabled": True}}}},
+            "physics.slice_corrections.curvature.enabled: the curvature force of Eq. 14 needs a"
+            " surface-tension pair; allowed: false, or add physics.surface_tension",
+        ),
+    ],
+    ids=["cross-without-constants", "newtonian-with-constants", "cross-field", "lone-D_l",
+         "curvature-without-sigma"],
+)  # fmt: skip
+def test_rules_between_fields_are_in_the_schema(change, message):
+    """Issue 13: the rules JSON Schema can say (if/then, dependentRequired) are in RUN_SCHEMA
+    itself, so any JSON Schema validator enforces them; the messages keep path and values."""
+    import jsonschema
+
+    raw = overlay(VALID, change)
+    schema = copy.deepcopy(RUN_SCHEMA)
+    assert not jsonschema.Draft202012Validator(schema).is_valid(raw)
+    assert errors_of(raw) == message
+
+
+def test_run_config_is_frozen_typed_and_gives_the_plain_dict_back(tmp_path):
+    """Issue 13: after validation the run config is frozen and read by attribute, the scene
+    block as its scene's parameter dataclass; to_dict() is the validated dict again (what
+    checkpoints and resolved-config files store)."""
+    import dataclasses
+
+    from conftest import scene_config
+    from jetsph.config.typed import RunConfig, run_config
+    from jetsph.scenes import SCENES
+
+    for name in SCENES:
+        plain = scene_config(name, tmp_path)
+        typed = run_config(plain, SCENES[name].SCHEMA)
+        assert isinstance(typed, RunConfig) and typed.to_dict() == plain
+        assert run_config(plain).to_dict() == plain  # the core's view, without the schema
+        assert typed.scene.type == name and typed.scene.particles_across == plain["scene"][
+            "particles_across"]  # fmt: skip
+    typed = run_config(scene_config("taylor_green", tmp_path, time={"dt": 1.0e-3}))
+    assert typed.physics.shifting.enabled and typed.physics.shifting.coefficient == 5.0
+    assert typed.time.dt == 1.0e-3 and typed.time.max_steps is None  # absent: None
+    assert "max_steps" not in typed.to_dict()["time"]
+    assert typed.output.fields == ("position", "velocity", "pressure", "density", "kind")
+    assert type(typed.scene).__name__ == "TaylorGreenParameters"
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        typed.time.end = 2.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        typed.scene.particles_across = 10
+    assert run_config(typed) is typed

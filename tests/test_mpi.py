@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 import yaml
 
+from jetsph.config import overlay
 from jetsph.io.snapshots import read_snapshot
 
 MPIEXEC = Path(sys.executable).parent / "mpiexec"
@@ -47,11 +48,12 @@ def write_config(directory: Path, name: str, across: int, steps: int, **blocks) 
     config["time"]["max_steps"] = steps
     config["output"] = {"directory": str(directory / "out"), "checkpoint_interval": 1.0e3}
     # Re-cut often (every 50 steps at 1 % imbalance) so that rebalancing is exercised too.
-    config["run"].update(
-        progress_interval=0, decomposition={"rebalance_interval": 50, "imbalance": 0.01}
+    config = overlay(
+        config,
+        {"run": {"progress_interval": 0}},
+        {"run": {"decomposition": {"rebalance_interval": 50, "imbalance": 0.01}}},
+        blocks,
     )
-    for block, values in blocks.items():
-        config.setdefault(block, {}).update(values)
     path = directory / "config.yaml"
     path.write_text(yaml.safe_dump(config))
     return path
@@ -161,6 +163,22 @@ def test_walls_cross_viscosity_and_slice_corrections_agree_bitwise_on_three_rank
     assert_bitwise(out[1], out[3], "Cross channel in the slice, 3 ranks")
 
 
+def test_a_thin_wall_with_sides_agrees_bitwise_on_three_ranks(tmp_path):
+    """A lip of half a spacing between liquid and gas (models.SidedWalls): its wall
+    particles' body and side travel with them, and the pairs it hides are dropped on every
+    rank alike, halo copies included."""
+    out = {}
+    for ranks in (1, 3):
+        directory = tmp_path / str(ranks)
+        directory.mkdir()
+        config = write_config(
+            directory, "separated_layers", 16, 300, scene={"separator_thickness": 0.5 / 16}
+        )
+        run(ranks, "run", str(config))
+        out[ranks] = last_snapshot(directory / "out")
+    assert_bitwise(out[1], out[3], "separated layers, 3 ranks")
+
+
 def test_probes_on_three_ranks_equal_the_serial_ones_to_round_off(tmp_path):
     """Probe sums are added over the ranks, so their order differs: round-off, not bits."""
     from jetsph.analysis import load_probes
@@ -194,7 +212,7 @@ def test_an_output_error_on_the_root_does_not_leave_the_others_waiting(tmp_path)
     blocker.write_text("not a directory")
     config = write_config(tmp_path, "taylor_green", 24, 10)
     done = run(2, "run", str(config), "--output", str(blocker / "out"), expect=2)
-    assert "cannot read or write" in done.stderr
+    assert f"output.directory: {str(blocker / 'out')!r} lies inside the file" in done.stderr
 
 
 def descendants(pid: int) -> list[int]:

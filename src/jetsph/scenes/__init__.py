@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from ..driver import Simulation
+from ..preflight import check_before_compute
 from ..scene_setup import SceneSetup
 from . import (
     atomizer,
@@ -19,6 +20,7 @@ from . import (
     hydrostatic,
     liquid_sheet,
     poiseuille,
+    separated_layers,
     shear_layer,
     stratified_layer,
     taylor_green,
@@ -31,6 +33,7 @@ SCENES: dict[str, Any] = {
     "hydrostatic": hydrostatic,
     "liquid_sheet": liquid_sheet,
     "poiseuille": poiseuille,
+    "separated_layers": separated_layers,
     "shear_layer": shear_layer,
     "square_droplet": square_droplet,
     "static_droplet": static_droplet,
@@ -43,6 +46,15 @@ def simulation(config: Mapping, setup: SceneSetup | None = None) -> Simulation:
     """A Simulation of the config's scene: built by the scene unless a setup is given (e.g. a
     built scene whose initial fields a script has changed)."""
     return Simulation(config, setup or SCENES[config["scene"]["type"]].build(config))
+
+
+def preflight(config: Mapping) -> SceneSetup:
+    """Every check of `jetsph run` before compute, for a validated config, without computing:
+    build the scene (its checks, and the memory refusal before a lattice is allocated), then
+    the probes, the budget and the output directory (jetsph.preflight). Returns the setup."""
+    setup = SCENES[config["scene"]["type"]].build(config)
+    check_before_compute(config, setup)
+    return setup
 
 
 def scene_schemas() -> dict[str, dict]:

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..config import ConfigError
+from ..config.typed import scene_parameters
 from ..domain import Domain
 from ..kernels.quintic import SUPPORT_RADIUS, w_value
 from ..models import (
@@ -46,13 +47,13 @@ class Wall:
 def phase_index(config: Mapping) -> int:
     """Index of the phase the scene fills with (scene.phase, default the first phase)."""
     names = [ph["name"] for ph in config["phases"]]
-    return names.index(config["scene"].get("phase", names[0]))
+    return names.index(scene_parameters(config).phase or names[0])
 
 
 def phase_named(config: Mapping, key: str, default: int) -> int:
     """Index of the phase named by scene[key] (default: phases[default]), checked."""
     names = [ph["name"] for ph in config["phases"]]
-    name = config["scene"].get(key, names[min(default, len(names) - 1)])
+    name = getattr(scene_parameters(config), key) or names[min(default, len(names) - 1)]
     if name not in names:
         raise ConfigError(f"scene.{key}: {name!r} is not a defined phase; allowed: {names}")
     return names.index(name)
@@ -220,6 +221,31 @@ def box_particles(
         out["u_wall"] = u_wall
         out["v_wall"] = v_wall
     return out
+
+
+def sided_wall_layers(
+    start: tuple[float, float], end: tuple[float, float], thickness: float, dx: float
+) -> dict[str, np.ndarray]:
+    """Wall particles of a straight thin wall (a lip) from `start` to `end`, its mid-line, of
+    `thickness`: on each side WALL_LAYERS layers (the support) inside the wall as seen from
+    that side, the first half a spacing behind its surface, at (i + 1/2) dx along it. For a
+    lip thinner than two supports the layers of the two sides overlap each other and the
+    fluid beyond in space; each serves its own side only (models.SidedWalls). Returns
+    x, y and side (+1: the left of start -> end, -1: the right)."""
+    a, b = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    length = float(np.hypot(*(b - a)))
+    t = (b - a) / length
+    n = np.array([-t[1], t[0]])
+    along = (np.arange(round(length / dx)) + 0.5) * dx
+    depth = (np.arange(WALL_LAYERS) + 0.5) * dx
+    x, y, side = [], [], []
+    for s in (1, -1):
+        offset = s * (0.5 * thickness - depth)
+        pts = a + along[:, None, None] * t + offset[None, :, None] * n
+        x.append(pts[..., 0].ravel())
+        y.append(pts[..., 1].ravel())
+        side.append(np.full(pts.shape[0] * pts.shape[1], s, dtype=np.int8))
+    return {"x": np.concatenate(x), "y": np.concatenate(y), "side": np.concatenate(side)}
 
 
 WALL_SCHEMA = {
