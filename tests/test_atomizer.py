@@ -138,6 +138,36 @@ def test_particles_kinds_phases_and_primed_ducts():
     )
 
 
+def test_sided_separator_has_a_support_of_layers_on_each_side():
+    """scene.separator: sided: on each half a body along the lip's mid-line, three layers
+    per column on the gas side over the gas duct and its buffer, on the liquid side from the
+    liquid inlet buffer on, each serving its side's phase; the rows are gone."""
+    from jetsph.scenes.atomizer import separated
+
+    config = _config(separator="sided")
+    g, liquid, gas = check_config(config)
+    dx = config["scene"]["spacing"]
+    lay = geo.layout(g, dx, 3)
+    parts, (sided,) = separated(config, lay, liquid, gas)
+    gl = lay.geometry
+    lip = parts["body"] >= 0
+    assert len(parts["x"]) - lip.sum() == len(lay.x) - lay.count(geo.LIP, *geo.BUFFER_REGIONS)
+    assert np.all(parts["kind"][lip] == WALL_NO_SLIP)
+    columns_gas = round(gl.gas_duct_length / dx) + 3
+    columns_liquid = round(gl.liquid_duct_length / dx) + 3
+    for body, sign in ((0, 1.0), (1, -1.0)):
+        mine = lip & (parts["body"] == body)
+        to_gas = mine & (parts["phase"] == gas)
+        to_liquid = mine & (parts["phase"] == liquid)
+        assert to_gas.sum() == 3 * columns_gas and to_liquid.sum() == 3 * columns_liquid
+        layers = (np.arange(3) + 0.5) * dx
+        np.testing.assert_allclose(np.unique(sign * parts["y"][to_gas]), np.sort(gl.r_i - layers))
+        np.testing.assert_allclose(np.unique(sign * parts["y"][to_liquid]), gl.r_l + layers)
+        (x0, y0), (x1, y1) = sided.bodies[body].points
+        assert (x0, x1) == (pytest.approx(-gl.gas_duct_length - 3 * dx), 0.0)
+        assert y0 == y1 == pytest.approx(sign * (gl.r_l + 0.5 * gl.separator_thickness))
+
+
 BAD = [
     ({"separator_thickness": 2e-3}, "scene.separator_thickness"),
     ({"cavity_length": 1e-3}, "scene.cavity_length"),  # the outlet inside the nozzle

@@ -26,7 +26,7 @@ from ..atomizer.numbers import (
 )
 from ..config import ConfigError
 from ..domain import Domain
-from ..models import SliceCurvature
+from ..models import SidedWalls, SliceCurvature, WallBody
 from ..particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
 from ..probe_sampler import probe_points
 from ..scene_setup import SceneSetup
@@ -37,6 +37,7 @@ from .base import (
     lattice_volume,
     phase_named,
     physical_memory,
+    sided_wall_layers,
 )
 
 _LENGTH = {"type": "number", "exclusiveMinimum": 0}
@@ -93,6 +94,12 @@ SCHEMA = {
             "type": "number", "default": 0.0,
             "description": "outlet pressure above the background pressure [Pa] (the ambient"
             " pressure of a case enters through the gas density)",
+        },
+        "separator": {
+            "type": "string", "enum": ["rows", "sided"], "default": "rows",
+            "description": "separator walls: 'rows' fill its thickness (phases apart where it"
+            " is 2 spacings or more), 'sided' walls with sides (models.SidedWalls; see"
+            " docs/numerics.md, 'The atomizer', for why rows are the default)",
         },
         "liquid_phase": {"type": "string", "description": "phase of the liquid (default: first)"},
         "gas_phase": {"type": "string", "description": "phase of the gas (default: second)"},
@@ -189,12 +196,15 @@ def potential_core(config: Mapping, liquid: int, gas: int) -> tuple[float, float
     return m, potential_core_length(sc["liquid_diameter"], m)
 
 
-def particles(config: Mapping, lay: geo.Layout, liquid: int, gas: int) -> dict[str, np.ndarray]:
+def particles(
+    config: Mapping, lay: geo.Layout, liquid: int, gas: int, rows: bool = True
+) -> dict[str, np.ndarray]:
     """SPH particles of a layout without its buffers: fluid, no-slip walls (ducts, nozzle,
-    separator), slip walls (cavity); the ducts primed with the inflow profiles."""
+    and the separator's rows unless `rows` is false), slip walls (cavity); the ducts primed
+    with the inflow profiles."""
     sc = config["scene"]
     g = lay.geometry
-    keep = ~np.isin(lay.region, geo.BUFFER_REGIONS)
+    keep = ~np.isin(lay.region, geo.BUFFER_REGIONS if rows else (*geo.BUFFER_REGIONS, geo.LIP))
     x, y, region = lay.x[keep], lay.y[keep], lay.region[keep]
     n = len(x)
     kind = np.full(n, FLUID, dtype=np.int8)
@@ -218,6 +228,34 @@ def particles(config: Mapping, lay: geo.Layout, liquid: int, gas: int) -> dict[s
     }  # fmt: skip
 
 
+def sided_separator(
+    lay: geo.Layout, liquid: int, gas: int, rho0: np.ndarray
+) -> tuple[dict[str, np.ndarray], SidedWalls]:
+    """The separator as walls with sides (scene.separator: sided): on each half a thin wall
+    body along its mid-line from the gas inlet buffer's upstream end to the exit, with a
+    support of wall layers on each side (scenes.base.sided_wall_layers) that serve that
+    side's phase only, the liquid's from its inlet buffer on. Replaces the layout's rows."""
+    g, dx = lay.geometry, lay.dx
+    x0 = -g.gas_duct_length - WALL_LAYERS * dx
+    mid = g.r_l + 0.5 * g.separator_thickness
+    blocks, bodies = [], []
+    for body, sign in enumerate((1.0, -1.0)):
+        lip = sided_wall_layers((x0, sign * mid), (0.0, sign * mid), g.separator_thickness, dx)
+        # side +1 is the left of +x: away from the axis on the upper half, the gas's side
+        gas_side = lip["side"] * sign > 0
+        keep = gas_side | (lip["x"] > -g.liquid_duct_length - WALL_LAYERS * dx)
+        n = int(keep.sum())
+        phase = np.where(gas_side[keep], gas, liquid).astype(np.int8)
+        blocks.append({
+            "x": lip["x"][keep], "y": lip["y"][keep], "u": np.zeros(n), "v": np.zeros(n),
+            "m": rho0[phase] * lattice_volume(dx), "kind": np.full(n, WALL_NO_SLIP, np.int8),
+            "phase": phase, "u_wall": np.zeros(n), "v_wall": np.zeros(n),
+            "body": np.full(n, body, dtype=np.int16), "side": lip["side"][keep],
+        })  # fmt: skip
+        bodies.append(WallBody(((x0, sign * mid), (0.0, sign * mid)), g.separator_thickness))
+    return {k: np.concatenate([b[k] for b in blocks]) for k in blocks[0]}, SidedWalls(tuple(bodies))
+
+
 def domain_of(lay: geo.Layout) -> Domain:
     """The box of the layout's points, a wall depth of cell margin around it."""
     x0, x1, y1 = lay.geometry.extent(lay.dx, WALL_LAYERS)
@@ -233,19 +271,33 @@ def open_boundary_models(config: Mapping, lay: geo.Layout) -> list:
     )
 
 
+def separated(
+    config: Mapping, lay: geo.Layout, liquid: int, gas: int
+) -> tuple[dict[str, np.ndarray], list[SidedWalls]]:
+    """The particles with the separator that scene.separator asks for, and its model."""
+    if config["scene"]["separator"] == "rows":
+        return particles(config, lay, liquid, gas), []
+    parts = particles(config, lay, liquid, gas, rows=False)
+    rho0 = np.array([ph["density"] for ph in config["phases"]])
+    lip, sided = sided_separator(lay, liquid, gas, rho0)
+    n = len(parts["x"])
+    parts.update(body=np.full(n, -1, dtype=np.int16), side=np.zeros(n, dtype=np.int8))
+    return {k: np.concatenate([parts[k], lip[k]]) for k in parts}, [sided]
+
+
 def build(config: Mapping) -> SceneSetup:
     g, liquid, gas = check_config(config)
     dx = float(config["scene"]["spacing"])
     lay = geo.layout(g, dx, WALL_LAYERS)
     buffers = open_boundary_models(config, lay)
-    parts = particles(config, lay, liquid, gas)
+    parts, walls = separated(config, lay, liquid, gas)
     m, l_c = potential_core(config, liquid, gas)
     models = [
         SliceCurvature(l_c) if isinstance(model, SliceCurvature) else model
         for model in common_models(config, walls=True, phases_present={liquid, gas})
     ]
     return SceneSetup(
-        parts, domain_of(lay), dx, [*models, *buffers],
+        parts, domain_of(lay), dx, [*models, *walls, *buffers],
         info={"geometry": lay.geometry, "boundaries": lay.boundaries, "M": m, "L_c": l_c,
               "liquid_phase": liquid, "gas_phase": gas, "potential_core": math.isfinite(l_c)},
     )  # fmt: skip
