@@ -135,3 +135,24 @@ def test_bad_thread_count_and_unwritable_output(tmp_path, capsys):
     code = main(["-q", "run", "couette", "--output", str(blocker / "out")])
     err = capsys.readouterr().err
     assert code == EXIT_INPUT and "cannot read or write" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["verify", "--cases", "nope"],
+        ["verify", "--cases", "couette,nope", "--ladder", "10"],
+        ["verify", "--ladder", "10,x"],
+        ["verify", "--ladder", "0"],
+        ["bench", "--threads", "1,x"],
+        ["bench", "--ranks", "2,"],
+        ["bench", "--peer", "--peer-sides", "x"],
+    ],
+)
+def test_a_malformed_list_or_case_name_is_one_line_and_exit_2(args, capsys):
+    """Before: a traceback and exit 1 (int("x")) or a SystemExit with exit 1 (the case)."""
+    assert main(["-q", *args]) == EXIT_INPUT
+    err = capsys.readouterr().err.strip()
+    print(err)
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert f"jetsph {args[0]}: --" in err and ("allowed:" in err or repr(args[-1]) in err)

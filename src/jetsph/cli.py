@@ -27,6 +27,21 @@ EXIT_UNSTABLE = 3
 EXIT_FAILED = 4  # an MPI run aborted after an unexpected error on one of its ranks
 
 
+class UsageError(ValueError):
+    """A malformed command-line argument (exit code 2, one line)."""
+
+
+def int_list(text: str, option: str) -> list[int]:
+    """A comma-separated list of integers >= 1 given as `option`, or UsageError."""
+    try:
+        values = [int(item) for item in text.split(",")]
+    except ValueError:
+        values = []
+    if not values or min(values) < 1:
+        raise UsageError(f"{option}: expected comma-separated integers >= 1, got {text!r}")
+    return values
+
+
 def resolve_config_path(arg: str) -> Path:
     """A config file, or the name of a built-in scene (its default config)."""
     path = Path(arg)
@@ -71,7 +86,7 @@ def cmd_scenes(args: argparse.Namespace) -> int:
 
 
 def cmd_verify(args: argparse.Namespace) -> int:
-    from .verify.runner import run_verification
+    from .verify.runner import check_cases, run_verification
 
     if launched_ranks() > 1:
         raise ConfigError(
@@ -80,7 +95,11 @@ def cmd_verify(args: argparse.Namespace) -> int:
         )
 
     cases = args.cases.split(",") if args.cases else None
-    ladder = [int(n) for n in args.ladder.split(",")] if args.ladder else None
+    try:
+        check_cases(cases or ())
+    except ValueError as exc:
+        raise UsageError(f"--cases: {exc}") from None
+    ladder = int_list(args.ladder, "--ladder") if args.ladder else None
     rows = run_verification(cases, ladder, Path(args.csv), quick=args.quick, threads=args.threads)
     failed = [r for r in rows if r["passed"] is False]
     return 1 if failed else 0
@@ -90,7 +109,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if args.peer:
         from .bench_peer import PEER_CASES, run_peer_benchmark
 
-        sides = [int(n) for n in args.peer_sides.split(",")]
+        sides = int_list(args.peer_sides, "--peer-sides")
         csv_path = Path(args.csv or "results/bench_peer.csv")
         text, ok = run_peer_benchmark(
             sides, args.peer_particle_steps, args.repeats, csv_path,
@@ -102,7 +121,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         from .bench_mpi import run_mpi_benchmark
 
         side = round(args.particles**0.5)
-        ranks = [int(r) for r in args.ranks.split(",")]
+        ranks = int_list(args.ranks, "--ranks")
         for scene in args.scene or ("taylor_green",):
             run_mpi_benchmark(scene, side, args.steps, ranks)
         return 0
@@ -114,7 +133,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         return 0
     from .bench import run_benchmarks
 
-    threads = [int(t) for t in args.threads.split(",")]
+    threads = int_list(args.threads, "--threads")
     if args.scene:
         run_benchmarks(args.particles, threads, args.steps, tuple(args.scene))
     else:
@@ -246,6 +265,9 @@ def _dispatch(args: argparse.Namespace, shared_io: bool = True) -> int:
         return args.func(args)
     except ConfigError as exc:
         log.error("config error:\n%s", exc)
+        return EXIT_INPUT
+    except UsageError as exc:
+        log.error("jetsph %s: %s", args.command, exc)
         return EXIT_INPUT
     except CheckpointError as exc:
         log.error("%s", exc)

@@ -47,6 +47,13 @@ def observed_order(coarse: dict, fine: dict) -> float:
     )
 
 
+def check_cases(names: Sequence[str]) -> None:
+    """ValueError naming the unknown case names and the allowed ones, if any is unknown."""
+    unknown = [name for name in names if name not in CASES]
+    if unknown:
+        raise ValueError(f"unknown case(s) {', '.join(unknown)}; allowed: {', '.join(CASES)}")
+
+
 def run_verification(
     cases: Sequence[str] | None,
     ladder: Sequence[int] | None,
@@ -57,9 +64,7 @@ def run_verification(
     """Run each case at each resolution of its ladder (or `ladder`) and write the CSV,
     on `threads` numba threads (None: each scene's default)."""
     names = list(cases or CASES)
-    unknown = [n for n in names if n not in CASES]
-    if unknown:
-        raise SystemExit(f"unknown verification case(s) {unknown}; allowed: {sorted(CASES)}")
+    check_cases(names)
     rows = []
     for name in names:
         case = CASES[name]
