@@ -5,11 +5,20 @@ a traceback or two writers of one output (issue 18)."""
 
 from __future__ import annotations
 
+import json
 import os
+import select
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
+
+import yaml
+
+from jetsph.cli import EXIT_INPUT, main
+from jetsph.io.lock import LOCK_FILE
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 
@@ -43,3 +52,143 @@ def test_an_unwritable_numba_cache_falls_back_with_one_warning(tmp_path):
         assert "Traceback" not in done.stderr
         warnings = [line for line in done.stderr.splitlines() if "numba cache" in line]
         assert len(warnings) == 1 and str(temp) in warnings[0], done.stderr
+
+
+def write_config(tmp_path: Path, name: str = "couette", **blocks) -> Path:
+    """A small built-in config with its output in tmp_path/out (blocks overlay it)."""
+    from jetsph.scenes import builtin_config
+
+    config = yaml.safe_load(builtin_config(name).read_text())
+    config["scene"]["particles_across"] = 10
+    config["output"] = {"directory": str(tmp_path / "out")}
+    config["run"] = {"progress_interval": 0}
+    for block, values in blocks.items():
+        config.setdefault(block, {}).update(values)
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(config))
+    return path
+
+
+def wait_for(condition, what: str, proc: subprocess.Popen | None = None, limit: float = 120):
+    """Until condition() holds (a file a run writes: its state, not a guessed time)."""
+    deadline = time.monotonic() + limit
+    while not condition():
+        assert proc is None or proc.poll() is None, f"the run ended before {what}"
+        assert time.monotonic() < deadline, f"no {what} within {limit} s"
+        time.sleep(0.05)
+
+
+def ended_within(pid: int, seconds: float) -> bool:
+    """Whether process pid ends within `seconds` (a pidfd: no polling of /proc)."""
+    try:
+        fd = os.pidfd_open(pid)
+    except ProcessLookupError:
+        return True
+    try:
+        return bool(select.select([fd], [], [], seconds)[0])
+    finally:
+        os.close(fd)
+
+
+LONG = {"time": {"end": 1.0e4}, "output": {"checkpoint_interval": 1.0e-3}}
+
+
+def long_run(tmp_path: Path, **popen) -> tuple[subprocess.Popen, Path]:
+    """A run that would take hours, started in the background; returns it once it is in
+    the time loop (its first checkpoint is written)."""
+    config = write_config(tmp_path, **LONG)
+    config_data = yaml.safe_load(config.read_text())
+    config_data["output"].update(LONG["output"], directory=str(tmp_path / "out"))
+    config.write_text(yaml.safe_dump(config_data))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "jetsph.cli", "run", str(config)],
+        stderr=(tmp_path / "first.log").open("w"), **popen,
+    )  # fmt: skip
+    out = tmp_path / "out"
+    wait_for(lambda: any(out.glob("checkpoint_*.h5")), "first checkpoint", proc)
+    return proc, config
+
+
+def test_a_second_run_on_a_live_runs_directory_refuses_and_a_dead_ones_lock_is_taken_over(
+    tmp_path,
+):
+    """Before: the second run started, cleared the first one's outputs, and both wrote."""
+    first, config = long_run(tmp_path)
+    try:
+        lock = json.loads((tmp_path / "out" / LOCK_FILE).read_text())
+        assert lock["pid"] == first.pid
+        second = subprocess.run(
+            [sys.executable, "-m", "jetsph.cli", "run", str(config), "--restart"],
+            capture_output=True, text=True, timeout=120,
+        )  # fmt: skip
+        print(second.stderr.strip())
+        assert second.returncode == EXIT_INPUT
+        errors = [line for line in second.stderr.splitlines() if "ERROR" in line]
+        assert len(errors) == 1 and f"pid {first.pid}" in errors[0], second.stderr
+        assert first.poll() is None, "the second run stopped the first"
+    finally:
+        first.kill()
+        first.wait()
+    # SIGKILL left the lock file: the next run takes it over and says whose it was.
+    assert (tmp_path / "out" / LOCK_FILE).exists()
+    config_data = yaml.safe_load(config.read_text())
+    config_data["time"] = {"end": 0.002}
+    config.write_text(yaml.safe_dump(config_data))
+    third = subprocess.run(
+        [sys.executable, "-m", "jetsph.cli", "run", str(config)],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert third.returncode == 0, third.stderr[-2000:]
+    assert f"taking over the lock of pid {first.pid}" in third.stderr
+    assert not (tmp_path / "out" / LOCK_FILE).exists(), "a finished run leaves no lock"
+
+
+def test_a_job_ends_when_the_workflow_that_started_it_is_killed(tmp_path):
+    """Before: SIGKILL of snakemake left its job running (reparented to init)."""
+    config = write_config(tmp_path, **LONG)
+    pid_file = tmp_path / "job.pid"
+    workflow = subprocess.Popen(
+        [sys.executable, "-c", WORKFLOW, str(pid_file), sys.executable, "-m", "jetsph.cli",
+         "run", str(config)],
+        stderr=(tmp_path / "job.log").open("w"),
+    )  # fmt: skip
+    out = tmp_path / "out"
+    wait_for(lambda: any(out.glob("checkpoint_*.h5")) and pid_file.exists(), "job", workflow)
+    job = int(pid_file.read_text())
+    workflow.kill()
+    workflow.wait()
+    ended = ended_within(job, 60)
+    if not ended:
+        os.kill(job, signal.SIGKILL)
+    print((tmp_path / "job.log").read_text()[-500:])
+    assert ended, "the job outlived its workflow"
+    assert "the workflow (pid" in (tmp_path / "job.log").read_text()
+
+
+# A stand-in for snakemake: names itself in JETSPH_WORKFLOW (as the Snakefile does), starts
+# the job through a shell (as a shell rule does: the job is its grandchild), writes its pid.
+WORKFLOW = """
+import os, shlex, socket, subprocess, sys
+os.environ["JETSPH_WORKFLOW"] = f"{socket.gethostname()}:{os.getpid()}"
+command = shlex.join(sys.argv[2:])
+shell = subprocess.Popen(["/bin/bash", "-c", f"{command} & echo $! > {sys.argv[1]}; wait"])
+shell.wait()
+"""
+
+
+def test_temporaries_of_interrupted_writes_are_removed_on_start_and_restart(tmp_path, capsys):
+    """Only the run's own (atomic_path's names for its outputs), in its own directory."""
+    config = write_config(tmp_path, time={"end": 0.002})
+    out = tmp_path / "out"
+    out.mkdir()
+    own = [".checkpoint_00000010.h5.0123456789ab.tmp", ".snapshot_00000003.h5.abcdef012345.tmp",
+           ".probes.h5.00000000ffff.tmp", ".snapshot.xdmf.0123456789ab.tmp"]  # fmt: skip
+    others = [".notes.txt.0123456789ab.tmp", "checkpoint.tmp", ".checkpoint_1.h5.xyz.tmp"]
+    for restart in (False, True):
+        for name in own + others:
+            (out / name).write_bytes(b"\0" * 1000)
+        assert main(["run", str(config), *(["--restart"] if restart else [])]) == 0
+        left = sorted(p.name for p in out.iterdir() if p.name.endswith(".tmp"))
+        print(f"restart={restart}: left {left}")
+        assert left == sorted(others)
+        assert "removed 4 temporary files of interrupted writes" in capsys.readouterr().err

@@ -1,6 +1,7 @@
 """Command line: jetsph run | validate | verify | bench | scenes | analyse.
 
-Exit codes: 0 success, 2 bad input (config, arguments, checkpoint), 3 the run went unstable,
+Exit codes: 0 success, 2 bad input (config, arguments, checkpoint, an output directory that
+another live run owns, an output that cannot be written), 3 the run went unstable,
 4 an MPI run aborted (an unexpected error on one rank).
 """
 
@@ -16,8 +17,8 @@ import yaml
 
 from .config import ConfigError, load_config
 from .health import SimulationError
-from .io import CheckpointError
-from .parallel import launched_ranks
+from .io import CheckpointError, DirectoryLockedError
+from .parallel import end_with_workflow, launched_ranks
 from .scenes import SCENES, builtin_config, scene_schemas
 
 log = logging.getLogger("jetsph")
@@ -226,6 +227,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     level = logging.DEBUG if args.verbose else logging.WARNING if args.quiet else logging.INFO
     fmt = "%(asctime)s %(levelname)s %(name)s: %(message)s"
+    end_with_workflow()
     if launched_ranks() > 1:
         return _main_mpi(args, level, fmt)
     logging.basicConfig(level=level, format=fmt, force=True)
@@ -269,7 +271,7 @@ def _dispatch(args: argparse.Namespace, shared_io: bool = True) -> int:
     except UsageError as exc:
         log.error("jetsph %s: %s", args.command, exc)
         return EXIT_INPUT
-    except CheckpointError as exc:
+    except (CheckpointError, DirectoryLockedError) as exc:
         log.error("%s", exc)
         return EXIT_INPUT
     except SimulationError as exc:

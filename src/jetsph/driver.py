@@ -23,11 +23,13 @@ from . import health
 from .config import ConfigError
 from .integrator import TimeStepControl
 from .io import (
+    RunLock,
     SnapshotWriter,
     atomic_write_text,
     latest_checkpoint,
     load_checkpoint,
     remove_checkpoints_after,
+    remove_temporaries,
     save_checkpoint,
 )
 from .io.probes import PROBE_FILE
@@ -61,6 +63,11 @@ DEFAULT_CHECKPOINTS = 10
 PROFILE_FILE = "run_profile.json"
 # Config blocks a restart must share with the checkpoint (the rest may change, e.g. time.end).
 RESTART_INVARIANT = ("scene", "phases", "physics")
+# The files a run writes atomically (io/atomic.py): their temporaries in the output directory
+# are the run's own, left by an interrupted write.
+OUTPUT_NAMES = r"(checkpoint|snapshot|failure)_\d+\.h5|(snapshot|failure)\.xdmf|probes\.h5|" + (
+    r"run_profile\.json|failure\.txt"
+)
 # The rank that owns a particle: only MPI runs have it, and it is never written out.
 OWNER = FieldSpec("owner", "int32", state=True, doc="rank that owns the particle (MPI runs)")
 
@@ -345,15 +352,35 @@ class Simulation:
 
     def run(self, restart: bool = False) -> None:
         """The whole run: from t = 0 (or the latest checkpoint) to time.end."""
+        lock = RunLock(self.directory) if self.sync.is_root else None
         failure = None
-        if self.sync.is_root:
+        if lock is not None:
             try:
                 self.directory.mkdir(parents=True, exist_ok=True)  # a bad path fails first
-            except OSError as exc:
+                lock.acquire()  # before anything in the directory is touched
+                self._remove_temporaries()
+            except Exception as exc:
                 failure = exc
         failure = self.sync.first_failure(failure)
         if failure is not None:
             raise failure
+        try:
+            self._run(restart)
+        finally:
+            if lock is not None:
+                lock.release()
+
+    def _remove_temporaries(self) -> None:
+        """Remove what interrupted writes of an earlier run here left (this run owns the
+        directory now: it holds the lock)."""
+        removed = remove_temporaries(self.directory, OUTPUT_NAMES)
+        if removed:
+            log.warning(
+                "removed %d temporary files of interrupted writes in %s (%s)",
+                len(removed), self.directory, ", ".join(p.name for p in removed[:3]),
+            )  # fmt: skip
+
+    def _run(self, restart: bool) -> None:
         if restart:
             path = latest_checkpoint(self.directory)
             if path is None:

@@ -1,6 +1,6 @@
 """Output layer: atomic writes, HDF5/XDMF particle snapshots and restart checkpoints."""
 
-from .atomic import atomic_path, atomic_write_text
+from .atomic import atomic_path, atomic_write_text, remove_temporaries
 from .checkpoints import (
     FORMAT_VERSION,
     Checkpoint,
@@ -11,12 +11,15 @@ from .checkpoints import (
     remove_checkpoints_after,
     save_checkpoint,
 )
+from .lock import DirectoryLockedError, RunLock
 from .snapshots import SnapshotWriter, read_snapshot
 
 __all__ = [
     "FORMAT_VERSION",
     "Checkpoint",
     "CheckpointError",
+    "DirectoryLockedError",
+    "RunLock",
     "SnapshotWriter",
     "atomic_path",
     "atomic_write_text",
@@ -25,5 +28,6 @@ __all__ = [
     "load_checkpoint",
     "read_snapshot",
     "remove_checkpoints_after",
+    "remove_temporaries",
     "save_checkpoint",
 ]

@@ -12,16 +12,18 @@ from __future__ import annotations
 
 import logging
 import os
+import re
 import uuid
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-__all__ = ["atomic_path", "atomic_write_text"]
+__all__ = ["atomic_path", "atomic_write_text", "remove_temporaries"]
 
 logger = logging.getLogger(__name__)
 
 _TMP_SUFFIX = ".tmp"
+_TMP_TAG = 12  # hex digits of the random part of a temporary name
 
 
 def _fsync_file(path: Path) -> None:
@@ -55,7 +57,7 @@ def atomic_path(final_path: str | os.PathLike[str]) -> Iterator[Path]:
     exception propagates and ``final_path`` keeps its previous content.
     """
     final = Path(final_path)
-    tmp = final.with_name(f".{final.name}.{uuid.uuid4().hex[:12]}{_TMP_SUFFIX}")
+    tmp = final.with_name(f".{final.name}.{uuid.uuid4().hex[:_TMP_TAG]}{_TMP_SUFFIX}")
     # O_EXCL guarantees we never clobber someone else's file; mode 0o666 is
     # filtered by the umask, giving the same permissions as a plain open().
     os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
@@ -74,3 +76,16 @@ def atomic_write_text(path: str | os.PathLike[str], text: str, encoding: str = "
     """Atomically replace the file at ``path`` with ``text``."""
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding=encoding)
+
+
+def remove_temporaries(directory: str | os.PathLike[str], names: str) -> list[Path]:
+    """Remove the temporary files that atomic_path left in `directory` for final names
+    matching the regular expression `names` (writes cut short by SIGKILL or a lost node,
+    whose temporaries can be as large as the file). Returns the paths removed."""
+    pattern = re.compile(rf"\.(?:{names})\.[0-9a-f]{{{_TMP_TAG}}}{re.escape(_TMP_SUFFIX)}")
+    removed = []
+    for path in Path(directory).iterdir():
+        if pattern.fullmatch(path.name) and path.is_file():
+            path.unlink(missing_ok=True)
+            removed.append(path)
+    return removed

@@ -8,7 +8,7 @@ from collections.abc import Iterable, Mapping
 import numpy as np
 
 from ..particles import ParticleStore
-from .environment import launched_ranks, threads_per_rank
+from .environment import end_with_workflow, launched_ranks, threads_per_rank
 
 
 class SerialSync:
@@ -86,4 +86,4 @@ def make_sync(domain, support: float, block: Mapping) -> SerialSync:
     )  # fmt: skip
 
 
-__all__ = ["SerialSync", "launched_ranks", "make_sync", "threads_per_rank"]
+__all__ = ["SerialSync", "end_with_workflow", "launched_ranks", "make_sync", "threads_per_rank"]

@@ -3,8 +3,13 @@ this rank may use. Read from the environment, so that a serial run never imports
 
 from __future__ import annotations
 
+import ctypes
 import logging
 import os
+import select
+import signal
+import socket
+import threading
 
 log = logging.getLogger(__name__)
 
@@ -13,6 +18,9 @@ log = logging.getLogger(__name__)
 # the tasks of this step).
 _SIZE_VARIABLES = ("PMI_SIZE", "OMPI_COMM_WORLD_SIZE", "MV2_COMM_WORLD_SIZE", "PMIX_SIZE")
 FORCE_VARIABLE = "JETSPH_MPI"  # "1": use MPI even where no launcher variable is seen
+# "host:pid" of the workflow (snakemake) that started this job: the job ends when it does.
+WORKFLOW_VARIABLE = "JETSPH_WORKFLOW"
+_PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
 
 def launched_ranks() -> int:
@@ -78,3 +86,42 @@ def threads_per_rank(requested: int | str, numba_threads: int) -> int:
         )  # fmt: skip
         threads = cores
     return threads
+
+
+def end_with_workflow() -> None:
+    """End this process (SIGTERM) when the workflow named by JETSPH_WORKFLOW ends.
+
+    A job must not outlive the workflow that started it: after a SIGKILL of snakemake its
+    rerun would start the same job again beside the orphan, two writers of one output.
+    The workflow is watched through a pidfd (Linux >= 5.3) by a thread that sleeps in
+    select() until it ends (no polling); where there is none and the workflow is this
+    process's parent, the parent-death signal (prctl PR_SET_PDEATHSIG) does it. A workflow
+    of another host (a batch job) is not watched: there the scheduler ends the jobs.
+    Every rank of an MPI run watches it, so that all end together.
+    """
+    host, _, pid = os.environ.get(WORKFLOW_VARIABLE, "").rpartition(":")
+    if not pid.isdigit() or host != socket.gethostname():
+        return
+    try:
+        fd = os.pidfd_open(int(pid))
+    except ProcessLookupError:
+        _workflow_ended(int(pid))
+        return
+    except (AttributeError, OSError):  # no pidfd here
+        if int(pid) == os.getppid():
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
+            if os.getppid() != int(pid):  # it ended before the prctl
+                _workflow_ended(int(pid))
+        return
+
+    def wait() -> None:
+        select.select([fd], [], [])
+        _workflow_ended(int(pid))
+
+    threading.Thread(target=wait, name="workflow-watch", daemon=True).start()
+
+
+def _workflow_ended(pid: int) -> None:
+    log.error("the workflow (pid %d) that started this job has ended: stopping", pid)
+    os.kill(os.getpid(), signal.SIGTERM)
