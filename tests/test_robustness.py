@@ -192,3 +192,28 @@ def test_temporaries_of_interrupted_writes_are_removed_on_start_and_restart(tmp_
         print(f"restart={restart}: left {left}")
         assert left == sorted(others)
         assert "removed 4 temporary files of interrupted writes" in capsys.readouterr().err
+
+
+def limit_file_size() -> None:
+    """In the child: files may not grow beyond 16 kB (writes past it fail with EFBIG, as
+    they would with ENOSPC on a full disk; SIGXFSZ ignored so that the write returns)."""
+    import resource
+
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (16_000, 16_000))
+
+
+def test_a_full_disk_is_one_line_naming_the_file(tmp_path):
+    """Before: a dozen 'Exception ignored in h5py ... __dealloc__' tracebacks from HDF5, at
+    times a segmentation fault, or 'cannot read or write a file' without its name."""
+    config = write_config(tmp_path, time={"end": 0.002}, output={"snapshot_interval": 0.001})
+    done = subprocess.run(
+        [sys.executable, "-m", "jetsph.cli", "-q", "run", str(config)],
+        capture_output=True, text=True, timeout=120, preexec_fn=limit_file_size,
+    )  # fmt: skip
+    print(done.returncode, done.stderr)
+    assert done.returncode == EXIT_INPUT
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in done.stderr
+    assert f"cannot read or write {tmp_path / 'out' / 'snapshot_00000000.h5'}" in lines[0]
+    assert not list((tmp_path / "out").glob(".*.tmp")), "the temporary file was left behind"

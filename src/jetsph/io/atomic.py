@@ -5,7 +5,12 @@ Files are written to a hidden temporary file in the destination directory
 the final name with :func:`os.replace`, which is atomic on POSIX and Windows.
 Readers therefore see either the complete old file or the complete new one,
 never a partial write. If writing fails the temporary file is removed and any
-existing file at the destination is left untouched.
+existing file at the destination is left untouched, and the OSError names the file.
+
+HDF5 files (`atomic_h5`) are built in memory and written with plain writes: HDF5 itself
+never writes to the disk, so a full disk is one OSError naming the file, not HDF5's errors
+at every object it frees (and at times a crash on closing a file it could not write). The
+price is one in-memory image of the file while it is written.
 """
 
 from __future__ import annotations
@@ -18,7 +23,9 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-__all__ = ["atomic_path", "atomic_write_text", "remove_temporaries"]
+import h5py
+
+__all__ = ["atomic_h5", "atomic_path", "atomic_write_text", "remove_temporaries"]
 
 logger = logging.getLogger(__name__)
 
@@ -65,11 +72,37 @@ def atomic_path(final_path: str | os.PathLike[str]) -> Iterator[Path]:
         yield tmp
         _fsync_file(tmp)
         os.replace(tmp, final)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        if exc.filename is None:  # e.g. ENOSPC from a write: say which file it was
+            raise OSError(exc.errno, exc.strerror or str(exc), str(final)) from exc
+        raise
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
     _fsync_dir(final.parent)
     logger.debug("atomically wrote %s", final)
+
+
+@contextmanager
+def atomic_h5(final_path: str | os.PathLike[str]) -> Iterator[h5py.File]:
+    """Yield a new, empty HDF5 file (in memory) whose contents replace ``final_path`` on
+    success, atomically as atomic_path does."""
+    final = Path(final_path)
+    f = h5py.File(f"{final.name}.{uuid.uuid4().hex}", "w", driver="core", backing_store=False)
+    try:
+        yield f
+        f.flush()
+        image = memoryview(f.id.get_file_image())
+    finally:
+        f.close()
+    with atomic_path(final) as tmp:
+        fd = os.open(tmp, os.O_WRONLY)
+        try:
+            while image:
+                image = image[os.write(fd, image) :]
+        finally:
+            os.close(fd)
 
 
 def atomic_write_text(path: str | os.PathLike[str], text: str, encoding: str = "utf-8") -> None:

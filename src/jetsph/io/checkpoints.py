@@ -25,7 +25,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from .atomic import atomic_path
+from .atomic import atomic_h5
 
 __all__ = [
     "FORMAT_VERSION",
@@ -125,7 +125,7 @@ def save_checkpoint(
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     path = checkpoint_path(directory, step)
-    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
+    with atomic_h5(path) as f:
         f.attrs["format"] = _FORMAT_NAME
         f.attrs["format_version"] = np.int64(FORMAT_VERSION)
         f.attrs["step"] = np.int64(step)

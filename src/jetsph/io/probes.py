@@ -16,7 +16,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from .atomic import atomic_path
+from .atomic import atomic_h5
 
 PROBE_FILE = "probes.h5"
 GROUP = "probes"
@@ -88,7 +88,7 @@ def write_probe_file(
 ) -> Path:
     """Write the probe file layout of this module atomically (no checks: see
     jetsph.analysis.load_probes for those)."""
-    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
+    with atomic_h5(path) as f:
         g = f.create_group(GROUP)
         g.attrs["names"] = np.array(list(names), dtype=h5py.string_dtype())
         g.attrs["sample_interval"] = float(sample_interval)

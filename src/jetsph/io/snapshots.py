@@ -30,7 +30,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from .atomic import atomic_path, atomic_write_text
+from .atomic import atomic_h5, atomic_write_text
 
 __all__ = ["SnapshotWriter", "read_snapshot"]
 
@@ -206,7 +206,7 @@ class SnapshotWriter:
         attrs = attrs or {}
         _check_attrs(attrs)
         path = self.path_for(step)
-        with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
+        with atomic_h5(path) as f:
             f.attrs["time"] = np.float64(time)
             f.attrs["step"] = np.int64(step)
             f.attrs["n_particles"] = np.int64(n)
