@@ -161,23 +161,31 @@ def test_walls_cross_viscosity_and_slice_corrections_agree_bitwise_on_three_rank
     assert_bitwise(out[1], out[3], "Cross channel in the slice, 3 ranks")
 
 
-def test_probes_on_three_ranks_equal_the_serial_ones_to_round_off(tmp_path):
-    """Probe sums are added over the ranks, so their order differs: round-off, not bits."""
-    from jetsph.analysis import load_probes
+def test_probes_h5_is_the_same_to_the_bit_on_one_two_and_three_ranks(tmp_path):
+    """The root adds every rank's probe terms in one canonical order (kernels/probes.py).
+    Before: the ranks' partial sums were added, and 27 of 48 pressure samples differed in
+    the last bit on 2 ranks (already at t = 0)."""
+    import h5py
 
     probes = {"interval": 0.001, "phase": "fluid", "points": [[0.25, 0.25], [0.5, 0.7]],
+              "lines": [{"start": [0.05, 0.5], "step": [0.1, 0.0], "count": 10}],
               "fields": ["u", "v", "p"]}  # fmt: skip
     data = {}
-    for ranks in (1, 3):
+    for ranks in (1, 2, 3):
         directory = tmp_path / str(ranks)
         directory.mkdir()
         run(ranks, "run", str(write_config(directory, "taylor_green", 24, 200, probes=probes)))
-        data[ranks] = load_probes(directory / "out" / "probes.h5")
-    for name in ("u", "v", "p"):
-        a, b = data[1].fields[name], data[3].fields[name]
-        err = np.abs(a - b).max() / np.abs(a).max()
-        print(f"probe {name}: relative difference {err:.2e} over {a.size} samples")
-        assert a.shape == b.shape and err < 1e-12
+        with h5py.File(directory / "out" / "probes.h5") as f:
+            data[ranks] = {name: f[name][...] for name in _datasets(f)}
+    assert "probes/fields/p" in data[1] and data[1]["probes/time"].size > 10
+    for ranks in (2, 3):
+        assert_bitwise(data[1], data[ranks], f"probes.h5 {ranks} ranks")
+
+
+def _datasets(f) -> list[str]:
+    names = []
+    f.visititems(lambda name, obj: names.append(name) if hasattr(obj, "shape") else None)
+    return names
 
 
 def test_a_failure_on_one_rank_stops_every_rank_with_its_diagnosis(tmp_path):

@@ -10,7 +10,7 @@ import numpy as np
 from .config import ConfigError
 from .domain import Domain
 from .io.probes import ProbeRecorder
-from .kernels.probes import probe_sums
+from .kernels.probes import ordered_probe_sums, probe_terms
 from .neighbours import NeighbourSearch
 from .parallel import SerialSync
 from .particles import ParticleStore
@@ -65,8 +65,9 @@ class ProbeSampler:
     def sample(self, t: float) -> None:
         """Record the probes on the current state (the store sorted by the last search).
 
-        Each rank sums over the particles it owns (halo copies are skipped), the ranks add
-        their sums, and only then are the sums divided."""
+        A collective under MPI. Each rank lists the terms of the particles it owns (halo
+        copies are skipped); the root adds them in the canonical order of kernels/probes.py,
+        so that the samples are the same to the bit on any rank count, and records them."""
         s, ns, g = self.store, self.search, self.search.grid
         if self._values.shape[1] < s.n:
             self._values = np.empty((len(self.fields), s.capacity))
@@ -76,13 +77,23 @@ class ProbeSampler:
         owner = s.get("owner", _NO_OWNER)
         px = self.position[:, 0].copy()
         py = self.position[:, 1].copy()
-        probe_sums(
+        terms = probe_terms(
             px, py, s["x"], s["y"], s["vol"], s["kind"], s["phase"], self.signal_phase,
-            values, owner, self.sync.rank, ns.cell_start, g.origin[0], g.origin[1], 1.0 / g.cell[0],
-            1.0 / g.cell[1], g.shape[0], g.shape[1], ns.period_x, ns.period_y, 1.0 / ns.h,
-            ns.support, self._sums,
+            values, owner, self.sync.rank, s["gid"], ns.cell_start, g.origin[0], g.origin[1],
+            1.0 / g.cell[0], 1.0 / g.cell[1], g.shape[0], g.shape[1], ns.period_x,
+            ns.period_y, 1.0 / ns.h, ns.support,
         )  # fmt: skip
-        self.sync.sum_array(self._sums)
+        names = ("probe", "slot", "gid", "weight", "signal")
+        local = dict(zip(names, terms[:5], strict=True))
+        local["values"] = terms[5].T  # one row per term, as concatenate joins them
+        every = self.sync.concatenate(local)
+        if every is None:
+            return
+        order = np.lexsort((every["gid"], every["slot"], every["probe"]))
+        ordered_probe_sums(
+            order, every["probe"], every["weight"], every["signal"],
+            np.ascontiguousarray(every["values"].T), self._sums,
+        )  # fmt: skip
         weight = self._sums[:, 0]
         with np.errstate(invalid="ignore", divide="ignore"):
             fraction = np.where(weight > 0, self._sums[:, 1] / weight, 0.0)

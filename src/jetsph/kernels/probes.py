@@ -3,45 +3,71 @@
 For a probe at r_p, over the fluid particles b within the support (walls excluded):
   S_0 = sum_b V_b W(r_p - r_b),  S_c = sum_b V_b c_b W,  S_f = sum_b V_b f_b W,
 with c_b = 1 on the signal phase. The fraction of the signal phase is S_c / S_0 and a field
-value S_f / S_0 (the Shepard-normalised Eq. 4). The sums are returned, not the ratios, so
-that ranks of a decomposed run can add theirs before dividing.
+value S_f / S_0 (the Shepard-normalised Eq. 4).
+
+The sums are made in two steps so that they do not depend on the rank count: each rank lists
+the terms of its own particles (`probe_terms`: probe, the rank of the particle's cell in the
+scan around the probe, global id, V_b W, c_b, f_b), and the root adds all terms in one
+canonical order, (probe, cell rank, global id) (`ordered_probe_sums`). On one rank that is
+the order of the scan itself (the store is sorted by cell and global id); on several it is
+the same order, because every rank uses the same cell grid.
 """
 
-from numba import njit, prange
+import numpy as np
+from numba import njit
 
 from .capabilities import has_fluid_state
 from .cells import CELL_REACH, wrap_delta
 from .quintic import w_value
 
 
-@njit(parallel=True, cache=True)
-def probe_sums(
-    px, py, x, y, vol, kind, phase, signal_phase, values, owner, rank, cell_start, origin_x,
-    origin_y,
-    inv_cell_x, inv_cell_y, nx, ny, period_x, period_y, inv_h, support, sums,
+@njit(cache=True)
+def probe_terms(
+    px, py, x, y, vol, kind, phase, signal_phase, values, owner, rank, gid, cell_start,
+    origin_x, origin_y, inv_cell_x, inv_cell_y, nx, ny, period_x, period_y, inv_h, support,
 ):  # fmt: skip
-    """sums[p] = (S_0, S_c, S_f for each row of `values`) of probe p (see module doc).
+    """The terms of the probe sums from this rank's particles (owner[k] == rank; an empty
+    owner array means all), as (probe, cell rank, gid, weight V_b W, signal c_b, values
+    (F, n) f_b). The store must be sorted by cell (cell_start from the last search)."""
+    grid = (origin_x, origin_y, inv_cell_x, inv_cell_y, nx, ny, period_x, period_y)
+    store = (x, y, vol, kind, phase, signal_phase, values, owner, rank, gid, cell_start)
+    terms = _empty_terms(0, values.shape[0])
+    n = _scan(px, py, store, grid, inv_h, support, terms, False)
+    terms = _empty_terms(n, values.shape[0])
+    _scan(px, py, store, grid, inv_h, support, terms, True)
+    return terms
 
-    The store must be sorted by cell (cell_start from the last neighbour search). Under
-    MPI only the rank's own particles count (owner[k] == rank); an empty owner array means
-    all of them.
-    """
+
+@njit(cache=True)
+def _empty_terms(n, nf):
+    return (
+        np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64),
+        np.empty(n), np.empty(n, dtype=np.bool_), np.empty((nf, n)),
+    )  # fmt: skip
+
+
+@njit(cache=True)
+def _scan(px, py, store, grid, inv_h, support, terms, fill):
+    """Count the terms (fill false) or write them into `terms` (fill true)."""
+    x, y, vol, kind, phase, signal_phase, values, owner, rank, gid, cell_start = store
+    origin_x, origin_y, inv_cell_x, inv_cell_y, nx, ny, period_x, period_y = grid
+    t_probe, t_slot, t_gid, t_weight, t_signal, t_values = terms
     check_owner = owner.shape[0] > 0
     inv_h2 = inv_h * inv_h
     support2 = support * support
-    nf = values.shape[0]
-    for p in prange(px.shape[0]):
-        for j in range(2 + nf):
-            sums[p, j] = 0.0
+    n = 0
+    for p in range(px.shape[0]):
         cx = int((px[p] - origin_x) * inv_cell_x)
         cy = int((py[p] - origin_y) * inv_cell_y)
+        slot = -1  # the rank of the cell in the scan: the scan order of one rank
         for oy in range(-CELL_REACH, CELL_REACH + 1):
-            gy = cy + oy
-            if period_y > 0.0:
-                gy %= ny
-            elif gy < 0 or gy >= ny:
-                continue
             for ox in range(-CELL_REACH, CELL_REACH + 1):
+                slot += 1
+                gy = cy + oy
+                if period_y > 0.0:
+                    gy %= ny
+                elif gy < 0 or gy >= ny:
+                    continue
                 gx = cx + ox
                 if period_x > 0.0:
                     gx %= nx
@@ -56,9 +82,29 @@ def probe_sums(
                     r2 = dx * dx + dy * dy
                     if r2 >= support2:
                         continue
-                    w = vol[k] * w_value(r2**0.5 * inv_h, inv_h2)
-                    sums[p, 0] += w
-                    if phase[k] == signal_phase:
-                        sums[p, 1] += w
-                    for j in range(nf):
-                        sums[p, 2 + j] += w * values[j, k]
+                    if fill:
+                        t_probe[n] = p
+                        t_slot[n] = slot
+                        t_gid[n] = gid[k]
+                        t_weight[n] = vol[k] * w_value(r2**0.5 * inv_h, inv_h2)
+                        t_signal[n] = phase[k] == signal_phase
+                        for j in range(values.shape[0]):
+                            t_values[j, n] = values[j, k]
+                    n += 1
+    return n
+
+
+@njit(cache=True)
+def ordered_probe_sums(order, probe, weight, signal, values, sums):
+    """sums[p] = (S_0, S_c, S_f for each row of `values`) of probe p, adding the terms in
+    the given order (see the module doc), one after the other."""
+    nf = values.shape[0]
+    sums[:] = 0.0
+    for i in order:
+        p = probe[i]
+        w = weight[i]
+        sums[p, 0] += w
+        if signal[i]:
+            sums[p, 1] += w
+        for j in range(nf):
+            sums[p, 2 + j] += w * values[j, i]

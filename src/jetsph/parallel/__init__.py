@@ -40,6 +40,11 @@ class SerialSync:
         order = np.argsort(store["gid"], kind="stable")
         return {name: store[name][order] for name in (*names, "gid")}
 
+    def concatenate(self, arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray] | None:
+        """Each named array of every rank, joined along the first axis in rank order, on
+        the root (None elsewhere); a collective."""
+        return dict(arrays)
+
     def check_count(self, store: ParticleStore) -> None:
         """No particle can be lost to a migration here."""
 

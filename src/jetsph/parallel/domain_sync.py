@@ -263,6 +263,14 @@ class DomainSync:
         order = np.argsort(merged["gid"], kind="stable")
         return {k: v[order] for k, v in merged.items()}
 
+    def concatenate(self, arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray] | None:
+        """Each named array of every rank, joined along the first axis in rank order, on
+        the root (None elsewhere)."""
+        pieces = self.comm.gather(dict(arrays), root=0)
+        if not self.is_root:
+            return None
+        return {k: np.concatenate([p[k] for p in pieces]) for k in arrays}
+
     def check_count(self, store: ParticleStore) -> None:
         """Migration keeps every particle exactly once: the owned counts add up."""
         total = self.sum(int(np.count_nonzero(self.owned(store))))
