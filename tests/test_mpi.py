@@ -205,39 +205,29 @@ def test_an_output_error_on_the_root_does_not_leave_the_others_waiting(tmp_path)
     assert "cannot read or write" in done.stderr
 
 
-def descendants(pid: int) -> list[int]:
-    """Processes below pid (from /proc)."""
-    children: dict[int, list[int]] = {}
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
-    out, todo = [], [pid]
-    while todo:
-        for child in children.get(todo.pop(), []):
-            out.append(child)
-            todo.append(child)
-    return out
+def start_long_run(tmp_path: Path, **run_block) -> tuple[subprocess.Popen, int, Path]:
+    """A 2-rank run that would take hours, once it is in the time loop: its first checkpoint
+    is written (the run's own signal, no sleep). Returns it, the pid of rank 0 (from the lock
+    file of the output directory) and its stderr file."""
+    config = write_config(
+        tmp_path, "taylor_green", 24, 10**7, time={"end": 1.0e4},
+        output={"checkpoint_interval": 1.0e-3}, run=run_block,
+    )  # fmt: skip
+    log = tmp_path / "stderr"
+    proc = subprocess.Popen(launch(2, "run", str(config)), stderr=log.open("w"))
+    out = tmp_path / "out"
+    deadline = time.monotonic() + 120
+    while not any(out.glob("checkpoint_*.h5")):
+        assert proc.poll() is None, "the run ended before it could be interrupted"
+        assert time.monotonic() < deadline, "the run wrote no checkpoint in 120 s"
+        time.sleep(0.05)
+    return proc, json.loads((out / ".jetsph.lock").read_text())["pid"], log
 
 
 def test_a_rank_that_dies_ends_the_run_instead_of_hanging(tmp_path):
-    # Long enough to be running when a rank is killed (the run alone would take hours).
-    config = write_config(tmp_path, "taylor_green", 24, 10**7, time={"end": 1.0e4})
-    log = (tmp_path / "stderr").open("w")
-    proc = subprocess.Popen(launch(2, "run", str(config)), stderr=log)
+    proc, root, _ = start_long_run(tmp_path)
     try:
-        deadline = time.monotonic() + 60
-        ranks = []
-        while len(ranks) < 2 and time.monotonic() < deadline:
-            time.sleep(0.5)
-            ranks = [p for p in descendants(proc.pid)
-                     if b"jetsph.cli" in Path(f"/proc/{p}/cmdline").read_bytes()]  # fmt: skip
-        assert len(ranks) == 2, "the two ranks did not start"
-        time.sleep(3)  # let them get into the time loop
-        assert proc.poll() is None, "the run ended before a rank could be killed"
-        os.kill(ranks[-1], signal.SIGKILL)
+        os.kill(root, signal.SIGKILL)
         code = proc.wait(timeout=60)
     finally:
         if proc.poll() is None:
@@ -245,6 +235,27 @@ def test_a_rank_that_dies_ends_the_run_instead_of_hanging(tmp_path):
             pytest.fail("the run hung after a rank died")
     print(f"mpiexec exited with {code} after a rank was killed")
     assert code != 0
+
+
+def test_a_stopped_rank_is_named_by_the_watchdog_and_the_job_ends(tmp_path):
+    """SIGSTOP of one of 2 ranks: before, the other waited at its next sync point forever
+    (busy, the log silent). Now it waits run.collective_timeout, asks the others, names the
+    one that does not answer and aborts the job."""
+    proc, root, log = start_long_run(tmp_path, collective_timeout=2.0)
+    os.kill(root, signal.SIGSTOP)
+    try:
+        code = proc.wait(timeout=120)
+    except subprocess.TimeoutExpired:
+        code = None
+    finally:
+        os.kill(root, signal.SIGCONT) if proc.poll() is None else None
+        proc.kill()
+        proc.wait()
+    text = log.read_text()
+    print(text[-1500:])
+    assert code is not None, "the job hung with a stopped rank"
+    assert code != 0
+    assert "rank 1 waited 2 s" in text and "for rank 0, which did not answer" in text
 
 
 def test_verification_refuses_several_ranks_on_every_rank():

@@ -101,8 +101,9 @@ class Simulation:
         models = self.setup.models
         run = config["run"]
         self.sync = make_sync(
-            self.setup.domain, SUPPORT_RADIUS * self.setup.dx, run["decomposition"]
-        )
+            self.setup.domain, SUPPORT_RADIUS * self.setup.dx, run["decomposition"],
+            run["collective_timeout"],
+        )  # fmt: skip
         specs = list(CORE_FIELDS) + ([OWNER] if self.sync.size > 1 else [])
         for model in models:
             specs.extend(model.fields())

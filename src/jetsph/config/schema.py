@@ -495,6 +495,16 @@ RUN_SCHEMA: dict[str, Any] = {
                         },
                     },
                 },
+                "collective_timeout": {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "default": 300.0,
+                    "description": (
+                        "MPI runs: seconds a rank may wait at a sync point before the job is"
+                        " aborted naming the ranks it waited for (a stopped, hung or lost"
+                        " rank), > 0"
+                    ),
+                },
                 "progress_interval": {
                     "type": "number",
                     "minimum": 0,

@@ -69,10 +69,11 @@ class SerialSync:
         return None
 
 
-def make_sync(domain, support: float, block: Mapping) -> SerialSync:
+def make_sync(domain, support: float, block: Mapping, timeout: float = 300.0) -> SerialSync:
     """SerialSync for one rank; DomainSync over MPI_COMM_WORLD when launched on several.
 
-    `block` is the config's run.decomposition (method, rebalance_interval, imbalance).
+    `block` is the config's run.decomposition (method, rebalance_interval, imbalance);
+    `timeout` its run.collective_timeout (the watchdog's limit on a wait, seconds).
     """
     if launched_ranks() <= 1:
         return SerialSync()
@@ -87,7 +88,7 @@ def make_sync(domain, support: float, block: Mapping) -> SerialSync:
     hi = [domain.hi[a] if domain.periodic[a] else domain.hi[a] + domain.margin for a in range(2)]
     return DomainSync(
         comm, ((lo[0], hi[0]), (lo[1], hi[1])), (domain.period(0), domain.period(1)), support,
-        block["method"], block["rebalance_interval"], block["imbalance"],
+        block["method"], block["rebalance_interval"], block["imbalance"], timeout,
     )  # fmt: skip
 
 

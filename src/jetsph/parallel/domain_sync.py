@@ -20,12 +20,14 @@ rebalance may a particle move to any rank; that step uses one Alltoallv.
 from __future__ import annotations
 
 import logging
-from collections.abc import Iterable, Mapping
+import pickle
+from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 
 from ..particles import ParticleStore
 from .decomposition import Decomposition, bisect
+from .watchdog import Watchdog
 
 log = logging.getLogger(__name__)
 
@@ -46,6 +48,7 @@ class DomainSync:
         method: str = "rcb",
         rebalance_interval: int = 100,
         imbalance: float = 0.05,
+        timeout: float = 300.0,
     ):
         from mpi4py import MPI  # only MPI runs import it
 
@@ -72,6 +75,7 @@ class DomainSync:
         self._halo_sum = 0
         self.migrated = 0  # particles received from other ranks' boxes
         self.rebalances = 0
+        self.watchdog = Watchdog(comm, timeout)  # every wait below has a deadline
 
     # -- decomposition --------------------------------------------------------------------
     def _decompose(self, x: np.ndarray, y: np.ndarray, replicated: bool) -> None:
@@ -83,7 +87,7 @@ class DomainSync:
 
     def _add_counts(self, counts: np.ndarray) -> np.ndarray:
         out = np.empty_like(counts)
-        self.comm.Allreduce(counts, out, op=self._mpi.SUM)
+        self._wait([self.comm.Iallreduce(counts, out, op=self._mpi.SUM)], "decomposition")
         return out
 
     def distribute(self, arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -114,8 +118,8 @@ class DomainSync:
         leavers = {int(r): leaving[dest == r] for r in np.unique(dest)}
         # Particles move less than a support per step, so they go to peers, except after a
         # rebalance (or a box thinner than a step): then every rank may send to every rank.
-        far = rebalance or self._waiting(
-            self.comm.allreduce, not set(leavers) <= set(self.peers), op=self._mpi.LOR
+        far = rebalance or bool(
+            self._reduce([not set(leavers) <= set(self.peers)], self._mpi.MAX, "migration")[0]
         )
         arrived = self._route(store, leavers, everywhere=far)
         keep = np.ones(store.n, dtype=bool)
@@ -148,17 +152,51 @@ class DomainSync:
         d = self.decomposition
         return {r: band[d.gap2(r, bx, by) < reach * reach] for r in self.peers}
 
-    def _waiting(self, call, *args, **kwargs):
-        """Run an MPI call, counting its time as waiting (transfer plus the wait for the
-        slowest peer), apart from the local work of the sync points."""
+    def _wait(self, requests: Sequence, what: str) -> None:
+        """Complete non-blocking MPI calls (with the watchdog's deadline), counting the time
+        as waiting (transfer plus the wait for the slowest peer), apart from the local work
+        of the sync points."""
         t0 = self._mpi.Wtime()
-        out = call(*args, **kwargs)
+        self.watchdog.wait(requests, what)
         self.seconds["wait"] += self._mpi.Wtime() - t0
+
+    def _reduce(self, values, op, what: str) -> np.ndarray:
+        """Element-wise reduction of a short list of numbers over the ranks (ints stay
+        int64, floats float64)."""
+        out = np.array(values)
+        if out.dtype.kind in "bui":  # flags and counts: MPI reduces int64, not numpy bools
+            out = out.astype(np.int64)
+        self._wait([self.comm.Iallreduce(self._mpi.IN_PLACE, out, op=op)], what)
         return out
 
+    def _bcast_object(self, value, root: int, what: str):
+        """A picklable value of rank `root` on every rank."""
+        data = pickle.dumps(value) if self.rank == root else b""
+        size = np.array([len(data)], dtype=np.int64)
+        self._wait([self.comm.Ibcast(size, root=root)], what)
+        buf = bytearray(data) if self.rank == root else bytearray(int(size[0]))
+        self._wait([self.comm.Ibcast([buf, self._mpi.BYTE], root=root)], what)
+        return value if self.rank == root else pickle.loads(buf)
+
+    def _gather_objects(self, value, what: str) -> list | None:
+        """The picklable values of every rank, in rank order, on the root (None elsewhere)."""
+        data = pickle.dumps(value)
+        sizes = np.zeros(self.size, dtype=np.int64)
+        self._wait([self.comm.Igather(np.array([len(data)], dtype=np.int64), sizes)], what)
+        if not self.is_root:
+            self._wait([self.comm.Igatherv([data, self._mpi.BYTE], None)], what)
+            return None
+        buf = bytearray(int(sizes.sum()))
+        displ = np.concatenate(([0], np.cumsum(sizes)[:-1]))
+        self._wait(
+            [self.comm.Igatherv([data, self._mpi.BYTE], [buf, (sizes, displ), self._mpi.BYTE])],
+            what,
+        )
+        view = memoryview(buf)
+        return [pickle.loads(view[d : d + n]) for d, n in zip(displ, sizes, strict=True)]
+
     def _unbalanced(self, n: int) -> bool:
-        most = self.comm.allreduce(n, op=self._mpi.MAX)
-        total = self.comm.allreduce(n, op=self._mpi.SUM)
+        most, total = self._reduce([n], self._mpi.MAX, "rebalance")[0], self.sum(n)
         return most > (1.0 + self.imbalance) * total / self.size
 
     def _route(
@@ -176,17 +214,17 @@ class DomainSync:
                 packed[r][:, f] = store[name][idx]  # ints are exact in float64 below 2^53
         if everywhere:
             return self._alltoallv(packed, width)
-        mpi, comm = self._mpi, self.comm
+        comm = self.comm
         counts = {r: np.zeros(1, dtype=np.int64) for r in self.peers}
         requests = [comm.Irecv(counts[r], source=r, tag=1) for r in self.peers]
         sizes = [np.array([packed[r].shape[0] if r in packed else 0]) for r in self.peers]
         requests += [comm.Isend(n, dest=r, tag=1) for r, n in zip(self.peers, sizes, strict=True)]
-        self._waiting(mpi.Request.Waitall, requests)
+        self._wait(requests, "migration/halo counts")
         inbox = {r: np.empty((int(counts[r][0]), width)) for r in self.peers}
         requests = [comm.Irecv(inbox[r], source=r, tag=2) for r in self.peers]
         empty = np.empty((0, width))
         requests += [comm.Isend(packed.get(r, empty), dest=r, tag=2) for r in self.peers]
-        self._waiting(mpi.Request.Waitall, requests)
+        self._wait(requests, "migration/halo rows")
         return np.concatenate([inbox[r] for r in self.peers] or [empty])
 
     def _alltoallv(self, packed: Mapping[int, np.ndarray], width: int) -> np.ndarray:
@@ -195,15 +233,14 @@ class DomainSync:
             counts[r] = rows.shape[0]
         flat = np.concatenate([packed[r] for r in sorted(packed)] or [np.empty((0, width))])
         incoming = np.empty(self.size, dtype=np.int64)
-        self._waiting(self.comm.Alltoall, counts, incoming)
+        self._wait([self.comm.Ialltoall(counts, incoming)], "rebalance counts")
         received = np.empty((int(incoming.sum()), width))
         displ = np.concatenate(([0], np.cumsum(counts)[:-1])) * width
         rdispl = np.concatenate(([0], np.cumsum(incoming)[:-1])) * width
         dtype = self._mpi.DOUBLE
-        self._waiting(
-            self.comm.Alltoallv,
+        self._wait([self.comm.Ialltoallv(
             [flat, (counts * width, displ), dtype], [received, (incoming * width, rdispl), dtype],
-        )  # fmt: skip
+        )], "rebalance rows")  # fmt: skip
         return received
 
     def index_halo(self, store: ParticleStore) -> None:
@@ -241,7 +278,7 @@ class DomainSync:
                 np.take(store[name], idx, out=buf[f])
             outbox.append(buf)
             requests.append(self.comm.Isend(buf, dest=r, tag=7))
-        self._waiting(self._mpi.Request.Waitall, requests)
+        self._wait(requests, "halo exchange")
         for r, buf in inbox.items():
             for f, name in enumerate(fields):
                 store[name][self._recv[r]] = buf[f]
@@ -256,7 +293,7 @@ class DomainSync:
         """The named fields of all particles on the root, in global-id order (None elsewhere)."""
         own = self.owned(store)
         local = {name: store[name][own] for name in (*names, "gid")}
-        pieces = self.comm.gather(local, root=0)
+        pieces = self._gather_objects(local, "gather")
         if not self.is_root:
             return None
         merged = {k: np.concatenate([p[k] for p in pieces]) for k in local}
@@ -266,7 +303,7 @@ class DomainSync:
     def concatenate(self, arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray] | None:
         """Each named array of every rank, joined along the first axis in rank order, on
         the root (None elsewhere)."""
-        pieces = self.comm.gather(dict(arrays), root=0)
+        pieces = self._gather_objects(dict(arrays), "gather")
         if not self.is_root:
             return None
         return {k: np.concatenate([p[k] for p in pieces]) for k in arrays}
@@ -278,27 +315,27 @@ class DomainSync:
             raise RuntimeError(f"particle count {total} after migration, expected {self.total}")
 
     def max(self, *values: float) -> tuple[float, ...]:
-        out = np.array(values, dtype=np.float64)
-        self.comm.Allreduce(self._mpi.IN_PLACE, out, op=self._mpi.MAX)
+        out = self._reduce(np.array(values, dtype=np.float64), self._mpi.MAX, "maximum")
         return tuple(float(v) for v in out)
 
     def sum(self, value):
-        return self.comm.allreduce(value, op=self._mpi.SUM)
+        return self._reduce([value], self._mpi.SUM, "sum")[0].item()
 
     def sum_array(self, values: np.ndarray) -> None:
         """Add an array over the ranks, in place."""
-        self.comm.Allreduce(self._mpi.IN_PLACE, values, op=self._mpi.SUM)
+        self._wait([self.comm.Iallreduce(self._mpi.IN_PLACE, values, op=self._mpi.SUM)], "sum")
 
     def first_failure(self, failure: BaseException | None) -> BaseException | None:
         """The failure of the lowest rank that has one, on every rank (None if none has)."""
-        flags = self.comm.allgather(failure is not None)
-        if not any(flags):
+        flags = np.zeros(self.size, dtype=np.int64)
+        mine = np.array([failure is not None], dtype=np.int64)
+        self._wait([self.comm.Iallgather(mine, flags)], "health verdict")
+        if not flags.any():
             return None
-        source = flags.index(True)
-        return self.comm.bcast(failure, root=source)
+        return self._bcast_object(failure, int(np.argmax(flags)), "health verdict")
 
     def bcast(self, value):
-        return self.comm.bcast(value, root=0)
+        return self._bcast_object(value, 0, "broadcast")
 
     def stats(self, store: ParticleStore) -> list[dict] | None:
         """Per rank (on the root): particles owned, mean halo copies per step, particles
@@ -308,7 +345,7 @@ class DomainSync:
             "halo_mean": self._halo_sum / max(self._calls, 1), "migrated": self.migrated,
             "rebalances": self.rebalances, **{f"{k}_s": v for k, v in self.seconds.items()},
         }  # fmt: skip
-        return self.comm.gather(mine, root=0)
+        return self._gather_objects(mine, "statistics")
 
 
 def _compact(store: ParticleStore, keep: np.ndarray) -> None:
