@@ -4,7 +4,7 @@ VENV ?= .venv
 SCALE ?= demo
 BIN := $(VENV)/bin
 
-.PHONY: venv demo scenes test lint verify bench bench-peer stability clean
+.PHONY: venv demo scenes test lint verify verify-claimed bench bench-peer stability clean
 
 $(BIN)/jetsph: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,9 @@ test: venv            ## lint and the test suite
 
 verify: venv          ## the verification suite over the full resolution ladders
 	$(BIN)/jetsph verify --csv results/verification.csv
+
+verify-claimed: venv  ## the claimed rungs the test suite leaves out (pytest's slow tier)
+	$(BIN)/python -m pytest -q -s -m slow tests/test_verification.py
 
 stability: venv       ## the stability map alone (docs/stability.md); SCALE=smoke for the 2-min one
 	$(BIN)/snakemake --cores 2 --configfile config/config.yaml config/stability.yaml --config scale=$(SCALE)

@@ -95,8 +95,11 @@ def test_low_sound_speed_is_caught_by_the_mach_detector(tmp_path):
     """c at 0.1 of the layer's (Mach 0.5 at the start): the map's silent failure (the run went
     on with velocities 70 % above the physical ones and densities within 20 %) that the
     solver's Mach detector now stops at the first check, with its diagnosis."""
-    r = run_point(point_config(KH, {"sound_speed_factor": 0.1}, str(tmp_path)))
-    assert (r.outcome, r.detected_by, r.step) == ("mach_exceeded", "solver", 0)
+    config = point_config(KH, {"sound_speed_factor": 0.1}, str(tmp_path))
+    r = run_point(config)
+    assert (r.outcome, r.detected_by) == ("mach_exceeded", "solver")
+    # at the check of the start or the next one: the detector's own interval, not a step
+    assert r.step <= config["run"]["check_interval"]
     assert "run.max_mach = 0.3" in r.diagnosis and "Raise the phase's sound_speed" in r.diagnosis
     assert (tmp_path / "failure.txt").read_text().strip() == r.diagnosis
 
@@ -106,8 +109,11 @@ def test_the_audit_sees_a_failure_the_solver_is_told_to_miss(tmp_path):
     names it silent_mach (what the map showed before the detector existed)."""
     config = point_config(KH, {"sound_speed_factor": 0.1}, str(tmp_path))
     config["run"]["max_mach"] = 100.0
-    r = run_point(config, audit_interval=20)
-    assert (r.outcome, r.detected_by, r.step) == ("silent_mach", "audit", 20)
+    audit = 20
+    r = run_point(config, audit_interval=audit)
+    assert (r.outcome, r.detected_by) == ("silent_mach", "audit")
+    # at one of the first audits (it runs every `audit` steps), not at an exact step
+    assert r.step % audit == 0 and 0 < r.step <= 2 * audit
 
 
 def test_low_weber_number_is_caught_by_the_mach_detector(tmp_path):

@@ -8,6 +8,13 @@ from jetsph.verify.cases import CASES
 from jetsph.verify.runner import run_case
 
 QUICK = [(name, n) for name, case in CASES.items() for n in case.quick]
+# The claimed rungs that the quick sizes leave out (minutes each: `make verify-claimed`, the
+# `slow` tier that `pytest` deselects by default; README "Verification").
+CLAIMED = [
+    (name, case.claimed_from)
+    for name, case in CASES.items()
+    if case.claimed_from in case.ladder and case.claimed_from not in case.quick
+]
 
 
 @pytest.mark.parametrize(("name", "resolution"), QUICK, ids=[f"{c}-{n}" for c, n in QUICK])
@@ -18,6 +25,14 @@ def test_case_within_tolerance(name, resolution, tmp_path):
     if resolution >= CASES[name].claimed_from:
         assert row["passed"] is True
     assert row["error"] <= CASES[name].tolerance
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("name", "resolution"), CLAIMED, ids=[f"{c}-{n}" for c, n in CLAIMED])
+def test_claimed_rung_within_tolerance(name, resolution, tmp_path):
+    row = run_case(name, resolution, tmp_path)
+    print(f"\n{name} at {resolution}: {row['metric']}: error {row['error']:.4g}")
+    assert row["passed"] is True, f"error {row['error']:.4g} > {CASES[name].tolerance}"
 
 
 def test_paper_viscous_operator_misses_poiseuille(make_config):
