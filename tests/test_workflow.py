@@ -4,6 +4,7 @@ in a temporary copy of the workflow."""
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -17,6 +18,8 @@ import pytest
 import yaml
 
 pytest.importorskip("snakemake", reason="the workflow extra: pip install -e '.[workflow]'")
+
+from test_robustness import ended_within  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
@@ -69,9 +72,10 @@ def small_config(cases: dict, scale: str = "smoke") -> dict:
     return config
 
 
-def kill_when(wf: Path, ready) -> str:
+def kill_when(wf: Path, ready, group: bool = True) -> str:
     """Start `snakemake --cores 2` in `wf` and kill it with all its jobs (SIGKILL to the
-    process group, as a lost machine would) once `ready(log text)` holds; return the log."""
+    process group, as a lost machine would; snakemake alone if not `group`) once
+    `ready(log text)` holds; return the log."""
     log = wf / "snakemake.log"
     with log.open("w") as out:
         proc = subprocess.Popen(
@@ -83,7 +87,7 @@ def kill_when(wf: Path, ready) -> str:
             assert time.monotonic() < deadline, "the campaign did not get there in 5 min"
             time.sleep(0.1)
         assert proc.poll() is None, "the campaign finished before it could be killed"
-        os.killpg(proc.pid, signal.SIGKILL)
+        (os.killpg if group else os.kill)(proc.pid, signal.SIGKILL)
         proc.wait(timeout=60)
     return log.read_text()
 
@@ -243,8 +247,12 @@ def test_killed_scene_run_continues_from_its_checkpoint(tmp_path):
     scenes["cases"]["couette"]["smoke"] = [20]
     wf = copy_workflow(tmp_path, config)
     run = wf / "results" / "scenes" / "runs" / "couette" / "n20"
-    # Killed at its first checkpoint (checkpoints rotate: waiting for one by name can miss it).
-    kill_when(wf, lambda _: any((run / "output").glob("checkpoint_*.h5")))
+    # Snakemake alone killed at the run's first checkpoint (checkpoints rotate: waiting for
+    # one by name can miss it): its job ends too (it watches the workflow named in
+    # JETSPH_WORKFLOW), instead of writing beside the rerun's job.
+    kill_when(wf, lambda _: any((run / "output").glob("checkpoint_*.h5")), group=False)
+    job = json.loads((run / "output" / ".jetsph.lock").read_text())["pid"]
+    assert ended_within(job, 60), "the job outlived the workflow"
     assert not (run / "done.txt").exists()
     snakemake(wf, "--unlock")
     snakemake(wf, "--cores", "2")
