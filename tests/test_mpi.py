@@ -162,7 +162,7 @@ def test_walls_cross_viscosity_and_slice_corrections_agree_bitwise_on_three_rank
 
 
 def test_probes_h5_is_the_same_to_the_bit_on_one_two_and_three_ranks(tmp_path):
-    """The root adds every rank's probe terms in one canonical order (kernels/probes.py).
+    """The root adds every rank's probe terms in one canonical order (kernels/probe_sums.py).
     Before: the ranks' partial sums were added, and 27 of 48 pressure samples differed in
     the last bit on 2 ranks (already at t = 0)."""
     import h5py

@@ -20,13 +20,11 @@ import socket
 import sys
 from pathlib import Path
 
+from ..errors import DirectoryLockedError
+
 log = logging.getLogger(__name__)
 
 LOCK_FILE = ".jetsph.lock"
-
-
-class DirectoryLockedError(Exception):
-    """Another live run owns the output directory."""
 
 
 class RunLock:

@@ -16,11 +16,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..errors import EXIT_FAILED
+
 log = logging.getLogger(__name__)
 
 _PING, _PONG = 11, 12
 GRACE = 10.0  # seconds the live ranks have to answer (at most the timeout itself)
-EXIT_FAILED = 4  # the MPI abort code of cli.py: the run aborted on one of its ranks
 
 
 class Watchdog:

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from ..exact_solutions import couette_startup
 from ..phases import zero_shear_viscosity
-from ..verify.exact import couette_startup
-from .base import SceneSetup
+from ..scene_setup import SceneSetup
 from .channel import build_channel, channel_schema
 
 SCHEMA = channel_schema(

@@ -1,5 +1,5 @@
 """Probes as a solver feature: the points of the config's `probes` block, sampled on the
-current particles (kernels/probes.py) at the probe times and recorded (io/probes.py)."""
+current particles (kernels/probe_sums.py) at the probe times and recorded (io/probe_file.py)."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import numpy as np
 
 from .config import ConfigError
 from .domain import Domain
-from .io.probes import ProbeRecorder
-from .kernels.probes import ordered_probe_sums, probe_terms
+from .io.probe_file import ProbeRecorder
+from .kernels.probe_sums import ordered_probe_sums, probe_terms
 from .neighbours import NeighbourSearch
 from .parallel import SerialSync
 from .particles import ParticleStore
@@ -66,7 +66,7 @@ class ProbeSampler:
         """Record the probes on the current state (the store sorted by the last search).
 
         A collective under MPI. Each rank lists the terms of the particles it owns (halo
-        copies are skipped); the root adds them in the canonical order of kernels/probes.py,
+        copies are skipped); the root adds them in the canonical order of kernels/probe_sums.py,
         so that the samples are the same to the bit on any rank count, and records them."""
         s, ns, g = self.store, self.search, self.search.grid
         if self._values.shape[1] < s.n:
