@@ -43,7 +43,7 @@ def test_an_unwritable_numba_cache_falls_back_with_one_warning(tmp_path):
     temp.mkdir()
     env = clean_env(HOME=str(home), PYTHONPATH=str(tree), TMPDIR=str(temp))
     env["PYTHONDONTWRITEBYTECODE"] = "1"
-    for args in (["--help"], ["validate", "couette"]):
+    for args in (["--help"], ["scenes"], ["validate", "couette"]):
         done = subprocess.run(
             [sys.executable, "-m", "jetsph.cli", *args], env=env, capture_output=True, text=True
         )
@@ -51,7 +51,8 @@ def test_an_unwritable_numba_cache_falls_back_with_one_warning(tmp_path):
         assert done.returncode == 0, done.stderr[-2000:]
         assert "Traceback" not in done.stderr
         warnings = [line for line in done.stderr.splitlines() if "numba cache" in line]
-        assert len(warnings) == 1 and str(temp) in warnings[0], done.stderr
+        if args != ["--help"]:  # (--help loads no kernel: nothing to warn about)
+            assert len(warnings) == 1 and str(temp) in warnings[0], done.stderr
 
 
 def write_config(tmp_path: Path, name: str = "couette", **blocks) -> Path:
