@@ -10,7 +10,9 @@ are the ones this rank waited for. It names them in the log and aborts the job.
 
 from __future__ import annotations
 
+import atexit
 import logging
+import os
 import time
 from collections.abc import Sequence
 
@@ -39,6 +41,14 @@ class Watchdog:
         self._inbox = np.zeros(1, dtype=np.int64)
         self._ping = self.side.Irecv(self._inbox, source=MPI.ANY_SOURCE, tag=_PING)
         self._answers: list = []  # sends of answers still in flight
+        atexit.register(self._close)  # before mpi4py's finalize (registered at its import)
+
+    def _close(self) -> None:
+        """Withdraw the open ping receive: a pending request at MPI_Finalize is an error
+        (UCX warns of it)."""
+        if not self._mpi.Is_finalized():
+            self._ping.Cancel()
+            self._ping.Wait()
 
     def wait(self, requests: Sequence, what: str) -> None:
         """Complete `requests` (the sync point `what`), or abort the job after the timeout."""
@@ -51,6 +61,7 @@ class Watchdog:
             self._answer()
             if time.monotonic() > deadline:
                 self._abort(what)
+            os.sched_yield()  # a rank sharing its core lets the one it waits for run
 
     def _answer(self) -> None:
         """Answer a ping (the rank's sync-point count) if one came."""
