@@ -212,7 +212,7 @@ def start_long_run(tmp_path: Path, **run_block) -> tuple[subprocess.Popen, int, 
     is written (the run's own signal, no sleep). Returns it, the pid of rank 0 (from the lock
     file of the output directory) and its stderr file."""
     config = write_config(
-        tmp_path, "taylor_green", 24, 10**7, time={"end": 1.0e4},
+        tmp_path, "taylor_green", 24, 10**5, time={"end": 50.0},
         output={"checkpoint_interval": 1.0e-3}, run=run_block,
     )  # fmt: skip
     log = tmp_path / "stderr"

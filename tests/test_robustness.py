@@ -91,7 +91,8 @@ def ended_within(pid: int, seconds: float) -> bool:
         os.close(fd)
 
 
-LONG = {"time": {"end": 1.0e4}, "output": {"checkpoint_interval": 1.0e-3}}
+# Minutes of steps (far longer than any test waits), within the preflight's output limits.
+LONG = {"time": {"end": 50.0, "max_steps": 10**5}, "output": {"checkpoint_interval": 1.0e-3}}
 
 
 def long_run(tmp_path: Path, **popen) -> tuple[subprocess.Popen, Path]:
