@@ -179,23 +179,31 @@ def test_a_thin_wall_with_sides_agrees_bitwise_on_three_ranks(tmp_path):
     assert_bitwise(out[1], out[3], "separated layers, 3 ranks")
 
 
-def test_probes_on_three_ranks_equal_the_serial_ones_to_round_off(tmp_path):
-    """Probe sums are added over the ranks, so their order differs: round-off, not bits."""
-    from jetsph.analysis import load_probes
+def test_probes_h5_is_the_same_to_the_bit_on_one_two_and_three_ranks(tmp_path):
+    """The root adds every rank's probe terms in one canonical order (kernels/probe_sums.py).
+    Before: the ranks' partial sums were added, and 27 of 48 pressure samples differed in
+    the last bit on 2 ranks (already at t = 0)."""
+    import h5py
 
     probes = {"interval": 0.001, "phase": "fluid", "points": [[0.25, 0.25], [0.5, 0.7]],
+              "lines": [{"start": [0.05, 0.5], "step": [0.1, 0.0], "count": 10}],
               "fields": ["u", "v", "p"]}  # fmt: skip
     data = {}
-    for ranks in (1, 3):
+    for ranks in (1, 2, 3):
         directory = tmp_path / str(ranks)
         directory.mkdir()
         run(ranks, "run", str(write_config(directory, "taylor_green", 24, 200, probes=probes)))
-        data[ranks] = load_probes(directory / "out" / "probes.h5")
-    for name in ("u", "v", "p"):
-        a, b = data[1].fields[name], data[3].fields[name]
-        err = np.abs(a - b).max() / np.abs(a).max()
-        print(f"probe {name}: relative difference {err:.2e} over {a.size} samples")
-        assert a.shape == b.shape and err < 1e-12
+        with h5py.File(directory / "out" / "probes.h5") as f:
+            data[ranks] = {name: f[name][...] for name in _datasets(f)}
+    assert "probes/fields/p" in data[1] and data[1]["probes/time"].size > 10
+    for ranks in (2, 3):
+        assert_bitwise(data[1], data[ranks], f"probes.h5 {ranks} ranks")
+
+
+def _datasets(f) -> list[str]:
+    names = []
+    f.visititems(lambda name, obj: names.append(name) if hasattr(obj, "shape") else None)
+    return names
 
 
 def test_a_failure_on_one_rank_stops_every_rank_with_its_diagnosis(tmp_path):
@@ -215,39 +223,29 @@ def test_an_output_error_on_the_root_does_not_leave_the_others_waiting(tmp_path)
     assert f"output.directory: {str(blocker / 'out')!r} lies inside the file" in done.stderr
 
 
-def descendants(pid: int) -> list[int]:
-    """Processes below pid (from /proc)."""
-    children: dict[int, list[int]] = {}
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
-    out, todo = [], [pid]
-    while todo:
-        for child in children.get(todo.pop(), []):
-            out.append(child)
-            todo.append(child)
-    return out
+def start_long_run(tmp_path: Path, **run_block) -> tuple[subprocess.Popen, int, Path]:
+    """A 2-rank run that would take hours, once it is in the time loop: its first checkpoint
+    is written (the run's own signal, no sleep). Returns it, the pid of rank 0 (from the lock
+    file of the output directory) and its stderr file."""
+    config = write_config(
+        tmp_path, "taylor_green", 24, 10**5, time={"end": 50.0},
+        output={"checkpoint_interval": 1.0e-3}, run=run_block,
+    )  # fmt: skip
+    log = tmp_path / "stderr"
+    proc = subprocess.Popen(launch(2, "run", str(config)), stderr=log.open("w"))
+    out = tmp_path / "out"
+    deadline = time.monotonic() + 120
+    while not any(out.glob("checkpoint_*.h5")):
+        assert proc.poll() is None, "the run ended before it could be interrupted"
+        assert time.monotonic() < deadline, "the run wrote no checkpoint in 120 s"
+        time.sleep(0.05)
+    return proc, json.loads((out / ".jetsph.lock").read_text())["pid"], log
 
 
 def test_a_rank_that_dies_ends_the_run_instead_of_hanging(tmp_path):
-    # Long enough to be running when a rank is killed (the run alone would take hours).
-    config = write_config(tmp_path, "taylor_green", 24, 10**7, time={"end": 1.0e4})
-    log = (tmp_path / "stderr").open("w")
-    proc = subprocess.Popen(launch(2, "run", str(config)), stderr=log)
+    proc, root, _ = start_long_run(tmp_path)
     try:
-        deadline = time.monotonic() + 60
-        ranks = []
-        while len(ranks) < 2 and time.monotonic() < deadline:
-            time.sleep(0.5)
-            ranks = [p for p in descendants(proc.pid)
-                     if b"jetsph.cli" in Path(f"/proc/{p}/cmdline").read_bytes()]  # fmt: skip
-        assert len(ranks) == 2, "the two ranks did not start"
-        time.sleep(3)  # let them get into the time loop
-        assert proc.poll() is None, "the run ended before a rank could be killed"
-        os.kill(ranks[-1], signal.SIGKILL)
+        os.kill(root, signal.SIGKILL)
         code = proc.wait(timeout=60)
     finally:
         if proc.poll() is None:
@@ -255,6 +253,27 @@ def test_a_rank_that_dies_ends_the_run_instead_of_hanging(tmp_path):
             pytest.fail("the run hung after a rank died")
     print(f"mpiexec exited with {code} after a rank was killed")
     assert code != 0
+
+
+def test_a_stopped_rank_is_named_by_the_watchdog_and_the_job_ends(tmp_path):
+    """SIGSTOP of one of 2 ranks: before, the other waited at its next sync point forever
+    (busy, the log silent). Now it waits run.collective_timeout, asks the others, names the
+    one that does not answer and aborts the job."""
+    proc, root, log = start_long_run(tmp_path, collective_timeout=2.0)
+    os.kill(root, signal.SIGSTOP)
+    try:
+        code = proc.wait(timeout=120)
+    except subprocess.TimeoutExpired:
+        code = None
+    finally:
+        os.kill(root, signal.SIGCONT) if proc.poll() is None else None
+        proc.kill()
+        proc.wait()
+    text = log.read_text()
+    print(text[-1500:])
+    assert code is not None, "the job hung with a stopped rank"
+    assert code != 0
+    assert "rank 1 waited 2 s" in text and "for rank 0, which did not answer" in text
 
 
 def test_verification_refuses_several_ranks_on_every_rank():
