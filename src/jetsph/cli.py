@@ -1,9 +1,11 @@
 """Command line: jetsph run | validate | verify | bench | scenes | info | analyse.
 
 Exit codes (errors.py): 0 success, 1 a verification case failed, 2 bad input (config,
-arguments, checkpoint), 3 the run went unstable, 4 an MPI run aborted (an unexpected error on
-one rank). The solver, numba and the scenes are imported by the commands that need them, so
-that `jetsph analyse` and `--help` start without them.
+arguments, checkpoint, an output directory that another live run owns, an output that cannot
+be written), 3 the run went unstable, 4 an MPI run aborted (an unexpected error on one rank,
+or the watchdog: a rank that waited longer than run.collective_timeout). The solver, numba
+and the scenes are imported by the commands that need them, so that `jetsph analyse` and
+`--help` start without them.
 """
 
 from __future__ import annotations
@@ -22,11 +24,27 @@ from .errors import (
     EXIT_UNSTABLE,
     CheckpointError,
     ConfigError,
+    DirectoryLockedError,
     SimulationError,
 )
-from .parallel.environment import launched_ranks
+from .parallel.environment import end_with_workflow, launched_ranks
 
 log = logging.getLogger("jetsph")
+
+
+class UsageError(ValueError):
+    """A malformed command-line argument (exit code 2, one line)."""
+
+
+def int_list(text: str, option: str) -> list[int]:
+    """A comma-separated list of integers >= 1 given as `option`, or UsageError."""
+    try:
+        values = [int(item) for item in text.split(",")]
+    except ValueError:
+        values = []
+    if not values or min(values) < 1:
+        raise UsageError(f"{option}: expected comma-separated integers >= 1, got {text!r}")
+    return values
 
 
 def resolve_config_path(arg: str) -> Path:
@@ -98,7 +116,7 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 
 def cmd_verify(args: argparse.Namespace) -> int:
-    from .verify.runner import run_verification
+    from .verify.runner import check_cases, run_verification
 
     if launched_ranks() > 1:
         raise ConfigError(
@@ -107,7 +125,11 @@ def cmd_verify(args: argparse.Namespace) -> int:
         )
 
     cases = args.cases.split(",") if args.cases else None
-    ladder = [int(n) for n in args.ladder.split(",")] if args.ladder else None
+    try:
+        check_cases(cases or ())
+    except ValueError as exc:
+        raise UsageError(f"--cases: {exc}") from None
+    ladder = int_list(args.ladder, "--ladder") if args.ladder else None
     rows = run_verification(cases, ladder, Path(args.csv), quick=args.quick, threads=args.threads)
     failed = [r for r in rows if r["passed"] is False]
     return 1 if failed else 0
@@ -118,13 +140,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
         from .bench_mpi import run_mpi_benchmark
 
         side = round(args.particles**0.5)
-        ranks = [int(r) for r in args.ranks.split(",")]
+        ranks = int_list(args.ranks, "--ranks")
         for scene in args.scene or ("taylor_green",):
             run_mpi_benchmark(scene, side, args.steps, ranks)
         return 0
     from .bench import run_benchmarks
 
-    threads = [int(t) for t in args.threads.split(",")]
+    threads = int_list(args.threads, "--threads")
     if args.scene:
         run_benchmarks(args.particles, threads, args.steps, tuple(args.scene))
     else:
@@ -205,6 +227,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     level = logging.DEBUG if args.verbose else logging.WARNING if args.quiet else logging.INFO
     fmt = "%(asctime)s %(levelname)s %(name)s: %(message)s"
+    end_with_workflow()
     if launched_ranks() > 1:
         return _main_mpi(args, level, fmt)
     logging.basicConfig(level=level, format=fmt, force=True)
@@ -245,7 +268,10 @@ def _dispatch(args: argparse.Namespace, shared_io: bool = True) -> int:
     except ConfigError as exc:
         log.error("config error:\n%s", exc)
         return EXIT_INPUT
-    except CheckpointError as exc:
+    except UsageError as exc:
+        log.error("jetsph %s: %s", args.command, exc)
+        return EXIT_INPUT
+    except (CheckpointError, DirectoryLockedError) as exc:
         log.error("%s", exc)
         return EXIT_INPUT
     except SimulationError as exc:

@@ -36,6 +36,7 @@ class RunSettings:
     threads: int | str
     decomposition: Decomposition
     progress_interval: float
+    collective_timeout: float
     max_density_deviation: float
     max_mach: float
     check_interval: int
