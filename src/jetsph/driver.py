@@ -34,8 +34,10 @@ from .io.probes import PROBE_FILE
 from .kernels.integration import max_speed_and_acceleration
 from .kernels.quintic import SUPPORT_RADIUS
 from .kernels.rheology import max_kinematic_viscosity
+from .models import OpenBoundary
+from .open_boundaries import HALO_SUPPORTS, MASS_BALANCE_FILE, MassBalance, OpenBoundaries
 from .parallel import make_sync, threads_per_rank
-from .particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
+from .particles import CORE_FIELDS, FLUID, FieldSpec, GlobalIds, ParticleStore, fluid_mask
 from .phases import PhaseTable
 from .probes import ProbeSampler
 from .scenes import SCENES
@@ -93,21 +95,25 @@ class Simulation:
         self.setup = scene_setup or scene.build(config)
         models = self.setup.models
         run = config["run"]
-        self.sync = make_sync(
-            self.setup.domain, SUPPORT_RADIUS * self.setup.dx, run["decomposition"]
-        )
+        is_open = any(isinstance(m, OpenBoundary) for m in models)
+        reach = SUPPORT_RADIUS * self.setup.dx * (HALO_SUPPORTS if is_open else 1)
+        self.sync = make_sync(self.setup.domain, reach, run["decomposition"])
         specs = list(CORE_FIELDS) + ([OWNER] if self.sync.size > 1 else [])
         for model in models:
-            specs.extend(model.fields())
+            specs.extend(f for f in model.fields() if f not in specs)  # shared by models
         particles = dict(self.setup.particles)
         particles.setdefault("gid", np.arange(len(particles["x"]), dtype=np.int64))
+        self.ids = GlobalIds(int(particles["gid"].max(initial=-1)) + 1)
+        self.n_initial = len(particles["x"])
         particles = self.sync.distribute(particles)
         self.store = ParticleStore(len(particles["x"]), specs)
         self.store.load(particles)
         self.phases = PhaseTable.from_config(config["phases"], config["physics"]["surface_tension"])
+        self.open = OpenBoundaries(models, self.store, self.sync, self.ids)
+        self.mass_balance = MassBalance(self.open, config["time"]["end"]) if is_open else None
         self.stepper = Stepper(
             self.store, self.setup.domain, self.setup.dx, self.phases, models,
-            config["physics"]["background_pressure"], self.sync,
+            config["physics"]["background_pressure"], self.sync, self.open or None,
         )  # fmt: skip
         self.options = self.stepper.options
         tc = config["time"]
@@ -137,8 +143,7 @@ class Simulation:
         self.probe_event = _Event(self.probes.interval if self.probes else None)
         self._writer: SnapshotWriter | None = None
         self._checkpoint_step = -1
-        self.n_fluid = self.sync.sum(int(np.count_nonzero(self.store["kind"] == FLUID)))
-        self.n_total = self.sync.sum(self.store.n)
+        self.n_fluid = self._count_fluid()
         self.t = 0.0
         self.step = 0
         self.u_max = 0.0
@@ -149,7 +154,25 @@ class Simulation:
     # -- state ----------------------------------------------------------------------------
     @property
     def fluid(self) -> np.ndarray:
+        """The fluid particles (buffer particles excluded)."""
         return self.store["kind"] == FLUID
+
+    @property
+    def n_total(self) -> int:
+        """Particles of the run now: the scene's, plus those created, minus those removed."""
+        ledger = self.open.ledger
+        return self.n_initial + int(ledger["created"]) - int(ledger["removed"])
+
+    def _count_fluid(self) -> int:
+        """Fluid particles over all ranks (a collective)."""
+        own = self.sync.owned(self.store)
+        return self.sync.sum(int(np.count_nonzero(self.store["kind"][own] == FLUID)))
+
+    def mass_in_domain(self) -> float:
+        """Mass of the particles with fluid state (fluid and buffers) over all ranks."""
+        s = self.store
+        own = self.sync.owned(s)
+        return float(self.sync.sum(float(s["m"][own][fluid_mask(s["kind"][own])].sum())))
 
     def initialise(self) -> None:
         """Evaluate the accelerations of the initial state (once, before the first step)."""
@@ -171,6 +194,11 @@ class Simulation:
         self.store.resize(len(arrays["x"]))
         self.store.load(arrays)
         self.t, self.step = ck.time, ck.step
+        self.ids.next_id = int(ck.scalars.get("next_gid", self.ids.next_id))
+        if self.open:
+            self.open.restore(ck.scalars, ck.arrays)
+        if self.mass_balance is not None:
+            self.mass_balance.resume(self.directory, ck.scalars, self.step)
         self.snapshot_event.k = int(ck.scalars["next_snapshot"])
         self.checkpoint_event.k = int(ck.scalars["next_checkpoint"])
         if self.probes is not None:
@@ -221,15 +249,29 @@ class Simulation:
         s = self.store
         self.write_probes()
         self._checkpoint_step = self.step
+        self.write_mass_balance()
         arrays = self.sync.gather(s, [k for k in s.state_fields if k not in ("owner", "gid")])
         if arrays is None:
             return None
+        scalars = {
+            "next_snapshot": self.snapshot_event.k, "next_checkpoint": self.checkpoint_event.k,
+            "next_probe": self.probe_event.k, "next_gid": self.ids.next_id,
+        }  # fmt: skip
+        if self.open:
+            open_scalars, open_arrays = self.open.state()
+            scalars.update(open_scalars)
+            arrays.update(open_arrays)
+        if self.mass_balance is not None:
+            scalars["mass_initial"] = self.mass_balance.initial
         return save_checkpoint(
-            self.directory, self.step, self.t, arrays,
-            {"next_snapshot": self.snapshot_event.k, "next_checkpoint": self.checkpoint_event.k,
-             "next_probe": self.probe_event.k},
+            self.directory, self.step, self.t, arrays, scalars,
             yaml.safe_dump(dict(self.config), sort_keys=True),
         )  # fmt: skip
+
+    def write_mass_balance(self) -> None:
+        """Rewrite mass_balance.csv with every row so far (scenes with open boundaries)."""
+        if self.mass_balance is not None and self.sync.is_root:
+            self.mass_balance.write(self.directory)
 
     def write_probes(self) -> None:
         """Rewrite probes.h5 with every sample so far (it always matches a checkpoint)."""
@@ -243,7 +285,10 @@ class Simulation:
         d = self.setup.domain
         lo = tuple(-math.inf if d.periodic[a] else d.lo[a] for a in range(2))
         hi = tuple(math.inf if d.periodic[a] else d.hi[a] for a in range(2))
-        self.sync.check_count(self.store)
+        self.sync.check_count(self.store, self.n_total)
+        self.n_fluid = self._count_fluid()
+        if self.mass_balance is not None:
+            self.mass_balance.record(self.step, self.t, self.mass_in_domain(), self.n_total)
         try:
             health.check(
                 self.store,
@@ -336,7 +381,8 @@ class Simulation:
             return
         self.writer.truncate_after(-1)
         stale = remove_checkpoints_after(self.directory, -1)
-        for path in [*self.directory.glob("failure*"), self.directory / PROBE_FILE]:
+        owned = [self.directory / PROBE_FILE, self.directory / MASS_BALANCE_FILE]
+        for path in [*self.directory.glob("failure*"), *owned]:
             if path.exists():  # failure .txt, .xdmf and state; the probe signals
                 path.unlink()
                 stale += 1
@@ -377,6 +423,9 @@ class Simulation:
             self.write_snapshot()
         if self._checkpoint_step != self.step:
             self.write_checkpoint()
+        if self.mass_balance is not None:
+            self.write_mass_balance()
+            log.info("mass balance: %s", self.mass_balance.summary())
         steps = self.step - step0
         rate = steps * self.n_fluid / max(wall, 1e-12)
         log.info(
@@ -396,4 +445,6 @@ class Simulation:
             "particle_steps_per_s": rate,
             "stages_s": self.stepper.profile(), "parallel": ranks,
         }  # fmt: skip
+        if self.mass_balance is not None:
+            profile["mass_balance"] = self.mass_balance.summary()
         atomic_write_text(self.directory / PROFILE_FILE, json.dumps(profile, indent=1) + "\n")

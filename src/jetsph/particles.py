@@ -2,8 +2,14 @@
 
 Only the fields that the scene's models ask for are allocated (PySDM's builder idea): the
 store is built from a set of FieldSpec. Every field is a buffer of `capacity` entries of which
-the first `n` are the particles; `store[name]` is that view. A serial run keeps n equal to
-the capacity; an MPI rank's count changes as particles migrate and halo copies come and go.
+the first `n` are the particles; `store[name]` is that view. The count changes as particles
+are inserted (an inflow, particles arriving on an MPI rank, halo copies) and removed (an
+outflow, particles leaving a rank): `insert` and `remove` are the public life cycle.
+
+Every particle has a global id (`gid`), unique over the run and never reused: a scene's
+particles get 0..N-1 and `GlobalIds` hands out the next ones, in an order that does not
+depend on the number of ranks (see open_boundaries.py), so that outputs sorted by id and the
+(cell, id) sort of the neighbour search are the same on any number of ranks.
 """
 
 from __future__ import annotations
@@ -43,6 +49,33 @@ def fluid_mask(kind: np.ndarray) -> np.ndarray:
     return (kind & FLUID_STATE) != 0
 
 
+def buffer_mask(kind: np.ndarray) -> np.ndarray:
+    """Particles of an inflow or outflow buffer (numpy mask)."""
+    return (kind & BUFFER) != 0
+
+
+def free_fluid_mask(kind: np.ndarray) -> np.ndarray:
+    """Fluid particles that the force pass moves: fluid state, accelerated, not in a buffer."""
+    return ((kind & (FLUID_STATE | ACCELERATES)) == (FLUID_STATE | ACCELERATES)) & (
+        (kind & BUFFER) == 0
+    )
+
+
+class GlobalIds:
+    """Allocator of global ids: ids are handed out in blocks, next_id advancing by the
+    global count created, identically on every rank; next_id is saved in checkpoints."""
+
+    def __init__(self, next_id: int):
+        self.next_id = int(next_id)
+
+    def allocate(self, count: int) -> np.ndarray:
+        """Ids next_id, ..., next_id + count - 1 for `count` particles created in a
+        deterministic order (the same on every rank)."""
+        ids = np.arange(self.next_id, self.next_id + count, dtype=np.int64)
+        self.next_id += int(count)
+        return ids
+
+
 @dataclass(frozen=True)
 class FieldSpec:
     """One per-particle field: its name, dtype and whether it is part of the restart state."""
@@ -67,7 +100,7 @@ CORE_FIELDS = (
         "kind", "int8", state=True, doc="capability bits (FLUID, WALL_NO_SLIP, ...)", fill=FLUID
     ),
     FieldSpec("phase", "int8", state=True, doc="index into the phase table"),
-    FieldSpec("gid", "int64", state=True, doc="global id: the particle's index at the start"),
+    FieldSpec("gid", "int64", state=True, doc="global id: unique and never reused (GlobalIds)"),
     FieldSpec("rho", doc="density [kg/m^3] (Eq. 6; walls: from the wall pressure)"),
     FieldSpec("p", doc="pressure [Pa] (Eq. 9)"),
     FieldSpec("vol", doc="volume per unit depth [m^2] (Eq. 6)"),
@@ -123,6 +156,40 @@ class ParticleStore:
                 self._buffers[name] = new
             self._scratch = {dt: np.empty(capacity, dtype=dt) for dt in self._scratch}
         self.n = int(n)
+
+    def insert(self, arrays: Mapping[str, np.ndarray]) -> slice:
+        """Append particles given as field -> values (equal lengths); fields not given take
+        their fill value. Returns the slots of the new particles."""
+        count = len(next(iter(arrays.values()))) if arrays else 0
+        n = self.n
+        self.resize(n + count)
+        for name, spec in self.specs.items():
+            if name in arrays:
+                values = arrays[name]
+                if len(values) != count:
+                    raise ValueError(f"field {name!r}: {len(values)} values, expected {count}")
+                self[name][n:] = values
+            else:
+                self[name][n:] = spec.fill
+        unknown = set(arrays) - set(self.specs)
+        if unknown:
+            raise KeyError(f"unknown particle fields {sorted(unknown)}")
+        return slice(n, n + count)
+
+    def remove(self, drop: np.ndarray) -> int:
+        """Remove the particles where `drop` is true, keeping the others in their order.
+
+        Only the state fields are compacted: the others are recomputed by the next step's
+        passes (the life cycle runs before the neighbour stage). Returns the count removed.
+        """
+        keep = np.flatnonzero(~np.asarray(drop, dtype=bool))
+        removed = self.n - keep.size
+        if removed:
+            for name in self.state_fields:
+                arr = self[name]
+                arr[: keep.size] = arr[keep]
+            self.resize(keep.size)
+        return removed
 
     def permute(self, order: np.ndarray, names: Iterable[str] | None = None) -> None:
         """Reorder fields in place so that slot k holds what particle order[k] held."""

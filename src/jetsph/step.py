@@ -35,6 +35,7 @@ from .models import (
     VelocityDamping,
 )
 from .neighbours import NeighbourSearch
+from .open_boundaries import OpenBoundaries
 from .options import Options
 from .parallel import SerialSync
 from .particles import ParticleStore
@@ -65,6 +66,7 @@ class Stepper:
         models: Sequence[Model],
         background_pressure: float,
         sync: SerialSync | None = None,
+        open_boundaries: OpenBoundaries | None = None,
     ):
         self.store = store
         self.domain = domain
@@ -92,8 +94,15 @@ class Stepper:
         self._empty = np.zeros(0)  # the force pass has one signature: absent fields are empty
         # Halo copies arrive with the whole particle state, so the neighbours stage has no
         # fields to refresh.
-        self.stages = [Stage("neighbours", self._neighbours, ())]
+        self.open_boundaries = open_boundaries
+        self.stages = []
+        if open_boundaries:
+            # Before the neighbours: a particle created or removed migrates in this step.
+            self.stages.append(Stage("boundaries", open_boundaries.update, ()))
+        self.stages.append(Stage("neighbours", self._neighbours, ()))
         self.stages.append(Stage("density", self._density, ("rho", "p", "vol")))
+        if open_boundaries:
+            self.stages.append(Stage("buffers", self._buffers, ("rho", "p", "vol", "u", "v")))
         if options.has_walls:
             self.stages.append(Stage("walls", self._walls, ("rho", "p", "vol", "u", "v")))
         if options.velocity_gradient:
@@ -123,6 +132,9 @@ class Stepper:
             ns.period_x, ns.period_y, ph.rho0, ph.sound_speed, ph.gamma, self.p_back,
             s["rho"], s["p"], s["vol"],
         )  # fmt: skip
+
+    def _buffers(self, t: float) -> None:
+        self.open_boundaries.buffers(self.search, self.phases, self.p_back)
 
     def _walls(self, t: float) -> None:
         s, ph, ns = self.store, self.phases, self.search
@@ -192,6 +204,8 @@ class Stepper:
             s["kind"], s["x"], s["y"], s["u"], s["v"], s["ax"], s["ay"], dt,
             d.lo[0], d.lo[1], d.period(0), d.period(1),
         )  # fmt: skip
+        if self.open_boundaries:
+            self.open_boundaries.drift(dt)
         self.kick_seconds += time.perf_counter() - t0
         self.evaluate(t + dt)
         t0 = time.perf_counter()

@@ -7,7 +7,7 @@ of every kernel.
 
 from numba import njit
 
-from ..particles import ACCELERATES, FLUID_STATE, MOVES, NO_SLIP, WALL
+from ..particles import ACCELERATES, BUFFER, FLUID_STATE, MOVES, NO_SLIP, WALL
 
 
 @njit(inline="always", cache=True)
@@ -44,3 +44,10 @@ def exerts_shear(kind):
 def is_no_slip(kind):
     """A no-slip wall: its viscous velocity mirrors the fluid's about the wall velocity."""
     return (kind & NO_SLIP) != 0
+
+
+@njit(inline="always", cache=True)
+def is_buffer(kind):
+    """In an inflow or outflow buffer: its fields come from the buffer pass, its position is
+    managed by the buffer (created upstream, removed past the end), not by the domain."""
+    return (kind & BUFFER) != 0

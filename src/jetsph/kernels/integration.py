@@ -5,7 +5,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .capabilities import accelerates, has_fluid_state, moves
+from .capabilities import accelerates, has_fluid_state, is_buffer, moves
 from .cells import wrap_coordinate
 
 
@@ -97,10 +97,13 @@ def health_scan(
     Checked in this order, so that the root cause is named: not finite (any of x, y, u, v,
     ax, ay, rho is NaN or infinite); left the domain (outside [lo, hi], the fluid region:
     through a wall or out of the grid in a non-periodic direction); density runaway
-    (|rho/rho0 - 1| > max_dev). Only when no particle fails those: the fastest particle
-    beyond the weakly-compressible range, |u| / c_phase > max_mach (a silent failure
-    otherwise: the Tait equation of state, Eq. 9, keeps the density near rho0 only for
-    Mach numbers well below 1, and a run past it goes on with compressible, wrong results).
+    (|rho/rho0 - 1| > max_dev). Buffer particles lie outside the fluid region by design
+    (their buffer creates and removes them; a particle past an outlet has become a buffer
+    particle or been removed before the check), so they are not tested for leaving it.
+    Only when no particle fails those: the fastest particle beyond the weakly-compressible
+    range, |u| / c_phase > max_mach (a silent failure otherwise: the Tait equation of
+    state, Eq. 9, keeps the density near rho0 only for Mach numbers well below 1, and a run
+    past it goes on with compressible, wrong results).
     """
     mach2, fastest = max_mach * max_mach, -1
     for i in range(x.shape[0]):
@@ -112,7 +115,8 @@ def health_scan(
             and np.isfinite(rho[i])
         ):  # fmt: skip
             return NOT_FINITE, i
-        if x[i] < lo_x or x[i] > hi_x or y[i] < lo_y or y[i] > hi_y:
+        outside = x[i] < lo_x or x[i] > hi_x or y[i] < lo_y or y[i] > hi_y
+        if outside and not is_buffer(kind[i]):
             return LEFT_DOMAIN, i
         if abs(rho[i] / rho0[phase[i]] - 1.0) > max_dev:
             return DENSITY_RUNAWAY, i

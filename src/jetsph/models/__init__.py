@@ -199,3 +199,63 @@ class RadialVelocityCorrection(Model):
     axisymmetric source flow) constant; eps_y of Eq. 14 guards the axis."""
 
     stage: ClassVar[str] = "forces"
+
+
+BUFFER_FIELD = FieldSpec(
+    "buffer", "int8", state=True, doc="index of the open boundary a buffer particle is in", fill=-1
+)
+INFLOW_PROFILES = ("parabolic", "power_law", "uniform")
+
+
+@dataclass(frozen=True)
+class OpenBoundary(Model):
+    """A straight open boundary: the segment from `origin` along the tangent (-n_y, n_x)
+    over `width`, with the inward unit normal `normal` (into the fluid), and a buffer of
+    `depth` outside it (open_boundaries.py; Tafuni et al. 2018). `index` is the value of
+    the particles' `buffer` field. Its stage runs before the neighbour stage, so that a
+    particle created or removed there migrates (MPI) in the step it is made."""
+
+    stage: ClassVar[str] = "boundaries"
+    index: int = 0
+    origin: tuple[float, float] = (0.0, 0.0)
+    normal: tuple[float, float] = (1.0, 0.0)
+    width: float = 1.0
+    depth: float = 0.0
+    spacing: float = 1.0
+    phase: int = 0
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return (BUFFER_FIELD,)
+
+    @property
+    def tangent(self) -> tuple[float, float]:
+        return (-self.normal[1], self.normal[0])
+
+
+@dataclass(frozen=True)
+class InflowBuffer(OpenBoundary):
+    """Inflow: buffer particles move at the prescribed velocity u(s) n (their own, not
+    accelerated), their pressure extrapolated from the fluid at the mirrored point; they
+    become fluid when they cross the boundary, and a new particle is created at the
+    upstream end of a row once its last one has moved a spacing on. The profile over the
+    segment, s in [0, width] between two walls, eta = s / width:
+      parabolic  u = 6 U eta (1 - eta)                      (laminar, plane Poiseuille)
+      power_law  u = U (n+1)/n (1 - |2 eta - 1|)^(1/n)      (turbulent mean, n = 7: 1/7 law)
+      uniform    u = U
+    sampled at the rows and scaled so that the created mass rate is exactly `mass_rate`
+    [kg/(m s)] with particles of mass `mass`."""
+
+    profile: str = "uniform"
+    exponent: float = 7.0
+    mass_rate: float = 0.0
+    mass: float = 0.0
+
+
+@dataclass(frozen=True)
+class OutflowBuffer(OpenBoundary):
+    """Outflow: fluid particles that cross the boundary become buffer particles; their
+    velocity is extrapolated from the fluid at the mirrored point, their pressure is
+    `pressure` at the boundary extended with the fluid's normal gradient; they are removed
+    past the buffer's end (and become fluid again if they come back)."""
+
+    pressure: float = 0.0

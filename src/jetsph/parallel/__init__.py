@@ -36,12 +36,18 @@ class SerialSync:
         return slice(None)
 
     def gather(self, store: ParticleStore, names: Iterable[str]) -> dict[str, np.ndarray]:
-        """The named fields of all particles in global-id order (the order of the start)."""
+        """The named fields of all particles in global-id order."""
         order = np.argsort(store["gid"], kind="stable")
         return {name: store[name][order] for name in (*names, "gid")}
 
-    def check_count(self, store: ParticleStore) -> None:
-        """No particle can be lost to a migration here."""
+    def mine(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Which of the points (x, y) this rank owns: all of them."""
+        return np.ones(np.shape(x), dtype=bool)
+
+    def check_count(self, store: ParticleStore, expected: int) -> None:
+        """No particle can be lost to a migration here: the count is the run's."""
+        if store.n != expected:
+            raise RuntimeError(f"particle count {store.n}, expected {expected}")
 
     def max(self, *values: float) -> tuple[float, ...]:
         return values
@@ -67,7 +73,9 @@ class SerialSync:
 def make_sync(domain, support: float, block: Mapping) -> SerialSync:
     """SerialSync for one rank; DomainSync over MPI_COMM_WORLD when launched on several.
 
-    `block` is the config's run.decomposition (method, rebalance_interval, imbalance).
+    `support` is the halo's reach (a kernel support; more where a pass reads particles
+    beyond the support, as the open boundaries' ghost points do). `block` is the config's
+    run.decomposition (method, rebalance_interval, imbalance).
     """
     if launched_ranks() <= 1:
         return SerialSync()

@@ -65,7 +65,6 @@ class DomainSync:
         self._calls = 0
         self._send: dict[int, np.ndarray] = {}
         self._recv: dict[int, np.ndarray] = {}
-        self.total = 0  # particles over all ranks, checked after every migration
         # Local work of the sync points, and the time inside MPI calls (transfer + waiting).
         self.seconds = {"migration": 0.0, "halo": 0.0, "exchange": 0.0, "wait": 0.0}
         self.halo_count = 0
@@ -91,7 +90,6 @@ class DomainSync:
         particles of this rank's box, with their owner."""
         x, y = arrays["x"], arrays["y"]
         self._decompose(x, y, replicated=True)
-        self.total = x.shape[0]
         mine = self.decomposition.owner_of(x, y) == self.rank
         out = {k: np.ascontiguousarray(v[mine]) for k, v in arrays.items()}
         out["owner"] = np.full(int(mine.sum()), self.rank, dtype=np.int32)
@@ -101,7 +99,7 @@ class DomainSync:
     def redistribute(self, store: ParticleStore) -> None:
         """Drop the halo copies, rebalance if due, migrate, and fetch new halo copies."""
         t0, wait0 = self._mpi.Wtime(), self.seconds["wait"]
-        _compact(store, store["owner"] == self.rank)
+        store.remove(store["owner"] != self.rank)
         self._calls += 1
         rebalance = self._calls % self.rebalance_interval == 0 and self._unbalanced(store.n)
         if rebalance:
@@ -118,9 +116,9 @@ class DomainSync:
             self.comm.allreduce, not set(leavers) <= set(self.peers), op=self._mpi.LOR
         )
         arrived = self._route(store, leavers, everywhere=far)
-        keep = np.ones(store.n, dtype=bool)
-        keep[leaving] = False
-        _compact(store, keep)
+        drop = np.zeros(store.n, dtype=bool)
+        drop[leaving] = True
+        store.remove(drop)
         _append(store, arrived, self.rank)
         self.migrated += arrived.shape[0]
         t1, wait1 = self._mpi.Wtime(), self.seconds["wait"]
@@ -263,11 +261,16 @@ class DomainSync:
         order = np.argsort(merged["gid"], kind="stable")
         return {k: v[order] for k, v in merged.items()}
 
-    def check_count(self, store: ParticleStore) -> None:
-        """Migration keeps every particle exactly once: the owned counts add up."""
+    def mine(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Which of the points (x, y) lie in this rank's box (where a new particle belongs)."""
+        return self._inside(x, y)
+
+    def check_count(self, store: ParticleStore, expected: int) -> None:
+        """Migration keeps every particle exactly once: the owned counts add up to the
+        particles of the run (the scene's, plus those created, minus those removed)."""
         total = self.sum(int(np.count_nonzero(self.owned(store))))
-        if total != self.total:
-            raise RuntimeError(f"particle count {total} after migration, expected {self.total}")
+        if total != expected:
+            raise RuntimeError(f"particle count {total} after migration, expected {expected}")
 
     def max(self, *values: float) -> tuple[float, ...]:
         out = np.array(values, dtype=np.float64)
@@ -303,22 +306,8 @@ class DomainSync:
         return self.comm.gather(mine, root=0)
 
 
-def _compact(store: ParticleStore, keep: np.ndarray) -> None:
-    """Keep the particles where `keep` is true, in their order (state fields only)."""
-    idx = np.flatnonzero(keep)
-    if idx.size == store.n:
-        return
-    for name in store.state_fields:
-        arr = store[name]
-        arr[: idx.size] = arr[idx]
-    store.resize(idx.size)
-
-
 def _append(store: ParticleStore, rows: np.ndarray, owner: int | None) -> None:
     """Append particles packed by _route; owner None keeps the sender's owner field."""
-    n = store.n
-    store.resize(n + rows.shape[0])
-    for f, name in enumerate(store.state_fields):
-        store[name][n:] = rows[:, f]
+    new = store.insert({name: rows[:, f] for f, name in enumerate(store.state_fields)})
     if owner is not None:
-        store["owner"][n:] = owner
+        store["owner"][new] = owner

@@ -1,0 +1,138 @@
+"""The buffer pass of the open boundaries (Tafuni, Dominguez, Vacondio & Crespo 2018, CMAME
+341, their Sec. 3): the fields of a buffer particle b come from the fluid around its ghost
+point g, b mirrored into the fluid about the boundary line, r_g = r_b + 2 d n (d the depth
+of b outside the line, n the inward normal). At g a first-order moving-least-squares fit
+(Dilts 1999; the first-order consistent interpolation Tafuni et al. use) of the fluid
+particles k within the support,
+    minimise sum_k V_k W(r_k - r_g) (f_k - f_g - grad f_g . (r_k - r_g))^2,
+gives f_g and grad f_g, and b takes the first-order extrapolation
+    f_b = f_g + grad f_g . (r_b - r_g),
+exact for a linear field (the pressure of a Poiseuille flow). Where the fit is singular
+(fewer than three independent fluid points, e.g. a corner) the Shepard average is used.
+
+- inflow: the velocity is prescribed (the particle's own); the pressure is extrapolated;
+- outflow: the velocity is extrapolated; the pressure is the prescribed one on the line,
+  extended with the fluid's normal gradient, p_b = p_out - d n . grad p_g.
+Then rho_b from the inverse of Eq. 9 and V_b = m_b / rho_b, as for walls.
+"""
+
+from numba import njit, prange
+
+from .capabilities import has_fluid_state, is_buffer
+from .cells import CELL_REACH, wrap_delta
+from .eos import tait_density
+from .quintic import w_value
+
+INFLOW = 0
+OUTFLOW = 1
+# det(M) / M_00^3 below this: the least-squares fit is singular, use the Shepard average.
+# With offsets in units of h a full support gives about 0.5 and a half support about 0.05.
+SINGULAR = 1e-4
+
+
+@njit(inline="always", cache=True)
+def _solve3(s00, s01, s02, s11, s12, s22, b0, b1, b2):
+    """(f, a_x, a_y) of the symmetric 3x3 system M (f, a) = b by Cramer's rule; where M is
+    singular, the Shepard value and a zero gradient."""
+    c00 = s11 * s22 - s12 * s12
+    c01 = s02 * s12 - s01 * s22
+    c02 = s01 * s12 - s02 * s11
+    det = s00 * c00 + s01 * c01 + s02 * c02
+    if det <= SINGULAR * s00 * s00 * s00:
+        return b0 / s00, 0.0, 0.0
+    c11 = s00 * s22 - s02 * s02
+    c12 = s01 * s02 - s00 * s12
+    c22 = s00 * s11 - s01 * s01
+    inv = 1.0 / det
+    f = (c00 * b0 + c01 * b1 + c02 * b2) * inv
+    ax = (c01 * b0 + c11 * b1 + c12 * b2) * inv
+    ay = (c02 * b0 + c12 * b1 + c22 * b2) * inv
+    return f, ax, ay
+
+
+@njit(parallel=True, cache=True)
+def buffer_pass(
+    kind, m, x, y, u, v, rho, p, vol, phase, buffer, line_x, line_y, normal_x, normal_y,
+    mode, pressure, cell_start, origin_x, origin_y, inv_cell_x, inv_cell_y, ncx, ncy,
+    period_x, period_y, inv_h, support, rho0, sound_speed, gamma, p_back,
+):  # fmt: skip
+    """Set p, rho, vol (and, in outflows, u, v) of every buffer particle (module doc).
+
+    The store must be sorted by cell (cell_start of the last neighbour search). Boundary
+    b is the line through (line_x[b], line_y[b]) with inward normal (normal_x[b],
+    normal_y[b]), of mode INFLOW or OUTFLOW, with the outflow pressure pressure[b].
+    """
+    inv_h2 = inv_h * inv_h
+    support2 = support * support
+    for i in prange(x.shape[0]):
+        if not is_buffer(kind[i]):
+            continue
+        b = buffer[i]
+        nx = normal_x[b]
+        ny = normal_y[b]
+        depth = (line_x[b] - x[i]) * nx + (line_y[b] - y[i]) * ny
+        gx = x[i] + 2.0 * depth * nx
+        gy = y[i] + 2.0 * depth * ny
+        s00 = s01 = s02 = s11 = s12 = s22 = 0.0
+        p0 = p1 = p2 = u0 = u1 = u2 = v0 = v1 = v2 = 0.0
+        cx = int((gx - origin_x) * inv_cell_x)
+        cy = int((gy - origin_y) * inv_cell_y)
+        for oy in range(-CELL_REACH, CELL_REACH + 1):
+            jy = cy + oy
+            if period_y > 0.0:
+                jy %= ncy
+            elif jy < 0 or jy >= ncy:
+                continue
+            for ox in range(-CELL_REACH, CELL_REACH + 1):
+                jx = cx + ox
+                if period_x > 0.0:
+                    jx %= ncx
+                elif jx < 0 or jx >= ncx:
+                    continue
+                cell = jy * ncx + jx
+                for k in range(cell_start[cell], cell_start[cell + 1]):
+                    if not has_fluid_state(kind[k]) or is_buffer(kind[k]):
+                        continue
+                    dx = wrap_delta(x[k] - gx, period_x)
+                    dy = wrap_delta(y[k] - gy, period_y)
+                    r2 = dx * dx + dy * dy
+                    if r2 >= support2:
+                        continue
+                    w = vol[k] * w_value(r2**0.5 * inv_h, inv_h2)
+                    qx = dx * inv_h
+                    qy = dy * inv_h
+                    s00 += w
+                    s01 += w * qx
+                    s02 += w * qy
+                    s11 += w * qx * qx
+                    s12 += w * qx * qy
+                    s22 += w * qy * qy
+                    p0 += w * p[k]
+                    p1 += w * p[k] * qx
+                    p2 += w * p[k] * qy
+                    u0 += w * u[k]
+                    u1 += w * u[k] * qx
+                    u2 += w * u[k] * qy
+                    v0 += w * v[k]
+                    v1 += w * v[k] * qx
+                    v2 += w * v[k] * qy
+        ph = phase[i]
+        # Offsets of b from g and from its foot on the line, in units of h.
+        ox_b = (x[i] - gx) * inv_h
+        oy_b = (y[i] - gy) * inv_h
+        if mode[b] == INFLOW:
+            if s00 > 0.0:
+                fp, apx, apy = _solve3(s00, s01, s02, s11, s12, s22, p0, p1, p2)
+                p[i] = fp + apx * ox_b + apy * oy_b
+        else:
+            pb = pressure[b]
+            if s00 > 0.0:
+                fp, apx, apy = _solve3(s00, s01, s02, s11, s12, s22, p0, p1, p2)
+                pb -= depth * inv_h * (apx * nx + apy * ny)
+                fu, aux, auy = _solve3(s00, s01, s02, s11, s12, s22, u0, u1, u2)
+                fv, avx, avy = _solve3(s00, s01, s02, s11, s12, s22, v0, v1, v2)
+                u[i] = fu + aux * ox_b + auy * oy_b
+                v[i] = fv + avx * ox_b + avy * oy_b
+            p[i] = pb
+        rho[i] = tait_density(p[i], rho0[ph], sound_speed[ph], gamma[ph], p_back)
+        vol[i] = m[i] / rho[i]
