@@ -241,3 +241,37 @@ WALL_SCHEMA = {
     "description": "wall boundary: no-slip or free-slip (Adami, Hu & Adams 2012)",
 }
 PHASE_SCHEMA = {"type": "string", "description": "name of the phase that fills the scene"}
+INFLOW_SCHEMA = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["mean_velocity"],
+    "description": "inflow buffer (docs/numerics.md, 'Open boundaries')",
+    "properties": {
+        "profile": {
+            "type": "string", "enum": ["parabolic", "power_law", "uniform"],
+            "default": "parabolic",
+            "description": "velocity profile across the inlet between its walls: laminar"
+            " parabolic, turbulent mean power law (1/n law), or uniform",
+        },
+        "mean_velocity": {
+            "type": "number", "exclusiveMinimum": 0,
+            "description": "mean velocity U over the inlet [m/s] (flow rate U x width)",
+        },
+        "exponent": {
+            "type": "number", "minimum": 1, "maximum": 20, "default": 7.0,
+            "description": "n of the power-law profile (7: the 1/7 law)",
+        },
+    },
+}  # fmt: skip
+OUTFLOW_SCHEMA = {
+    "type": "object",
+    "additionalProperties": False,
+    "description": "outflow buffer (docs/numerics.md, 'Open boundaries')",
+    "properties": {
+        "pressure": {
+            "type": "number",
+            "description": "pressure prescribed at the outlet [Pa] (default:"
+            " physics.background_pressure)",
+        },
+    },
+}

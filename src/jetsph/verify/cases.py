@@ -22,6 +22,7 @@ from ..scenes import builtin_config, scene_schemas
 from . import multiphase as mp
 from . import slice as sl
 from .exact import relative_l2
+from .open_channel import open_channel
 from .probe_advection import probe_advection
 
 MORRIS_TIMES = (0.0225, 0.1125, 0.225)  # Morris, Fox & Zhu (1997), Fig. 3 and 4
@@ -195,6 +196,11 @@ CASES = {
              1e-6, 40, (40,), (40,), sl.liquid_sheet(False, 1, case_config)),
         Case("radial_flux", "change of the radial flux y v along tracer paths (Eq. 16)",
              2e-3, 4, (4,), (4,), sl.radial_flux(True)),
+        # Open boundaries: a plane channel with a parabolic inflow and an outflow at fixed
+        # pressure; the four errors of verify/open_channel.py over their tolerances.
+        Case("open_channel", "largest of profile L2 / 2 %, pressure drop / 3 %, inflow rate"
+             " / 1 %, mass balance / 0.1 % (pass at 1)",
+             1.0, 40, (10, 20, 40), (10,), open_channel(case_config)),
         # Probes: an interface pattern advected at 1 m/s past a row of probes.
         Case("probe_advection", "error of the frequency and velocity found from probe signals",
              0.02, 32, (32, 64), (32,), probe_advection(case_config)),
