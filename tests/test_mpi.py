@@ -80,12 +80,14 @@ def assert_bitwise(reference: dict, other: dict, label: str) -> None:
         assert np.array_equal(values, other[name]), f"{label}: {name} differs by up to {diff}"
 
 
-@pytest.fixture(scope="module", params=["taylor_green", "square_droplet"])
+@pytest.fixture(scope="module", params=["taylor_green", "square_droplet", "open_channel"])
 def runs(request, tmp_path_factory):
     """The scene run for STEPS steps on 1, 2 and 3 ranks (TGV: periodic with shifting; the
-    droplet: liquid and gas at density ratio 1000 with surface tension)."""
+    droplet: liquid and gas at density ratio 1000 with surface tension; the open channel:
+    particles created at the inflow and removed at the outflow, which every rank must
+    agree on, ids included)."""
     scene = request.param
-    across = {"taylor_green": 24, "square_droplet": 20}[scene]
+    across = {"taylor_green": 24, "square_droplet": 20, "open_channel": 10}[scene]
     out = {}
     for ranks in (1, 2, 3):
         directory = tmp_path_factory.mktemp(f"{scene}-{ranks}")
@@ -116,17 +118,25 @@ def test_particle_count_and_mass_are_conserved_across_migrations(runs):
             assert migrated > 0, "the particles crossed no rank boundary: nothing was tested"
             assert rebalances > 0, "the vortex never unbalanced the counts: no re-cut tested"
         assert sum(owned) == profile["particles"]
-    # Each global id once, with its mass unchanged to the bit (the run checks the count at
-    # every health check too).
-    for ranks in (1, 2, 3):
-        path = sorted(out[ranks].glob("checkpoint_*.h5"))[-1]
-        from jetsph.io import load_checkpoint
+        if scene == "open_channel":
+            balance = profile["mass_balance"]
+            print(f"{scene} {ranks} ranks: mass balance {balance}")
+            assert balance["mass_created"] > 0 and balance["mass_removed"] > 0
+            assert abs(balance["imbalance"]) < 1e-12
+    # Each global id once (a closed scene: its ids of the start, 0..N-1), with its mass
+    # unchanged to the bit (the run checks the count at every health check too).
+    from jetsph.io import load_checkpoint
 
-        arrays = load_checkpoint(path).arrays
-        assert np.array_equal(arrays["gid"], np.arange(arrays["gid"].size))
+    for ranks in (1, 2, 3):
+        checkpoint = load_checkpoint(sorted(out[ranks].glob("checkpoint_*.h5"))[-1])
+        arrays = checkpoint.arrays
+        gid = arrays["gid"]
+        assert np.all(np.diff(gid) > 0) and gid.max() < checkpoint.scalars["next_gid"]
+        if scene != "open_channel":
+            assert np.array_equal(gid, np.arange(gid.size))
         if ranks == 1:
-            mass = arrays["m"]
-        assert np.array_equal(arrays["m"], mass)
+            mass, ids = arrays["m"], gid
+        assert np.array_equal(arrays["m"], mass) and np.array_equal(gid, ids)
 
 
 def test_a_restart_on_another_rank_count_continues_bitwise(runs, tmp_path):

@@ -13,6 +13,9 @@ CASES = {
     "couette": {"scene": {"particles_across": 10}, "time": {"end": 0.02}},
     # two phases at density ratio 1000, surface tension, damped start (interface fields
     # are recomputed, not checkpointed)
+    # open boundaries: particles created at the inflow and removed at the outflow while it
+    # runs (the restart falls between creations), ids allocated past the scene's
+    "open_channel": {"scene": {"particles_across": 10}, "time": {"end": 0.02}},
     "static_droplet": {
         "scene": {"particles_across": 16, "radius": 0.2},
         "time": {"end": 0.002},
@@ -31,6 +34,7 @@ def test_restart_is_bit_identical(scene, make_config):
 
     first = make_config(scene, "split", **{**over, "time": {"end": end / 2}}, output=output)
     Simulation(first).run()
+    resumed_from = latest_checkpoint(first["output"]["directory"])
     second = make_config(scene, "split", **over, output=output)
     resumed = Simulation(second)
     resumed.run(restart=True)
@@ -46,6 +50,10 @@ def test_restart_is_bit_identical(scene, make_config):
     fa, _ = read_snapshot(Simulation(whole).writer.path_for(a.step))
     fb, _ = read_snapshot(resumed.writer.path_for(b.step))
     np.testing.assert_array_equal(fa["velocity"], fb["velocity"])
+    if scene == "open_channel":
+        created = a.scalars["open_created"] - load_checkpoint(resumed_from).scalars["open_created"]
+        print(f"{scene}: {created:.0f} particles created after the restart")
+        assert created > 0 and a.scalars == b.scalars
     print(f"\n{scene}: {a.step} steps, restart at step {steps[2]} bit-identical")
 
 

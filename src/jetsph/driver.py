@@ -261,7 +261,7 @@ class Simulation:
             open_scalars, open_arrays = self.open.state()
             scalars.update(open_scalars)
             arrays.update(open_arrays)
-        if self.mass_balance is not None:
+        if self.mass_balance is not None and self.mass_balance.initial is not None:
             scalars["mass_initial"] = self.mass_balance.initial
         return save_checkpoint(
             self.directory, self.step, self.t, arrays, scalars,

@@ -233,8 +233,8 @@ class OpenBoundaries:
         local[1] = m[drop].sum()
         s.remove(drop)
         self.sync.sum_array(local)
-        self.ledger["removed"] += local[0]
-        self.ledger["mass_removed"] += local[1]
+        self.ledger["removed"] += float(local[0])
+        self.ledger["mass_removed"] += float(local[1])
         self.crossed += local[2:]
         self._create()
 
@@ -316,11 +316,12 @@ class MassBalance:
         ledger = self.boundaries.ledger
         change = mass - self.initial
         net = ledger["mass_created"] - ledger["mass_removed"]
+        created = ledger["mass_created"]
         self.latest = {
-            "step": step, "time": t, "particles": particles, "mass_domain": mass,
-            "mass_created": ledger["mass_created"], "mass_removed": ledger["mass_removed"],
-            "imbalance": (change - net) / ledger["mass_created"]
-            if ledger["mass_created"] > 0 else 0.0,
+            "step": int(step), "time": float(t), "particles": int(particles),
+            "mass_domain": float(mass), "mass_created": float(created),
+            "mass_removed": float(ledger["mass_removed"]),
+            "imbalance": float((change - net) / created) if created > 0 else 0.0,
         }  # fmt: skip
         if not self.rows or t >= self.rows[-1]["time"] + self.interval:
             self.rows.append(self.latest)
@@ -338,7 +339,7 @@ class MassBalance:
 
     def resume(self, directory: Path, scalars: Mapping, step: int) -> None:
         """After a restart: the initial mass from the checkpoint, the rows up to its step."""
-        self.initial = float(scalars["mass_initial"])
+        self.initial = scalars.get("mass_initial")
         path = Path(directory) / MASS_BALANCE_FILE
         self.rows = []
         if path.exists():

@@ -41,6 +41,10 @@ from .parallel import SerialSync
 from .particles import ParticleStore
 from .phases import PhaseTable
 
+# Stages that write state (kinds, the particle set, buffer velocities, accelerations): the
+# evaluation of a restart, whose state is the checkpoint's, skips them.
+WRITE_STATE = ("boundaries", "buffers", "forces")
+
 
 def _first(models: Sequence[Model], kind: type) -> Model | None:
     return next((m for m in models if isinstance(m, kind)), None)
@@ -186,8 +190,10 @@ class Stepper:
     # -- the step -------------------------------------------------------------------------
     def evaluate(self, t: float, forces: bool = True) -> None:
         """Run every stage at time t: fills rho, p, vol and the accelerations (without the
-        force stage: everything but the accelerations, as a restart needs)."""
-        for stage in self.stages if forces else self.stages[:-1]:
+        stages that write state, as a restart needs: its derived fields only)."""
+        for stage in (
+            self.stages if forces else [s for s in self.stages if s.name not in WRITE_STATE]
+        ):
             t0 = time.perf_counter()
             stage.run(t)
             self.sync.exchange(self.store, stage.halo_fields)

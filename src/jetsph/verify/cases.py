@@ -200,7 +200,7 @@ CASES = {
         # pressure; the four errors of verify/open_channel.py over their tolerances.
         Case("open_channel", "largest of profile L2 / 2 %, pressure drop / 3 %, inflow rate"
              " / 1 %, mass balance / 0.1 % (pass at 1)",
-             1.0, 40, (10, 20, 40), (10,), open_channel(case_config)),
+             1.0, 40, (10, 20, 40), (12,), open_channel(case_config)),
         # Probes: an interface pattern advected at 1 m/s past a row of probes.
         Case("probe_advection", "error of the frequency and velocity found from probe signals",
              0.02, 32, (32, 64), (32,), probe_advection(case_config)),

@@ -1,0 +1,142 @@
+"""The particle life cycle (store insert/remove, global ids) and the open boundaries
+(inflow profiles and rates, creation, conversion, removal, the buffer pass)."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from jetsph.config import ConfigError
+from jetsph.driver import Simulation
+from jetsph.models import BUFFER_FIELD, InflowBuffer, OutflowBuffer
+from jetsph.open_boundaries import (
+    BUFFER_KIND,
+    MASS_BALANCE_FILE,
+    OpenBoundaries,
+    initial_buffer,
+    profile_shape,
+    row_speeds,
+)
+from jetsph.parallel import SerialSync
+from jetsph.particles import CORE_FIELDS, FLUID, GlobalIds, ParticleStore
+
+
+def make_store(n: int) -> ParticleStore:
+    store = ParticleStore(n, [*CORE_FIELDS, BUFFER_FIELD])
+    store["x"][:] = np.arange(n, dtype=float)
+    store["gid"][:] = np.arange(n)
+    return store
+
+
+def test_insert_appends_with_fill_values_and_remove_keeps_the_order():
+    store = make_store(5)
+    new = store.insert({"x": np.array([10.0, 11.0]), "gid": np.array([5, 6])})
+    assert new == slice(5, 7) and store.n == 7
+    assert store["kind"][5] == FLUID and store["buffer"][6] == -1  # the fields' fill values
+    removed = store.remove(store["x"] % 2 == 1)
+    assert removed == 3
+    assert store["x"].tolist() == [0.0, 2.0, 4.0, 10.0]
+    assert store["gid"].tolist() == [0, 2, 4, 5]
+    with pytest.raises(KeyError, match="nope"):
+        store.insert({"x": np.zeros(1), "nope": np.zeros(1)})
+    with pytest.raises(ValueError, match="'gid': 2 values, expected 1"):
+        store.insert({"x": np.zeros(1), "gid": np.zeros(2)})
+
+
+def test_global_ids_are_handed_out_once_in_blocks():
+    ids = GlobalIds(100)
+    assert ids.allocate(3).tolist() == [100, 101, 102]
+    assert ids.allocate(0).tolist() == []
+    assert ids.allocate(2).tolist() == [103, 104] and ids.next_id == 105
+
+
+@pytest.mark.parametrize("profile", ["parabolic", "power_law", "uniform"])
+def test_profiles_have_unit_mean_and_the_rows_carry_the_prescribed_mass_rate(profile):
+    eta = (np.arange(200000) + 0.5) / 200000
+    mean = profile_shape(profile, eta).mean()
+    print(f"{profile}: mean of u/U over the width {mean:.6f}")
+    assert mean == pytest.approx(1.0, abs=2e-4)
+    model = InflowBuffer(width=1e-3, depth=3e-4, spacing=1e-4, profile=profile,
+                         mass_rate=0.02, mass=1e-5)  # fmt: skip
+    speeds = row_speeds(model)
+    assert model.mass * speeds.sum() / model.spacing == pytest.approx(0.02, rel=1e-14)
+    assert speeds.size == 10 and (speeds > 0).all()
+
+
+def test_power_law_is_the_one_seventh_law():
+    """u / u_centre = (distance from the wall / half-width)^(1/7), mean 7/8 of u_centre."""
+    eta = np.array([0.05, 0.25, 0.5])
+    centre = profile_shape("power_law", np.array([0.5]))[0]
+    assert centre == pytest.approx(8 / 7)
+    np.testing.assert_allclose(profile_shape("power_law", eta) / centre, (2 * eta) ** (1 / 7))
+
+
+def inflow_outflow(dx=0.1):
+    inlet = InflowBuffer(index=0, origin=(0.0, 0.0), normal=(1.0, 0.0), width=1.0, depth=3 * dx,
+                         spacing=dx, profile="uniform", mass_rate=1.0, mass=dx * dx)  # fmt: skip
+    outlet = OutflowBuffer(index=1, origin=(2.0, 1.0), normal=(-1.0, 0.0), width=1.0,
+                           depth=3 * dx, spacing=dx)  # fmt: skip
+    return inlet, outlet
+
+
+def test_the_boundaries_stage_converts_creates_and_removes():
+    inlet, outlet = inflow_outflow()
+    parts = initial_buffer(inlet)
+    store = ParticleStore(len(parts["x"]), [*CORE_FIELDS, BUFFER_FIELD])
+    store.load({**parts, "gid": np.arange(len(parts["x"]))})
+    # a fluid particle about to leave through the outlet, one near its buffer's end
+    store.insert({"x": np.array([1.99, 2.25]), "y": np.array([0.5, 0.5]), "u": np.ones(2),
+                  "kind": np.array([FLUID, BUFFER_KIND]), "buffer": np.array([-1, 1]),
+                  "m": np.full(2, 0.01), "gid": np.array([30, 31])})  # fmt: skip
+    ids = GlobalIds(32)
+    ob = OpenBoundaries([inlet, outlet], store, SerialSync(), ids)
+    ob.update(0.0)
+    assert store.n == 32, "a consistent start changes nothing"
+    dt = 0.031  # speed 1 m/s (uniform, rate 1 with m = dx^2): 0.31 spacings per step
+    for step in range(5):
+        store["x"][:] += dt * store["u"]  # the drift of every moving particle
+        ob.drift(dt)
+        ob.update(dt * (step + 1))
+    # two layers crossed into the fluid; the last layer had moved 1.5 spacings from the
+    # upstream end after 4 steps: one new layer, half a spacing from it, then one drift
+    assert int(ob.ledger["created"]) == 10 and ids.next_id == 42
+    assert np.count_nonzero(store["kind"] == FLUID) == 20
+    new = store["gid"] >= 32
+    np.testing.assert_allclose(store["x"][new], -0.25 + 4 * dt - 0.1 + dt)
+    assert (store["kind"][new] == BUFFER_KIND).all()
+    np.testing.assert_allclose(store["u"][new], 1.0, rtol=1e-14)
+    # the fluid particle became an outflow particle; the one past the buffer's end is gone
+    assert 31 not in store["gid"] and int(ob.ledger["removed"]) == 1
+    assert store["kind"][store["gid"] == 30][0] == BUFFER_KIND
+    assert ob.crossed[0] == pytest.approx(20 * inlet.mass)
+    # idempotent: the same time again changes nothing
+    before = {k: store[k].copy() for k in store.state_fields}
+    ob.update(0.1)
+    assert all(np.array_equal(before[k], store[k]) for k in before)
+
+
+def test_open_channel_conserves_mass_and_writes_the_balance(make_config):
+    config = make_config("open_channel", scene={"particles_across": 8}, time={"end": 0.05})
+    sim = Simulation(config)
+    sim.run()
+    ledger = sim.open.ledger
+    print(f"\nopen channel at 8: created {ledger['created']:.0f}, removed {ledger['removed']:.0f}")
+    assert ledger["created"] > 0 and ledger["removed"] > 0
+    gid = sim.store["gid"]
+    assert np.unique(gid).size == gid.size and gid.max() < sim.ids.next_id
+    assert sim.n_total == sim.store.n
+    rows = list(csv.DictReader((sim.directory / MASS_BALANCE_FILE).open()))
+    assert len(rows) > 10 and float(rows[-1]["time"]) == 0.05
+    worst = max(abs(float(r["imbalance"])) for r in rows)
+    print(f"largest mass imbalance over the run: {worst:.2e} of the mass created")
+    assert worst < 1e-12
+    profile = json.loads((sim.directory / "run_profile.json").read_text())
+    assert profile["mass_balance"]["mass_created"] == ledger["mass_created"]
+    assert profile["particles"] == sim.store.n
+
+
+def test_open_channel_rejects_a_channel_shorter_than_four_supports(make_config):
+    config = make_config("open_channel", scene={"particles_across": 10, "length": 1.0e-3})
+    with pytest.raises(ConfigError, match=r"scene.length: .* allowed: at least 12 spacings"):
+        Simulation(config)
