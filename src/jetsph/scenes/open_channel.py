@@ -39,6 +39,7 @@ from .base import (
 )
 
 MIN_LENGTH = 4 * SUPPORT_RADIUS  # in spacings: the two buffers' ghost points stay apart
+MACH_FACTOR = 10.0  # c >= 10 max|u|: density variations below 1 % (docs/numerics.md)
 
 SCHEMA = {
     "type": "object",
@@ -91,6 +92,13 @@ def build(config: Mapping) -> SceneSetup:
     }
     U = float(inflow["mean_velocity"])
     laminar = inflow["profile"] == "parabolic"
+    peak = U * float(profile_shape(inflow["profile"], np.array([0.5]), inflow["exponent"])[0])
+    if not ph["sound_speed"] >= MACH_FACTOR * peak:
+        raise ConfigError(
+            f"phases[{ip}].sound_speed: {ph['sound_speed']:g} m/s cannot carry the inflow's"
+            f" centreline speed {peak:g} m/s in the weakly-compressible range; allowed: at"
+            f" least {MACH_FACTOR:g} times it, >= {MACH_FACTOR * peak:g} m/s"
+        )
     mu = zero_shear_viscosity(ph)
     G = poiseuille_gradient(mu, U, H) if laminar else 0.0
 
