@@ -142,6 +142,13 @@ def test_open_channel_rejects_a_channel_shorter_than_four_supports(make_config):
         Simulation(config)
 
 
+def test_a_sound_speed_too_low_for_the_inflow_is_refused(make_config):
+    config = make_config("open_channel")
+    config["phases"][0]["sound_speed"] = 0.1  # the centreline moves at 1.5 U = 0.015 m/s
+    with pytest.raises(ConfigError, match=r"phases\[0\].sound_speed: 0.1 m/s .* >= 0.15 m/s"):
+        Simulation(config)
+
+
 @pytest.mark.parametrize(
     ("inflow", "message"),
     [
@@ -151,13 +158,6 @@ def test_open_channel_rejects_a_channel_shorter_than_four_supports(make_config):
         ({"mean_velocity": 0.01, "exponent": 0.5}, "scene.inflow.exponent"),
     ],
 )  # fmt: skip
-def test_a_sound_speed_too_low_for_the_inflow_is_refused(make_config):
-    config = make_config("open_channel")
-    config["phases"][0]["sound_speed"] = 0.1  # the centreline moves at 1.5 U = 0.015 m/s
-    with pytest.raises(ConfigError, match=r"phases\[0\].sound_speed: 0.1 m/s .* >= 0.15 m/s"):
-        Simulation(config)
-
-
 def test_bad_inflow_settings_name_the_field(make_config, inflow, message):
     with pytest.raises(ConfigError, match=message):
         make_config("open_channel", scene={"inflow": inflow})

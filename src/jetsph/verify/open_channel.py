@@ -64,13 +64,13 @@ def open_channel(case_config) -> Callable[[int, Path], dict]:
             "pressure_drop_error": abs(-float(np.mean(slopes)) / G - 1.0),
             "pressure_drop_pa": -float(np.mean(slopes)) * L,
             "pressure_drop_exact_pa": G * L,
-            "inflow_rate_error": abs(sim.open.crossed[0] / end / info["mass_rate"] - 1.0),
+            "inflow_rate_error": abs(float(sim.open.crossed[0]) / end / info["mass_rate"] - 1.0),
             "channel_rate_error": abs(float(np.mean(fluxes)) / info["mass_rate"] - 1.0),
             "mass_balance_error": abs(float(balance["imbalance"])),
             "created": int(sim.open.ledger["created"]),
             "removed": int(sim.open.ledger["removed"]),
         }  # fmt: skip
-        out["error"] = max(out[k] / tol for k, tol in TOLERANCES.items())
+        out["error"] = float(max(out[k] / tol for k, tol in TOLERANCES.items()))
         return out
 
     return run
