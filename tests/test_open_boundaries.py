@@ -161,3 +161,17 @@ def test_a_sound_speed_too_low_for_the_inflow_is_refused(make_config):
 def test_bad_inflow_settings_name_the_field(make_config, inflow, message):
     with pytest.raises(ConfigError, match=message):
         make_config("open_channel", scene={"inflow": inflow})
+
+
+def test_the_health_scan_does_not_fail_a_buffer_particle_outside_the_fluid_region():
+    from jetsph.kernels.integration import HEALTHY, LEFT_DOMAIN, health_scan
+
+    def scan(kind):
+        one = np.ones(1)
+        return health_scan(np.array([kind], dtype=np.int8), np.zeros(1, dtype=np.int8),
+                           np.array([1.2]), 0.5 * one, one, 0 * one, 0 * one, 0 * one,
+                           1000 * one, np.array([1000.0]), np.array([20.0]), 0.2, 0.3,
+                           0.0, 0.0, 1.0, 1.0)  # fmt: skip
+
+    assert scan(BUFFER_KIND) == (HEALTHY, -1)
+    assert scan(FLUID) == (LEFT_DOMAIN, 0)
