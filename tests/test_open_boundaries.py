@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from jetsph.config import ConfigError
-from jetsph.driver import Simulation
 from jetsph.models import BUFFER_FIELD, InflowBuffer, OutflowBuffer
 from jetsph.open_boundaries import (
     BUFFER_KIND,
@@ -20,6 +19,7 @@ from jetsph.open_boundaries import (
 )
 from jetsph.parallel import SerialSync
 from jetsph.particles import CORE_FIELDS, FLUID, GlobalIds, ParticleStore
+from jetsph.scenes import simulation
 
 
 def make_store(n: int) -> ParticleStore:
@@ -118,7 +118,7 @@ def test_the_boundaries_stage_converts_creates_and_removes():
 
 def test_open_channel_conserves_mass_and_writes_the_balance(make_config):
     config = make_config("open_channel", scene={"particles_across": 8}, time={"end": 0.05})
-    sim = Simulation(config)
+    sim = simulation(config)
     sim.run()
     ledger = sim.open.ledger
     print(f"\nopen channel at 8: created {ledger['created']:.0f}, removed {ledger['removed']:.0f}")
@@ -139,14 +139,14 @@ def test_open_channel_conserves_mass_and_writes_the_balance(make_config):
 def test_open_channel_rejects_a_channel_shorter_than_four_supports(make_config):
     config = make_config("open_channel", scene={"particles_across": 10, "length": 1.0e-3})
     with pytest.raises(ConfigError, match=r"scene.length: .* allowed: at least 12 spacings"):
-        Simulation(config)
+        simulation(config)
 
 
 def test_a_sound_speed_too_low_for_the_inflow_is_refused(make_config):
     config = make_config("open_channel")
     config["phases"][0]["sound_speed"] = 0.1  # the centreline moves at 1.5 U = 0.015 m/s
     with pytest.raises(ConfigError, match=r"phases\[0\].sound_speed: 0.1 m/s .* >= 0.15 m/s"):
-        Simulation(config)
+        simulation(config)
 
 
 @pytest.mark.parametrize(

@@ -19,19 +19,20 @@ import numpy as np
 
 from ..config import ConfigError
 from ..domain import Domain
+from ..exact_solutions import plane_poiseuille
 from ..kernels.eos import tait_density
 from ..kernels.quintic import SUPPORT_RADIUS
 from ..models import InflowBuffer, OutflowBuffer
 from ..open_boundaries import initial_buffer, profile_shape
 from ..particles import FLUID
 from ..phases import zero_shear_viscosity
+from ..scene_setup import SceneSetup
 from .base import (
     INFLOW_SCHEMA,
     OUTFLOW_SCHEMA,
     PHASE_SCHEMA,
     WALL_KINDS,
     WALL_LAYERS,
-    SceneSetup,
     common_models,
     lattice,
     lattice_volume,
@@ -156,7 +157,7 @@ def build(config: Mapping) -> SceneSetup:
     domain = Domain((0.0, 0.0), (L, H), (False, False), margin=depth)
     setup = SceneSetup(parts, domain, dx, models)
     if laminar:
-        setup.exact = lambda x, y, t: profile_shape("parabolic", np.asarray(y) / H) * U
+        setup.exact = lambda x, y, t: plane_poiseuille(y, H, U)
     setup.info = {
         "mean_velocity": U, "pressure_gradient": G, "mass_rate": inlet.mass_rate,
         "inlet_pressure": p_in, "outlet_pressure": p_out, "length": L, "width": H,

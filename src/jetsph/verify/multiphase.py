@@ -13,6 +13,7 @@ import numpy as np
 
 from ..driver import Simulation
 from ..particles import fluid_mask
+from ..scenes import simulation
 from .shape import radius_spread
 
 # Density ratio 1: the ambient phase gets the droplet's density, sound speed and viscosity.
@@ -29,7 +30,9 @@ SAMPLES = 25
 SQUARE_END = {1: 10.0, 1000: 4.0}
 
 
-def _ratio(config: dict, ratio: int) -> dict:
+def with_density_ratio(config: dict, ratio: int) -> dict:
+    """The droplet scene at density ratio 1 (the ambient phase given the droplet's properties),
+    or unchanged."""
     if ratio == 1:
         config["phases"][1].update({k: config["phases"][0][k] for k in SAME_AS_DROPLET})
     return config
@@ -50,11 +53,11 @@ def static_droplet(ratio: int, case_config) -> Callable[[int, Path], dict]:
     Ca = mu_l max|u| / sigma (largest over the window)."""
 
     def run(resolution: int, directory: Path) -> dict:
-        config = _ratio(case_config("static_droplet", resolution, directory), ratio)
+        config = with_density_ratio(case_config("static_droplet", resolution, directory), ratio)
         config["physics"]["relaxation"] = {"duration": RELAX_TIME, "timescale": RELAX_TIMESCALE}
         window = LAPLACE_WINDOW[ratio]
         config["time"]["end"] = RELAX_TIME + window
-        sim = Simulation(config)
+        sim = simulation(config)
         info, dx, s = sim.setup.info, sim.setup.dx, sim.store
         (cx, cy), radius = info["centre"], info["radius"]
         mu = config["phases"][info["droplet_phase"]]["viscosity"]
@@ -83,9 +86,9 @@ def square_droplet(ratio: int, case_config) -> Callable[[int, Path], dict]:
     also the spread at the start and the final equivalent radius against R."""
 
     def run(resolution: int, directory: Path) -> dict:
-        config = _ratio(case_config("square_droplet", resolution, directory), ratio)
+        config = with_density_ratio(case_config("square_droplet", resolution, directory), ratio)
         config["time"]["end"] = SQUARE_END[ratio]
-        sim = Simulation(config)
+        sim = simulation(config)
         info, s = sim.setup.info, sim.store
 
         def measure() -> dict:
@@ -153,11 +156,11 @@ def kelvin_helmholtz(
 
     def run(resolution: int, directory: Path) -> dict:
         config = case_config("shear_layer", resolution, directory, amplitude=amplitude)
-        sim0 = Simulation(config)
+        sim0 = simulation(config)
         cutoff = sim0.setup.info["sigma_cutoff"]
         pair = config["physics"]["surface_tension"][0]
         pair["coefficient"] = sigma_over_cutoff * cutoff
-        sim = Simulation(config)
+        sim = simulation(config)
         info = sim.setup.info
         s_exact = info["growth_rate"]
         end = KH_FIT_EFOLDS / s_exact if s_exact > 0 else KH_STABLE_TIME
@@ -190,7 +193,7 @@ def stratified_layer(steps: int, case_config) -> Callable[[int, Path], dict]:
     def run(resolution: int, directory: Path) -> dict:
         config = case_config("stratified_layer", resolution, directory)
         config["time"]["end"] = 1.0e9
-        sim = Simulation(config)
+        sim = simulation(config)
         info, s, dx = sim.setup.info, sim.store, sim.setup.dx
         yi = info["interface"]
         crossed, u_max, energies = 0.0, 0.0, []

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..driver import Simulation
+from ..scenes import simulation
 
 SAMPLES = 20
 TOLERANCES = {"profile_l2": 0.02, "pressure_drop_error": 0.03, "inflow_rate_error": 0.01,
@@ -35,7 +35,7 @@ TOLERANCES = {"profile_l2": 0.02, "pressure_drop_error": 0.03, "inflow_rate_erro
 def open_channel(case_config) -> Callable[[int, Path], dict]:
     def run(resolution: int, directory: Path) -> dict:
         config = case_config("open_channel", resolution, directory)
-        sim = Simulation(config)
+        sim = simulation(config)
         info = sim.setup.info
         L, G = info["length"], info["pressure_gradient"]
         end = config["time"]["end"]

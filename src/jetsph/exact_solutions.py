@@ -1,10 +1,12 @@
-"""Exact solutions the verification cases compare with."""
+"""Exact solutions of the flows the scenes set up and the verification cases compare with
+(kept apart from verify/, so that a scene can start from one without importing the
+verification layer)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..kernels.rheology import cross_viscosity
+from .kernels.rheology import cross_viscosity
 
 SERIES_TERMS = 200  # truncation error of both series is below 1e-7 of the maximum here
 
@@ -91,3 +93,10 @@ def cross_channel(
     steps = 0.5 * (rate[1:] + rate[:-1]) * np.diff(grid)
     u_grid = np.concatenate([np.cumsum(steps[::-1])[::-1], [0.0]])
     return np.sign(force) * np.interp(np.abs(np.asarray(s, dtype=float)), grid, u_grid)
+
+
+def plane_poiseuille(y, width: float, mean_velocity: float) -> np.ndarray:
+    """Steady plane Poiseuille flow of mean velocity U between walls at y = 0 and width H:
+    u = 6 U (y/H) (1 - y/H), driven by -dp/dx = 12 mu U / H^2."""
+    eta = np.asarray(y, dtype=float) / width
+    return 6.0 * mean_velocity * eta * (1.0 - eta)
