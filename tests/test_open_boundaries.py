@@ -136,6 +136,22 @@ def test_open_channel_conserves_mass_and_writes_the_balance(make_config):
     assert profile["particles"] == sim.store.n
 
 
+@pytest.mark.parametrize("profile", ["power_law", "uniform"])
+def test_open_channel_runs_with_the_other_profiles(make_config, profile):
+    inflow = {"profile": profile, "mean_velocity": 1.0e-2}
+    config = make_config("open_channel", scene={"particles_across": 8, "inflow": inflow},
+                         time={"end": 0.02})  # fmt: skip
+    sim = simulation(config)
+    sim.run()
+    # Each row creates and passes on whole particles: within one of u_j t / dx per row.
+    inlet = sim.setup.models[-2]
+    expected = sim.setup.info["mass_rate"] * 0.02
+    for name, mass in (("created", sim.open.ledger["mass_created"]),
+                       ("crossed", sim.open.crossed[0])):  # fmt: skip
+        print(f"\n{profile}: mass {name} {mass:.4g}, prescribed {expected:.4g} kg/m")
+        assert abs(mass - expected) <= 8 * inlet.mass and mass > 0
+
+
 def test_open_channel_rejects_a_channel_shorter_than_four_supports(make_config):
     config = make_config("open_channel", scene={"particles_across": 10, "length": 1.0e-3})
     with pytest.raises(ConfigError, match=r"scene.length: .* allowed: at least 12 spacings"):

@@ -1,5 +1,7 @@
 """A run that stops at a checkpoint and restarts ends bit-identical to one that did not."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -22,6 +24,10 @@ CASES = {
         "physics": {"relaxation": {"duration": 0.001, "timescale": 0.01}},
     },
 }
+
+
+def sim_dir(config):
+    return Path(config["output"]["directory"])
 
 
 @pytest.mark.parametrize("scene", sorted(CASES))
@@ -54,6 +60,13 @@ def test_restart_is_bit_identical(scene, make_config):
         created = a.scalars["open_created"] - load_checkpoint(resumed_from).scalars["open_created"]
         print(f"{scene}: {created:.0f} particles created after the restart")
         assert created > 0 and a.scalars == b.scalars
+        # the mass balance of the restarted run continues the one of its first part (whose
+        # shorter end gives it more rows) and ends on the same row
+        balance = [
+            (sim_dir(c) / "mass_balance.csv").read_text().splitlines() for c in (whole, second)
+        ]
+        rows = [int(line.split(",")[0]) for line in balance[1][1:]]
+        assert rows == sorted(set(rows)) and balance[0][-1] == balance[1][-1]
     print(f"\n{scene}: {a.step} steps, restart at step {steps[2]} bit-identical")
 
 

@@ -346,5 +346,8 @@ class MassBalance:
             with path.open() as f:
                 for row in csv.DictReader(f):
                     if int(row["step"]) <= step:
-                        self.rows.append({c: float(row[c]) for c in MASS_BALANCE_COLUMNS})
+                        self.rows.append(
+                            {c: (int if c in ("step", "particles") else float)(row[c])
+                             for c in MASS_BALANCE_COLUMNS}
+                        )  # fmt: skip
         self.latest = self.rows[-1] if self.rows else None
