@@ -40,6 +40,7 @@ campaigns:
       liquid_sheet_off:       {smoke: [40],     demo: [40],             full: [40]}
       radial_flux:            {smoke: [4],      demo: [4],              full: [4]}
       probe_advection:        {smoke: [32],     demo: [32],             full: [32, 64]}
+      open_channel:           {smoke: [12],     demo: [12, 20],         full: [10, 20, 40]}
 
   # Scene runs (the atomizer cases A-E join here): `jetsph run` of a scene's config with the
   # blocks of `set` merged over it and `resolution_key` (default scene.particles_across) set
