@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 import yaml
 
+from jetsph.config import overlay
 from jetsph.io.snapshots import read_snapshot
 
 MPIEXEC = Path(sys.executable).parent / "mpiexec"
@@ -47,11 +48,12 @@ def write_config(directory: Path, name: str, across: int, steps: int, **blocks) 
     config["time"]["max_steps"] = steps
     config["output"] = {"directory": str(directory / "out"), "checkpoint_interval": 1.0e3}
     # Re-cut often (every 50 steps at 1 % imbalance) so that rebalancing is exercised too.
-    config["run"].update(
-        progress_interval=0, decomposition={"rebalance_interval": 50, "imbalance": 0.01}
+    config = overlay(
+        config,
+        {"run": {"progress_interval": 0}},
+        {"run": {"decomposition": {"rebalance_interval": 50, "imbalance": 0.01}}},
+        blocks,
     )
-    for block, values in blocks.items():
-        config.setdefault(block, {}).update(values)
     path = directory / "config.yaml"
     path.write_text(yaml.safe_dump(config))
     return path
@@ -204,7 +206,7 @@ def test_an_output_error_on_the_root_does_not_leave_the_others_waiting(tmp_path)
     blocker.write_text("not a directory")
     config = write_config(tmp_path, "taylor_green", 24, 10)
     done = run(2, "run", str(config), "--output", str(blocker / "out"), expect=2)
-    assert "cannot read or write" in done.stderr
+    assert f"output.directory: {str(blocker / 'out')!r} lies inside the file" in done.stderr
 
 
 def descendants(pid: int) -> list[int]:

@@ -9,7 +9,7 @@ import pytest
 
 from jetsph.models import Model
 from jetsph.particles import FLUID, WALL_NO_SLIP
-from jetsph.scenes import simulation
+from jetsph.scenes import SCENES, preflight, simulation
 from jetsph.step import STAGE_ORDER, Stepper
 
 SIZES = {
@@ -119,3 +119,13 @@ def test_force_pass_is_cached_on_disk(make_config):
     cache = sim.stepper._force_pass._cache
     assert type(cache).__name__ == "FunctionCache"  # not numba's NullCache
     assert Path(cache._cache_file._index_path).is_file()
+
+
+@pytest.mark.parametrize("scene", sorted(SCENES))
+def test_every_scene_passes_the_checks_of_run(scene, make_config):
+    """Every built-in scene builds from its validated config and passes the checks `jetsph
+    run` and `jetsph validate` make before compute (scene parameters read by attribute)."""
+    config = make_config(scene)
+    setup = preflight(config)
+    assert setup.dx > 0 and len(setup.particles["x"]) > 0
+    print(f"\n{scene}: {len(setup.particles['x'])} particles, dx = {setup.dx:.3g} m")

@@ -18,6 +18,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..config import ConfigError
+from ..config.typed import scene_parameters
 from ..domain import Domain
 from ..exact_solutions import plane_poiseuille
 from ..kernels.eos import tait_density
@@ -74,8 +75,8 @@ def poiseuille_gradient(mu: float, mean_velocity: float, width: float) -> float:
 
 
 def build(config: Mapping) -> SceneSetup:
-    sc = config["scene"]
-    H, L, n = float(sc["width"]), float(sc["length"]), int(sc["particles_across"])
+    sc = scene_parameters(config)
+    H, L, n = float(sc.width), float(sc.length), int(sc.particles_across)
     dx = H / n
     if L / dx < MIN_LENGTH * (1 - 1e-9):
         raise ConfigError(
@@ -85,12 +86,8 @@ def build(config: Mapping) -> SceneSetup:
     ip = phase_index(config)
     ph = config["phases"][ip]
     p_back = float(config["physics"]["background_pressure"])
-    p_out = float(sc["outflow"].get("pressure", p_back))
-    # Defaults of the nested block (filled here until the config fills them at every depth).
-    inflow = {
-        k: sc["inflow"].get(k, spec.get("default"))
-        for k, spec in INFLOW_SCHEMA["properties"].items()
-    }
+    p_out = float(sc.outflow.get("pressure", p_back))
+    inflow = sc.inflow
     U = float(inflow["mean_velocity"])
     laminar = inflow["profile"] == "parabolic"
     peak = U * float(profile_shape(inflow["profile"], np.array([0.5]), inflow["exponent"])[0])
