@@ -314,3 +314,23 @@ def test_help_and_analysis_load_neither_numba_nor_the_scenes():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["verify", "--cases", "nope"],
+        ["verify", "--cases", "couette,nope", "--ladder", "10"],
+        ["verify", "--ladder", "10,x"],
+        ["verify", "--ladder", "0"],
+        ["bench", "--threads", "1,x"],
+        ["bench", "--ranks", "2,"],
+    ],
+)
+def test_a_malformed_list_or_case_name_is_one_line_and_exit_2(args, capsys):
+    """Before: a traceback and exit 1 (int("x")) or a SystemExit with exit 1 (the case)."""
+    assert main(["-q", *args]) == EXIT_INPUT
+    err = capsys.readouterr().err.strip()
+    print(err)
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert f"jetsph {args[0]}: --" in err and ("allowed:" in err or repr(args[-1]) in err)

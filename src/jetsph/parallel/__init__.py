@@ -8,7 +8,7 @@ from collections.abc import Iterable, Mapping
 import numpy as np
 
 from ..particles import ParticleStore
-from .environment import launched_ranks, threads_per_rank
+from .environment import end_with_workflow, launched_ranks, threads_per_rank
 
 
 class SerialSync:
@@ -40,6 +40,11 @@ class SerialSync:
         order = np.argsort(store["gid"], kind="stable")
         return {name: store[name][order] for name in (*names, "gid")}
 
+    def concatenate(self, arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray] | None:
+        """Each named array of every rank, joined along the first axis in rank order, on
+        the root (None elsewhere); a collective."""
+        return dict(arrays)
+
     def mine(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Which of the points (x, y) this rank owns: all of them."""
         return np.ones(np.shape(x), dtype=bool)
@@ -70,12 +75,13 @@ class SerialSync:
         return None
 
 
-def make_sync(domain, support: float, block: Mapping) -> SerialSync:
+def make_sync(domain, support: float, block: Mapping, timeout: float = 300.0) -> SerialSync:
     """SerialSync for one rank; DomainSync over MPI_COMM_WORLD when launched on several.
 
     `support` is the halo's reach (a kernel support; more where a pass reads particles
     beyond the support, as the open boundaries' ghost points do). `block` is the config's
-    run.decomposition (method, rebalance_interval, imbalance).
+    run.decomposition (method, rebalance_interval, imbalance); `timeout` its
+    run.collective_timeout (the watchdog's limit on a wait, seconds).
     """
     if launched_ranks() <= 1:
         return SerialSync()
@@ -90,8 +96,8 @@ def make_sync(domain, support: float, block: Mapping) -> SerialSync:
     hi = [domain.hi[a] if domain.periodic[a] else domain.hi[a] + domain.margin for a in range(2)]
     return DomainSync(
         comm, ((lo[0], hi[0]), (lo[1], hi[1])), (domain.period(0), domain.period(1)), support,
-        block["method"], block["rebalance_interval"], block["imbalance"],
+        block["method"], block["rebalance_interval"], block["imbalance"], timeout,
     )  # fmt: skip
 
 
-__all__ = ["SerialSync", "launched_ranks", "make_sync", "threads_per_rank"]
+__all__ = ["SerialSync", "end_with_workflow", "launched_ranks", "make_sync", "threads_per_rank"]
