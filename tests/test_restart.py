@@ -1,5 +1,7 @@
 """A run that stops at a checkpoint and restarts ends bit-identical to one that did not."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -13,6 +15,9 @@ CASES = {
     "couette": {"scene": {"particles_across": 10}, "time": {"end": 0.02}},
     # two phases at density ratio 1000, surface tension, damped start (interface fields
     # are recomputed, not checkpointed)
+    # open boundaries: particles created at the inflow and removed at the outflow while it
+    # runs (the restart falls between creations), ids allocated past the scene's
+    "open_channel": {"scene": {"particles_across": 10}, "time": {"end": 0.02}},
     "static_droplet": {
         "scene": {"particles_across": 16, "radius": 0.2},
         "time": {"end": 0.002},
@@ -27,6 +32,10 @@ CASES = {
 }
 
 
+def sim_dir(config):
+    return Path(config["output"]["directory"])
+
+
 @pytest.mark.parametrize("scene", sorted(CASES))
 def test_restart_is_bit_identical(scene, make_config):
     over = CASES[scene]
@@ -37,6 +46,7 @@ def test_restart_is_bit_identical(scene, make_config):
 
     first = make_config(scene, "split", **{**over, "time": {"end": end / 2}}, output=output)
     simulation(first).run()
+    resumed_from = latest_checkpoint(first["output"]["directory"])
     second = make_config(scene, "split", **over, output=output)
     resumed = simulation(second)
     resumed.run(restart=True)
@@ -52,6 +62,17 @@ def test_restart_is_bit_identical(scene, make_config):
     fa, _ = read_snapshot(simulation(whole).writer.path_for(a.step))
     fb, _ = read_snapshot(resumed.writer.path_for(b.step))
     np.testing.assert_array_equal(fa["velocity"], fb["velocity"])
+    if scene == "open_channel":
+        created = a.scalars["open_created"] - load_checkpoint(resumed_from).scalars["open_created"]
+        print(f"{scene}: {created:.0f} particles created after the restart")
+        assert created > 0 and a.scalars == b.scalars
+        # the mass balance of the restarted run continues the one of its first part (whose
+        # shorter end gives it more rows) and ends on the same row
+        balance = [
+            (sim_dir(c) / "mass_balance.csv").read_text().splitlines() for c in (whole, second)
+        ]
+        rows = [int(line.split(",")[0]) for line in balance[1][1:]]
+        assert rows == sorted(set(rows)) and balance[0][-1] == balance[1][-1]
     print(f"\n{scene}: {a.step} steps, restart at step {steps[2]} bit-identical")
 
 

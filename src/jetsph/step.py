@@ -1,8 +1,10 @@
 """One time step as a sequence of neighbour passes (stages) with sync points.
 
 The method fixes the order of the stages (STAGE_ORDER); a scene runs those its models name
-(Model.stages), the neighbour search and the force pass always. Stages: neighbours (bin,
-sort, lists) -> density (Eq. 6, 9) -> walls (Adami 2012) -> velocity_gradient (Eq. 13 and,
+(Model.stages), the neighbour search and the force pass always. Stages: boundaries (open
+boundaries: particles created, converted and removed; open_boundaries.py) -> neighbours (bin,
+sort, lists) -> density (Eq. 6, 9) -> buffers (the buffer particles' pressure and velocity
+from their ghost points, Tafuni et al. 2018) -> walls (Adami 2012) -> velocity_gradient (Eq. 13 and,
 for Cross phases, Eq. 11, 12, 1; for the cylindrical viscosity Eq. 15 its du/dy, dv/dy) ->
 interface (colour gradient and normals) -> curvature (both for surface tension) -> forces
 (Eq. 7, 8a, 8b, 8c, 10 and the slice corrections Eq. 14-16). After each stage sits a sync
@@ -38,9 +40,14 @@ from .models import (
     VelocityDamping,
 )
 from .neighbours import NeighbourSearch
+from .open_boundaries import OpenBoundaries
 from .parallel import SerialSync
 from .particles import ParticleStore
 from .phases import PhaseTable
+
+# Stages that write state (kinds, the particle set, buffer velocities, accelerations): the
+# evaluation of a restart, whose state is the checkpoint's, skips them.
+WRITE_STATE = ("boundaries", "buffers", "forces")
 
 
 def _first(models: Sequence[Model], kind: type) -> Model | None:
@@ -49,11 +56,13 @@ def _first(models: Sequence[Model], kind: type) -> Model | None:
 
 # The order of the stages is the method's; which of them run is the scene's: a stage runs
 # when some model names it (Model.stages), the neighbour search and the force pass always.
-# Stages that change the particle set (open-boundary buffers) belong before "neighbours", so
-# that a particle made or removed there is binned, migrated and given a halo in the same
-# step: add the name at the front and a `_<name>` method to Stepper.
+# Stages that change the particle set (the open boundaries' "boundaries") come before
+# "neighbours", so that a particle made or removed there is binned, migrated and given a
+# halo in the same step; the buffer particles' fields ("buffers") come after the density,
+# before the walls that read their pressure.
 STAGE_ORDER = (
-    "neighbours", "density", "walls", "velocity_gradient", "interface", "curvature", "forces",
+    "boundaries", "neighbours", "density", "buffers", "walls", "velocity_gradient",
+    "interface", "curvature", "forces",
 )  # fmt: skip
 ALWAYS = frozenset({"neighbours", "forces"})
 
@@ -63,8 +72,10 @@ ALWAYS = frozenset({"neighbours", "forces"})
 # stage wrote, so that they equal their owners; accelerations too, so that the kick moves a
 # copy exactly as its owner and maxima over a rank's particles equal those over its own.
 HALO_FIELDS = {
+    "boundaries": (),  # before the neighbours, which fetch fresh copies
     "neighbours": (),
     "density": ("rho", "p", "vol"),
+    "buffers": ("rho", "p", "vol", "u", "v"),
     "walls": ("rho", "p", "vol", "u", "v"),
     "velocity_gradient": ("shear_rate", "mu", "dudy", "dvdy"),
     "interface": ("cx", "cy", "nx", "ny"),
@@ -93,6 +104,7 @@ class Stepper:
         models: Sequence[Model],
         background_pressure: float,
         sync: SerialSync | None = None,
+        open_boundaries: OpenBoundaries | None = None,
     ):
         self.store = store
         self.domain = domain
@@ -114,10 +126,13 @@ class Stepper:
         self.inv_lc = 1.0 / curvature.potential_core_length if curvature else 0.0
         self.alpha = (_first(models, ArtificialViscosity) or ArtificialViscosity()).alpha
         self._empty = np.zeros(0)  # the force pass has one signature: absent fields are empty
+        self.open_boundaries = open_boundaries
         asked = {name for m in models for name in m.stages}
         unknown = asked - set(STAGE_ORDER) - {"update"}
         if unknown:
             raise ValueError(f"models ask for unknown stages {sorted(unknown)}")
+        if "boundaries" in asked and not open_boundaries:
+            raise ValueError("open-boundary models need the run's OpenBoundaries")
         self.stages = [
             Stage(name, getattr(self, f"_{name}"), self._halo_fields(name))
             for name in STAGE_ORDER
@@ -142,6 +157,12 @@ class Stepper:
             ns.period_x, ns.period_y, ph.rho0, ph.sound_speed, ph.gamma, self.p_back,
             s["rho"], s["p"], s["vol"],
         )  # fmt: skip
+
+    def _boundaries(self, t: float) -> None:
+        self.open_boundaries.update(t)
+
+    def _buffers(self, t: float) -> None:
+        self.open_boundaries.buffers(self.search, self.phases, self.p_back)
 
     def _walls(self, t: float) -> None:
         s, ph, ns = self.store, self.phases, self.search
@@ -198,8 +219,10 @@ class Stepper:
     # -- the step -------------------------------------------------------------------------
     def evaluate(self, t: float, forces: bool = True) -> None:
         """Run every stage at time t: fills rho, p, vol and the accelerations (without the
-        force stage: everything but the accelerations, as a restart needs)."""
-        for stage in self.stages if forces else self.stages[:-1]:
+        stages that write state, as a restart needs: its derived fields only)."""
+        for stage in (
+            self.stages if forces else [s for s in self.stages if s.name not in WRITE_STATE]
+        ):
             t0 = time.perf_counter()
             stage.run(t)
             self.sync.exchange(self.store, stage.halo_fields)
@@ -216,6 +239,8 @@ class Stepper:
             s["kind"], s["x"], s["y"], s["u"], s["v"], s["ax"], s["ay"], dt,
             d.lo[0], d.lo[1], d.period(0), d.period(1),
         )  # fmt: skip
+        if self.open_boundaries:
+            self.open_boundaries.drift(dt)
         self.kick_seconds += time.perf_counter() - t0
         self.evaluate(t + dt)
         t0 = time.perf_counter()
