@@ -215,10 +215,46 @@ def test_typed_potential_core_is_refused():
         build(validate_config(config, scene_schemas()))
 
 
-def test_the_inlets_need_open_boundaries():
-    """Until the open boundaries are in this build, a valid atomizer stops with the reason."""
-    with pytest.raises(ConfigError, match="^scene: the atomizer is an open flow"):
-        build(_config())
+def test_smoke_atomizer_runs_with_its_inflows_and_outflow(tmp_path):
+    """The smoke scale (case A, 50 um, every feature on) to its end: mass balance, the
+    mass through the gas and co-flow inlets against the prescribed rates, the bulk velocity
+    at the gas exit against the inlet's (its profile's L2 error printed: the no-slip walls
+    reshape the power law in a duct of 1.5 mm), the probe signals. (In 10 us the liquid
+    moves 9 um, less than the half spacing it takes to cross its inlet: its rate is the open
+    channel's test.)"""
+    import h5py
+
+    from jetsph.scenes import simulation
+
+    config = copy.deepcopy(C.default_scene_config())
+    config["output"]["directory"] = str(tmp_path)
+    config["run"] = {"progress_interval": 0.0}
+    sim = simulation(validate_config(config, scene_schemas()))
+    sim.run()
+    t = sim.t
+    assert t == pytest.approx(config["time"]["end"])
+    balance = sim.mass_balance.summary()
+    assert abs(balance["imbalance"]) < 1e-3
+    for model, crossed in zip(sim.open.boundaries, sim.open.crossed, strict=True):
+        rate = getattr(model, "mass_rate", None)
+        if rate and model.phase == 1:
+            error = crossed / (rate * t) - 1.0
+            print(f"inlet {model.index} ({model.profile}): mass {crossed:.6g} kg/m, {error:+.2%}")
+            assert abs(error) < 0.02
+    s = sim.store
+    g = sim.setup.info["geometry"]
+    dx = sim.setup.dx
+    near_exit = (s["kind"] == FLUID) & (s["x"] > -4 * dx) & (s["x"] < -dx)
+    annulus = near_exit & (s["y"] > g.r_i) & (s["y"] < g.r_g)
+    eta = (s["y"][annulus] - g.r_i) / g.gas_height
+    prescribed = 58.3 * inflow_profile("power_law", eta, 7.0)
+    l2 = np.linalg.norm(s["u"][annulus] - prescribed) / np.linalg.norm(prescribed)
+    bulk = s["u"][annulus].mean() / prescribed.mean() - 1.0
+    print(f"gas exit vs the inlet's power law: bulk {bulk:+.2%}, profile L2 {l2:.3f}; {balance}")
+    assert abs(bulk) < 0.05
+    with h5py.File(tmp_path / "probes.h5") as f:
+        assert len(f["probes"].attrs["names"]) == 60
+        assert f["probes"]["time"].shape[0] == round(t / config["probes"]["interval"]) + 1
 
 
 # SPEC.md, "The physical setup": computed from the inputs, to the digits given there.

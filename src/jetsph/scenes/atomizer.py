@@ -3,8 +3,10 @@ stream from its annulus, discharging into a cavity with slip side walls, an entr
 co-flow and a pressure outlet. Geometry and layout in atomizer/geometry.py, cases A-E in
 atomizer/cases.yaml (`jetsph info CASE`).
 
-Start: the cavity full of gas at rest, the ducts primed with their inflow profiles (liquid
-laminar, gas the power-law turbulent mean profile). Physics: the liquid (Newtonian or Cross,
+Inlets and outlet are inflow and outflow buffers (open_boundaries.py): the liquid laminar,
+the gas the power-law turbulent mean profile, the co-flow uniform, each at its flow rate; the
+outlet at the background pressure (+ outlet_pressure). Start: the cavity full of gas at
+rest, the ducts primed with their inflow profiles. Physics: the liquid (Newtonian or Cross,
 Eq. 1) with surface tension, the 2D-slice corrections of Eq. 14-16 with L_c = 6 D_l/sqrt(M)
 from the scene's velocities and the phases' densities, the core's default formulation.
 """
@@ -26,7 +28,8 @@ from ..atomizer.numbers import (
 )
 from ..config import ConfigError
 from ..domain import Domain
-from ..models import SidedWalls, SliceCurvature, WallBody
+from ..models import InflowBuffer, OutflowBuffer, SidedWalls, SliceCurvature, WallBody
+from ..open_boundaries import BUFFER_KIND, initial_buffer
 from ..particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
 from ..probe_sampler import probe_points
 from ..scene_setup import SceneSetup
@@ -262,13 +265,74 @@ def domain_of(lay: geo.Layout) -> Domain:
     return Domain((x0, -y1), (x1, y1), (False, False), margin=WALL_LAYERS * lay.dx)
 
 
-def open_boundary_models(config: Mapping, lay: geo.Layout) -> list:
-    """The inflow and outflow buffers of the inlets and the outlet."""
-    raise ConfigError(
-        "scene: the atomizer is an open flow whose inlets (liquid, gas, co-flow) and outlet"
-        " need inflow and outflow buffers (open boundaries, issue 13), which this build does"
-        " not have; allowed: none yet (jetsph info and jetsph analyse domain work without)"
-    )
+def open_boundary_models(
+    config: Mapping, lay: geo.Layout, liquid: int, gas: int
+) -> list[InflowBuffer | OutflowBuffer]:
+    """The buffers of the inlets (in the order of geometry.boundaries) and the outlet: the
+    liquid's laminar profile, the gas' power-law turbulent mean profile (n =
+    gas_profile_exponent), the co-flow uniform, each at the flow rate rho0 U width of its
+    bulk velocity; the outlet at background + outlet_pressure. Inflow particles have the
+    lattice mass of their phase at rest (rho0)."""
+    sc, ph = config["scene"], config["phases"]
+    p_out = float(config["physics"]["background_pressure"]) + float(sc["outlet_pressure"])
+    volume = lattice_volume(lay.dx)
+    speed = {"liquid_inlet": sc["liquid_velocity"], "gas_inlet_upper": sc["gas_velocity"],
+             "gas_inlet_lower": sc["gas_velocity"], "coflow_upper": sc["coflow_velocity"],
+             "coflow_lower": sc["coflow_velocity"]}  # fmt: skip
+    models: list[InflowBuffer | OutflowBuffer] = []
+    for b in lay.boundaries:
+        if b.profile != "outflow" and speed[b.name] == 0.0:
+            continue  # no co-flow
+        phase = liquid if b.fluid == "liquid" else gas
+        common = {"index": len(models), "origin": b.origin, "normal": b.normal, "width": b.width,
+                  "depth": WALL_LAYERS * lay.dx, "spacing": lay.dx, "phase": phase}  # fmt: skip
+        if b.profile == "outflow":
+            models.append(OutflowBuffer(pressure=p_out, **common))
+            continue
+        rho0 = ph[phase]["density"]
+        models.append(
+            InflowBuffer(
+                profile=b.profile, exponent=float(sc["gas_profile_exponent"]),
+                mass_rate=rho0 * speed[b.name] * b.width, mass=rho0 * volume, **common,
+            )
+        )  # fmt: skip
+    return models
+
+
+def buffer_particles(
+    lay: geo.Layout, buffers: list[InflowBuffer | OutflowBuffer], gas: int, mass_gas: float
+) -> dict[str, np.ndarray]:
+    """The initial buffers: each inflow's at its row speeds (open_boundaries.initial_buffer,
+    whose rows continue the ducts' rows), the outlet's on the cavity's lattice, gas at rest."""
+    parts = [initial_buffer(m) for m in buffers if isinstance(m, InflowBuffer)]
+    outlet = next(m for m in buffers if isinstance(m, OutflowBuffer))
+    pick = lay.region == geo.OUTLET
+    n = int(pick.sum())
+    parts.append({
+        "x": lay.x[pick], "y": lay.y[pick], "u": np.zeros(n), "v": np.zeros(n),
+        "m": np.full(n, mass_gas), "kind": np.full(n, BUFFER_KIND, dtype=np.int8),
+        "phase": np.full(n, gas, dtype=np.int8),
+        "buffer": np.full(n, outlet.index, dtype=np.int8),
+    })  # fmt: skip
+    return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+
+
+# Fields that only some blocks of particles have, and their value elsewhere.
+FILL = {"u_wall": 0.0, "v_wall": 0.0, "buffer": -1, "body": -1, "side": 0}
+FILL_TYPES = {"buffer": np.int8, "body": np.int16, "side": np.int8}
+
+
+def join(*blocks: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Blocks of particles in one set, fields a block lacks at their FILL value."""
+    names = {k for b in blocks for k in b}
+    out = {}
+    for name in sorted(names):
+        dtype = FILL_TYPES.get(name)
+        out[name] = np.concatenate([
+            b[name] if name in b else np.full(len(b["x"]), FILL[name], dtype=dtype or float)
+            for b in blocks
+        ])  # fmt: skip
+    return out
 
 
 def separated(
@@ -289,8 +353,10 @@ def build(config: Mapping) -> SceneSetup:
     g, liquid, gas = check_config(config)
     dx = float(config["scene"]["spacing"])
     lay = geo.layout(g, dx, WALL_LAYERS)
-    buffers = open_boundary_models(config, lay)
+    buffers = open_boundary_models(config, lay, liquid, gas)
     parts, walls = separated(config, lay, liquid, gas)
+    rho0 = np.array([ph["density"] for ph in config["phases"]])
+    parts = join(parts, buffer_particles(lay, buffers, gas, rho0[gas] * lattice_volume(dx)))
     m, l_c = potential_core(config, liquid, gas)
     models = [
         SliceCurvature(l_c) if isinstance(model, SliceCurvature) else model
