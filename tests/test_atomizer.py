@@ -14,9 +14,9 @@ from scipy.spatial import cKDTree
 
 from jetsph.atomizer import cases as C  # noqa: N812 (the case table)
 from jetsph.atomizer import geometry as geo
-from jetsph.atomizer.numbers import inflow_profile
 from jetsph.cli import EXIT_INPUT, main
 from jetsph.config import ConfigError, load_config, validate_config
+from jetsph.open_boundaries import profile_shape
 from jetsph.particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
 from jetsph.scenes import base, builtin_config, scene_schemas
 from jetsph.scenes.atomizer import build, check_config, particles
@@ -122,11 +122,11 @@ def test_particles_kinds_phases_and_primed_ducts():
     duct = (kind == FLUID) & (phase == liquid)
     assert duct.sum() == lay.count(geo.LIQUID)
     np.testing.assert_allclose(
-        u[duct], 0.8574 * inflow_profile("parabolic", (y[duct] + gl.r_l) / (2 * gl.r_l))
+        u[duct], 0.8574 * profile_shape("parabolic", (y[duct] + gl.r_l) / (2 * gl.r_l))
     )
     annulus = (kind == FLUID) & (x < 0) & (np.abs(y) > gl.r_i) & (np.abs(y) < gl.r_g)
     eta = (np.abs(y[annulus]) - gl.r_i) / gl.gas_height
-    np.testing.assert_allclose(u[annulus], 58.3 * inflow_profile("power_law", eta, 7.0))
+    np.testing.assert_allclose(u[annulus], 58.3 * profile_shape("power_law", eta, 7.0))
     assert np.all(u[(kind == FLUID) & (x > 0)] == 0.0)  # the cavity at rest
     slip = kind == WALL_FREE_SLIP
     assert np.all(phase[slip] == gas)  # the cavity's walls serve the gas
@@ -247,7 +247,7 @@ def test_smoke_atomizer_runs_with_its_inflows_and_outflow(tmp_path):
     near_exit = (s["kind"] == FLUID) & (s["x"] > -4 * dx) & (s["x"] < -dx)
     annulus = near_exit & (s["y"] > g.r_i) & (s["y"] < g.r_g)
     eta = (s["y"][annulus] - g.r_i) / g.gas_height
-    prescribed = 58.3 * inflow_profile("power_law", eta, 7.0)
+    prescribed = 58.3 * profile_shape("power_law", eta, 7.0)
     l2 = np.linalg.norm(s["u"][annulus] - prescribed) / np.linalg.norm(prescribed)
     bulk = s["u"][annulus].mean() / prescribed.mean() - 1.0
     print(f"gas exit vs the inlet's power law: bulk {bulk:+.2%}, profile L2 {l2:.3f}; {balance}")

@@ -88,17 +88,3 @@ def power_law_peak(exponent: float) -> float:
 
 
 LAMINAR_PEAK = 1.5  # peak / mean of the plane Poiseuille profile 6 eta (1 - eta)
-
-
-def inflow_profile(profile: str, eta, exponent: float = 7.0):
-    """u / U over eta = s / width in [0, 1] across a duct: 'parabolic' 6 eta (1 - eta)
-    (laminar), 'power_law' (n+1)/n (1 - |2 eta - 1|)^(1/n) (the turbulent mean profile,
-    n = 7: the 1/7 law), 'uniform' 1; each of mean 1."""
-    import numpy as np
-
-    eta = np.asarray(eta, dtype=float)
-    if profile == "parabolic":
-        return 6.0 * eta * (1.0 - eta)
-    if profile == "power_law":
-        return power_law_peak(exponent) * (1.0 - np.abs(2.0 * eta - 1.0)) ** (1.0 / exponent)
-    return np.ones_like(eta)

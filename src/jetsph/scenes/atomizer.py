@@ -21,7 +21,6 @@ import numpy as np
 from ..atomizer import geometry as geo
 from ..atomizer.numbers import (
     LAMINAR_PEAK,
-    inflow_profile,
     momentum_flux_ratio,
     potential_core_length,
     power_law_peak,
@@ -29,7 +28,7 @@ from ..atomizer.numbers import (
 from ..config import ConfigError
 from ..domain import Domain
 from ..models import InflowBuffer, OutflowBuffer, SidedWalls, SliceCurvature, WallBody
-from ..open_boundaries import BUFFER_KIND, initial_buffer
+from ..open_boundaries import BUFFER_KIND, initial_buffer, profile_shape
 from ..particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
 from ..probe_sampler import probe_points
 from ..scene_setup import SceneSetup
@@ -219,9 +218,9 @@ def particles(
     phase = np.where(served == geo.LIQUID, liquid, gas).astype(np.int8)
     u = np.zeros(n)
     duct = region == geo.LIQUID
-    u[duct] = sc["liquid_velocity"] * inflow_profile("parabolic", (y[duct] + g.r_l) / (2 * g.r_l))
+    u[duct] = sc["liquid_velocity"] * profile_shape("parabolic", (y[duct] + g.r_l) / (2 * g.r_l))
     annulus = (region == geo.GAS) & (x < 0.0) & (np.abs(y) < g.r_g)
-    u[annulus] = sc["gas_velocity"] * inflow_profile(
+    u[annulus] = sc["gas_velocity"] * profile_shape(
         "power_law", (np.abs(y[annulus]) - g.r_i) / g.gas_height, sc["gas_profile_exponent"]
     )
     rho0 = np.array([ph["density"] for ph in config["phases"]])
