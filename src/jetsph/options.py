@@ -14,6 +14,7 @@ from .models import (
     NewtonianViscosity,
     ParticleShifting,
     RadialVelocityCorrection,
+    RiemannReconstruction,
     SliceCurvature,
     SurfaceTensionCSF,
     TaitEOS,
@@ -35,19 +36,23 @@ class Options:
     cylindrical_viscosity: bool = False  # Eq. 15a, b
     slice_curvature: bool = False  # Eq. 14
     radial_velocity: bool = False  # Eq. 16
+    riemann: str = "none"  # pressure dissipation of the acoustic Riemann solver
+    wall_pressure: str = "extrapolated"
+    reconstruction: bool = False  # linear reconstruction of the Riemann states
 
     @property
     def velocity_gradient(self) -> bool:
         """Whether the step has the velocity-gradient stage (kernels/rheology.py)."""
-        return self.cross or self.cylindrical_viscosity
+        return self.cross or self.cylindrical_viscosity or self.reconstruction
 
     @classmethod
     def from_models(cls, models: Iterable[Model]) -> Options:
         models = tuple(models)
         eos = [m for m in models if isinstance(m, TaitEOS)]
         viscosity = [m for m in models if isinstance(m, NewtonianViscosity)]
+        walls = [m for m in models if isinstance(m, AdamiWalls)]
         return cls(
-            has_walls=any(isinstance(m, AdamiWalls) for m in models),
+            has_walls=bool(walls),
             viscous=bool(viscosity),
             viscous_operator=viscosity[0].operator if viscosity else "morris",
             shifting=any(isinstance(m, ParticleShifting) for m in models),
@@ -58,4 +63,7 @@ class Options:
             cylindrical_viscosity=any(isinstance(m, CylindricalViscosity) for m in models),
             slice_curvature=any(isinstance(m, SliceCurvature) for m in models),
             radial_velocity=any(isinstance(m, RadialVelocityCorrection) for m in models),
+            riemann=eos[0].riemann if eos else "none",
+            reconstruction=any(isinstance(m, RiemannReconstruction) for m in models),
+            wall_pressure=walls[0].pressure if walls else "extrapolated",
         )

@@ -84,7 +84,8 @@ class Stepper:
             options.has_walls, options.viscous, options.viscous_operator, options.shifting,
             options.surface_tension, options.pressure_operator, options.artificial_viscosity,
             options.cross, options.cylindrical_viscosity, options.slice_curvature,
-            options.radial_velocity,
+            options.radial_velocity, options.riemann, options.wall_pressure,
+            options.reconstruction,
         )  # fmt: skip
         curvature = _first(models, SliceCurvature)
         self.inv_lc = 1.0 / curvature.potential_core_length if curvature else 0.0
@@ -99,7 +100,7 @@ class Stepper:
         if options.velocity_gradient:
             # Only mu is read at the neighbours (Eq. 10), but copies get everything the stage
             # wrote, so that they equal their owners.
-            written = ("shear_rate", "mu", "dudy", "dvdy")
+            written = ("shear_rate", "mu", "dudx", "dudy", "dvdx", "dvdy")
             halo = tuple(f for f in written if f in store)
             self.stages.append(Stage("velocity_gradient", self._velocity_gradient, halo))
         if options.surface_tension:
@@ -131,6 +132,7 @@ class Stepper:
             s["kind"], s["phase"], s["m"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"],
             s["vol"], s["u_wall"], s["v_wall"], ns.nbr, ns.nbr_count, self.inv_h,
             ns.period_x, ns.period_y, gx, gy, ph.rho0, ph.sound_speed, ph.gamma, self.p_back,
+            self.options.wall_pressure == "mirrored",
         )  # fmt: skip
 
     def _velocity_gradient(self, t: float) -> None:
@@ -139,7 +141,8 @@ class Stepper:
             s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["vol"], ns.nbr,
             ns.nbr_count, self.inv_h, ns.period_x, ns.period_y, ph.is_cross, ph.mu, ph.mu0,
             ph.mu_inf, ph.tau, ph.m, self.options.cross, self.options.cylindrical_viscosity,
-            s.get("shear_rate", e), s.get("mu", e), s.get("dudy", e), s.get("dvdy", e),
+            self.options.reconstruction, s.get("shear_rate", e), s.get("mu", e),
+            s.get("dudx", e), s.get("dudy", e), s.get("dvdx", e), s.get("dvdy", e),
         )  # fmt: skip
 
     def _colour_gradient(self, t: float) -> None:
@@ -169,6 +172,7 @@ class Stepper:
             self.phases.mu, s["ax"], s["ay"], self._shift_gradients[: s.n], self.phases.partner,
             self.phases.sigma, *interface, self.alpha, self.phases.sound_speed,
             s.get("mu", e), s.get("dudy", e), s.get("dvdy", e), self.inv_lc,
+            self.phases.rho0, self.p_back, s.get("dudx", e), s.get("dvdx", e),
         )  # fmt: skip
 
     # -- the step -------------------------------------------------------------------------

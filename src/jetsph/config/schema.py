@@ -220,6 +220,29 @@ RUN_SCHEMA: dict[str, Any] = {
                     " 'density_weighted' the inter-particle averaged pressure of Hu & Adams"
                     " (2006); the same within a phase, see docs/numerics.md",
                 },
+                "riemann_dissipation": {
+                    "type": "string",
+                    "enum": ["full", "limited", "none"],
+                    "default": "none",
+                    "description": "pressure dissipation of the acoustic Riemann solver (Zhang,"
+                    " Hu & Adams 2017): 'limited' acts in compression only with their"
+                    " low-dissipation limiter, 'full' in both; see docs/numerics.md",
+                },
+                "riemann_reconstruction": {
+                    "type": "boolean",
+                    "default": False,
+                    "description": "reconstruct the pair's velocities linearly to their"
+                    " midpoint before the Riemann dissipation (a shear flow is then not"
+                    " damped); see docs/numerics.md",
+                },
+                "wall_pressure": {
+                    "type": "string",
+                    "enum": ["extrapolated", "mirrored"],
+                    "default": "extrapolated",
+                    "description": "pressure a wall particle exerts: 'extrapolated' from the"
+                    " fluid (Adami et al. 2012), 'mirrored' that of the fluid particle it acts"
+                    " on plus the hydrostatic increment; see docs/numerics.md",
+                },
                 "viscous_operator": {
                     "type": "string",
                     "enum": ["monaghan", "morris"],

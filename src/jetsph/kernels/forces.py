@@ -70,8 +70,16 @@ def make_force_pass(
     cylindrical: bool = False,
     slice_curvature: bool = False,
     radial_velocity: bool = False,
+    riemann: str = "none",
+    wall_pressure: str = "extrapolated",
+    reconstruction: bool = False,
 ):
     """Compile the force pass for one set of flags (cached per process).
+
+    riemann 'limited' / 'full' adds the pressure dissipation of the acoustic Riemann solver
+    (Zhang, Hu & Adams 2017), see `riemann_pressure_jump`; wall_pressure 'mirrored' gives a
+    wall neighbour the pressure of the fluid particle it acts on plus the hydrostatic part
+    of the wall pass's extrapolation (kernels/walls.py) instead of the whole extrapolation.
 
     With shifting, the pass also accumulates the particle-concentration gradient of Lind et
     al. (2012), grad C_a = sum_b V_b (1 + 0.2 (W_ab / W(dx))^4) grad W_ab, into gc[:, 0:2],
@@ -81,12 +89,15 @@ def make_force_pass(
     K = VISCOUS_K_2D
     monaghan = viscous_operator == "monaghan"
     weighted_pressure = pressure_operator == "density_weighted"
+    dissipative = riemann != "none"
+    limited = riemann == "limited"
+    mirrored = wall_pressure == "mirrored"
 
     @njit(parallel=True, fastmath=set(FASTMATH))
     def force_pass(
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
         gx, gy, mu, ax, ay, gc, partner, sigma, cgx, cgy, nx, ny, kappa, alpha, sound_speed,
-        mu_p, dudy, dvdy, inv_lc,
+        mu_p, dudy, dvdy, inv_lc, rho0, p_back, dudx, dvdx,
     ):  # fmt: skip
         """Acceleration of every fluid particle; mu is the dynamic viscosity per phase (mu_p
         per particle with `cross`), partner and sigma the surface-tension partner phase and
@@ -127,11 +138,35 @@ def make_force_pass(
                 rhob = rho[k]
                 # One reciprocal per pair serves the pressure, viscosity and damping terms.
                 inv_rho_sum = 1.0 / (rhoa + rhob)
+                pb = p[k]
+                if mirrored and not has_fluid_state(kind[k]):
+                    pb = pa + pb - p_back  # the wall's p: p_back + its hydrostatic part
+                if dissipative:
+                    du = u[k] - u[i]
+                    dv = v[k] - v[i]
+                    if reconstruction:
+                        # remove the linear part G r_ba of the jump (G of the pair, or a's
+                        # own for a wall neighbour, which has none); r_ba = -(dx, dy)
+                        if has_fluid_state(kind[k]):
+                            gxx = 0.5 * (dudx[i] + dudx[k])
+                            gxy = 0.5 * (dudy[i] + dudy[k])
+                            gyx = 0.5 * (dvdx[i] + dvdx[k])
+                            gyy = 0.5 * (dvdy[i] + dvdy[k])
+                        else:
+                            gxx, gxy, gyx, gyy = dudx[i], dudy[i], dvdx[i], dvdy[i]
+                        du += gxx * dx + gxy * dy
+                        dv += gyx * dx + gyy * dy
+                    # pressure jump of the acoustic Riemann problem along r_ab, added to both
+                    # sides' pressures as (p_a + p_b) -> 2 P* (Zhang et al. 2017)
+                    pb += riemann_pressure_jump(
+                        du * dx + dv * dy, r2**0.5, rho0[phase[i]], ca,
+                        rho0[phase[k]], sound_speed[phase[k]], limited,
+                    )  # fmt: skip
                 if weighted_pressure:
                     # (va^2 + vb^2) / va (rhob pa + rhoa pb) / (rhoa + rhob), Hu & Adams 2006
-                    s = -(vol[i] + vb * vb * inv_va) * (rhob * pa + rhoa * p[k]) * inv_rho_sum * F
+                    s = -(vol[i] + vb * vb * inv_va) * (rhob * pa + rhoa * pb) * inv_rho_sum * F
                 else:
-                    s = -vb * (pa + p[k]) * F
+                    s = -vb * (pa + pb) * F
                 if artificial_viscosity:
                     # Approaching pairs only (Monaghan 1992), without a branch: the sign of
                     # u_ab . r_ab is unpredictable, and min() costs less than a mispredict.
@@ -205,6 +240,26 @@ def make_force_pass(
                 gc[i, 5] = uyy
 
     return force_pass
+
+
+@njit(inline="always", cache=True)
+def riemann_pressure_jump(du_dot_r, r, rho0_a, c_a, rho0_b, c_b, limited):
+    """Dissipative pressure of the linearised (acoustic) Riemann problem between a and b
+    along e = (r_a - r_b)/r (Zhang, Hu & Adams 2017, JCP 335, Eq. 20-21):
+      P_d = Z u_j beta,  u_j = (u_b - u_a) . (r_a - r_b)/r (> 0 when the pair approaches),
+      Z = 2 Z_a Z_b/(Z_a + Z_b),  Z = rho0 c,
+    with their low-dissipation limiter beta = min(3 max(u_j, 0)/c_ab, 1) ('limited'; c_ab
+    = (Z_a + Z_b) / (rho0_a + rho0_b)): zero in expansion and quadratic, rho0 u_j^2, for
+    slow approach, so that it does not act as a viscosity proportional to c (the artificial
+    viscosity's alpha h c / 8). 'full' is beta = 1 (dissipation in expansion too)."""
+    u_j = du_dot_r / r
+    za = rho0_a * c_a
+    zb = rho0_b * c_b
+    inv_z_sum = 1.0 / (za + zb)
+    jump = 2.0 * za * zb * inv_z_sum * u_j
+    if limited:
+        jump *= min(3.0 * max(u_j, 0.0) * (rho0_a + rho0_b) * inv_z_sum, 1.0)
+    return jump
 
 
 @njit(inline="always", cache=True)

@@ -38,17 +38,18 @@ def cross_viscosity(shear_rate, mu0, mu_inf, tau, m):
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def velocity_gradient_pass(
     kind, phase, x, y, u, v, vol, nbr, nbr_count, inv_h, period_x, period_y,
-    is_cross, mu_phase, mu0, mu_inf, tau, m, cross, cylindrical,
-    shear_rate, mu, dudy, dvdy,
+    is_cross, mu_phase, mu0, mu_inf, tau, m, cross, cylindrical, full,
+    shear_rate, mu, dudx, dudy, dvdx, dvdy,
 ):  # fmt: skip
     """Per fluid particle: the corrected velocity gradient; with `cross`, the shear rate and
     viscosity (Cross phases, Eq. 1; other phases their constant mu, without any gradient);
-    with `cylindrical`, du/dy and dv/dy for the cylindrical Laplacian (Eq. 15)."""
+    with `cylindrical`, du/dy and dv/dy for the cylindrical Laplacian (Eq. 15); with `full`
+    all four components (for the reconstruction of the Riemann dissipation, forces.py)."""
     for i in prange(x.shape[0]):
         if not has_fluid_state(kind[i]):
             continue
         ph = phase[i]
-        need = cylindrical or (cross and is_cross[ph])
+        need = cylindrical or full or (cross and is_cross[ph])
         if cross:
             mu[i] = mu_phase[ph]
             shear_rate[i] = 0.0
@@ -92,9 +93,12 @@ def velocity_gradient_pass(
             uyy = gyx * ixy + gyy * iyy
         else:
             uxx, uxy, uyx, uyy = gxx, gxy, gyx, gyy
-        if cylindrical:
+        if cylindrical or full:
             dudy[i] = uxy
             dvdy[i] = uyy
+        if full:
+            dudx[i] = uxx
+            dvdx[i] = uyx
         if cross and is_cross[ph]:
             a = uxx - uyy
             b = uxy + uyx

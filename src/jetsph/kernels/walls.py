@@ -6,6 +6,9 @@ For each wall particle w, from the fluid particles f around it:
   u_w = 2 u_prescribed - sum_f u_f W_wf / sum_f W_wf   for no-slip walls (their Eq. 22-23)
 Free-slip walls take part in the pressure force only; the force pass skips their viscosity.
 Walls here move at a constant prescribed velocity, so a_w = 0.
+With `mirrored` (physics.wall_pressure) p_w holds p_back plus the hydrostatic part of Eq. 27
+only, (g - a_w) . sum_f rho_f r_wf W_wf / sum_f W_wf: the force pass adds p_a - p_back of the
+fluid particle it acts on (a mirrored pressure), while rho_w and V_w stay those of Eq. 27.
 """
 
 from numba import njit, prange
@@ -20,7 +23,7 @@ from .quintic import w_value
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def wall_pass(
     kind, phase, m, x, y, u, v, rho, p, vol, u_wall, v_wall, nbr, nbr_count, inv_h,
-    period_x, period_y, gx, gy, rho0, sound_speed, gamma, p_back,
+    period_x, period_y, gx, gy, rho0, sound_speed, gamma, p_back, mirrored,
 ):  # fmt: skip
     """Set p, rho, vol and the viscous velocity (u, v) of every wall particle."""
     inv_h2 = inv_h * inv_h
@@ -55,8 +58,8 @@ def wall_pass(
             pw = p_back
             ut = u_wall[i]
             vt = v_wall[i]
-        p[i] = pw
         rho[i] = tait_density(pw, rho0[ph], sound_speed[ph], gamma[ph], p_back)
+        p[i] = pw - sp / sw + p_back if mirrored and sw > 0.0 else pw
         vol[i] = m[i] / rho[i]
         if is_no_slip(kind[i]):
             u[i] = 2.0 * u_wall[i] - ut

@@ -37,6 +37,7 @@ class TaitEOS(Model):
 
     stage: ClassVar[str] = "density"
     pressure_operator: str = "sum"
+    riemann: str = "none"
 
 
 @dataclass(frozen=True)
@@ -75,6 +76,7 @@ class AdamiWalls(Model):
     """Generalized wall boundary (Adami, Hu & Adams 2012) with prescribed wall velocity."""
 
     stage: ClassVar[str] = "walls"
+    pressure: str = "extrapolated"
 
     def fields(self) -> tuple[FieldSpec, ...]:
         return (
@@ -177,6 +179,25 @@ class CylindricalViscosity(Model):
         return (
             FieldSpec("dudy", doc="du/dy [1/s] for Eq. 15"),
             FieldSpec("dvdy", doc="dv/dy [1/s] for Eq. 15"),
+        )
+
+
+@dataclass(frozen=True)
+class RiemannReconstruction(Model):
+    """Linear reconstruction of the velocities of a pair to their midpoint before the
+    Riemann dissipation (forces.py) sees their jump: u_L,R = u_a,b -+ (1/2) G_ab r_ab with G
+    the corrected velocity gradient (Eq. 13, kernels/rheology.py) averaged over the pair, so
+    that a linear field (a shear flow) carries no dissipation and only the particle-scale
+    departure from it is damped (the MUSCL reconstruction of Vila 1999)."""
+
+    stage: ClassVar[str] = "velocity_gradient"
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return (
+            FieldSpec("dudx", doc="du/dx [1/s]"),
+            FieldSpec("dudy", doc="du/dy [1/s]"),
+            FieldSpec("dvdx", doc="dv/dx [1/s]"),
+            FieldSpec("dvdy", doc="dv/dy [1/s]"),
         )
 
 

@@ -22,6 +22,7 @@ from ..models import (
     NewtonianViscosity,
     ParticleShifting,
     RadialVelocityCorrection,
+    RiemannReconstruction,
     SliceCurvature,
     SurfaceTensionCSF,
     TaitEOS,
@@ -108,14 +109,16 @@ def common_models(
     both phases in the scene; the 2D-slice corrections that physics.slice_corrections
     enables (Eq. 14 only with an interface in the scene)."""
     physics = config["physics"]
-    models: list[Model] = [TaitEOS(physics["pressure_operator"])]
+    models: list[Model] = [TaitEOS(physics["pressure_operator"], physics["riemann_dissipation"])]
     if any(zero_shear_viscosity(ph) > 0 for ph in config["phases"]):
         models.append(NewtonianViscosity(physics["viscous_operator"]))
     if any(is_cross_phase(ph) for ph in config["phases"]):
         models.append(CrossViscosity())
     models.append(BodyForce(tuple(physics["body_force"]), physics["body_force_ramp"]))
     if walls:
-        models.append(AdamiWalls())
+        models.append(AdamiWalls(physics["wall_pressure"]))
+    if physics["riemann_reconstruction"] and physics["riemann_dissipation"] != "none":
+        models.append(RiemannReconstruction())
     shifting = physics["shifting"]
     if shifting["enabled"]:
         models.append(ParticleShifting(shifting["coefficient"], shifting["max_shift"]))
