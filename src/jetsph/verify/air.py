@@ -63,9 +63,19 @@ def air_config(
     phase = {**config["phases"][0], **AIR}
     config["phases"] = [phase]
     config["physics"]["body_force"] = [FORCE if scene == "poiseuille" else 0.0, 0.0]
-    config["physics"].update(copy.deepcopy(dict(physics or {})))
+    _merge(config["physics"], physics or {})
     config["time"]["end"] = end
     return config
+
+
+def _merge(block: dict, overrides: Mapping) -> None:
+    """Overrides into a validated config block, nested blocks key by key (so that the
+    schema defaults of the keys not given stay)."""
+    for key, value in overrides.items():
+        if isinstance(value, Mapping) and isinstance(block.get(key), dict):
+            _merge(block[key], value)
+        else:
+            block[key] = copy.deepcopy(value)
 
 
 def channel_profile(scene: str, t: float, y: np.ndarray) -> Callable[[float], np.ndarray]:

@@ -19,6 +19,7 @@ from ..config import load_config
 from ..driver import Simulation
 from ..kernels.interpolation import interpolate_at_particles
 from ..scenes import builtin_config, scene_schemas
+from . import air
 from . import multiphase as mp
 from . import slice as sl
 from .exact import relative_l2
@@ -151,6 +152,8 @@ class Case:
     ladder: tuple[int, ...]  # resolutions of the verification suite
     quick: tuple[int, ...]  # resolutions of the test suite
     run: Callable[[int, Path], dict]
+    # further measured quantities judged with the error: name -> largest allowed value
+    also: tuple[tuple[str, float], ...] = ()
 
 
 CASES = {
@@ -195,6 +198,15 @@ CASES = {
              1e-6, 40, (40,), (40,), sl.liquid_sheet(False, 1, case_config)),
         Case("radial_flux", "change of the radial flux y v along tracer paths (Eq. 16)",
              2e-3, 4, (4,), (4,), sl.radial_flux(True)),
+        # Air at atomizer speeds in the 1.6 mm gas annulus (issue 14): resolution = particles
+        # across; the fitted viscosity is judged beside the profile error.
+        Case("air_poiseuille", "max relative L2 error of u(y) at t = 0.5, 1, 1.5, 2 ms of an"
+             " air Poiseuille start-up (centreline 58 m/s); |nu_fit/nu_air - 1| <= 0.1 beside",
+             0.03, 32, (16, 32), (), air.air_channel("poiseuille"),
+             (("nu_ratio_error", 0.10),)),
+        Case("air_couette", "max relative L2 error of u(y) at t = 0.5, 1, 1.5, 2 ms of an air"
+             " Couette start-up (lid 58 m/s, 1e5 steps at 32); |nu_fit/nu_air - 1| <= 0.1",
+             0.03, 32, (16, 32), (), air.air_channel("couette"), (("nu_ratio_error", 0.10),)),
         # Probes: an interface pattern advected at 1 m/s past a row of probes.
         Case("probe_advection", "error of the frequency and velocity found from probe signals",
              0.02, 32, (32, 64), (32,), probe_advection(case_config)),

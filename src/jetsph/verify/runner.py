@@ -28,7 +28,8 @@ def run_case(name: str, resolution: int, directory: Path | None = None) -> dict:
     row["tolerance"] = case.tolerance
     # Below the resolution the tolerance is claimed for, a rung only feeds the convergence.
     claimed = resolution >= case.claimed_from
-    row["passed"] = bool(out["error"] <= case.tolerance) if claimed else ""
+    within = out["error"] <= case.tolerance and all(out[k] <= v for k, v in case.also)
+    row["passed"] = bool(within) if claimed else ""
     verdict = ("pass" if row["passed"] else "FAIL") if claimed else "not claimed"
     log.info(
         "%s at %d: error %.4g (tolerance %g) %s, %d particles, %d steps, %.1f s",

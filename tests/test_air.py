@@ -1,0 +1,39 @@
+"""Air at atomizer speeds along walls (issue 14, verify/air.py): the fitted-viscosity
+measurement and quick runs of the air channel. The claimed rungs (32 across, 2 ms, 1e5
+steps) run with `jetsph verify --case air_poiseuille air_couette`."""
+
+import numpy as np
+import pytest
+
+from jetsph.verify import air
+from jetsph.verify.exact import couette_startup, poiseuille_startup
+
+NU_AIR = air.AIR["viscosity"] / air.AIR["density"]
+
+
+@pytest.mark.parametrize("scene", ["poiseuille", "couette"])
+@pytest.mark.parametrize("factor", [0.5, 1.0, 20.0])
+def test_fitted_viscosity_recovers_the_series_viscosity(scene, factor):
+    """The fit returns the viscosity of an exact start-up profile sampled at the lattice
+    rows of a 32-across channel, at the first and last measuring time."""
+    y = (np.arange(32) + 0.5) * air.GAP / 32
+    for t in (air.TIMES[0], air.TIMES[-1]):
+        if scene == "poiseuille":
+            u = poiseuille_startup(y, t, air.GAP, factor * NU_AIR, air.FORCE)
+        else:
+            u = couette_startup(y, t, air.GAP, factor * NU_AIR, air.LID)
+        fit = air.fitted_viscosity(air.channel_profile(scene, t, y), u, NU_AIR)
+        print(f"\n{scene} t = {t:g} s: nu_fit / nu = {fit / (factor * NU_AIR):.6f}")
+        assert fit / (factor * NU_AIR) == pytest.approx(1.0, abs=1e-4)
+
+
+def test_artificial_viscosity_thickens_the_air(tmp_path):
+    """alpha = 0.2 acts as a kinematic viscosity of about alpha h c / 8 (docs/numerics.md),
+    97 times air's at 16 across: the measurement must see a thickened gas. Short run
+    (0.1 ms, ~2 400 steps) at 16 across."""
+    out = air.measure(
+        "poiseuille", 16, tmp_path, {"artificial_viscosity": 0.2}, times=(5e-5, 1e-4)
+    )
+    print(f"\nalpha = 0.2, 16 across: {out}")
+    assert "failed_at_step" not in out
+    assert out["nu_ratio_t0.1ms"] > 5.0
