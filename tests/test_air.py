@@ -5,8 +5,8 @@ steps) run with `jetsph verify --case air_poiseuille air_couette`."""
 import numpy as np
 import pytest
 
+from jetsph.exact_solutions import couette_startup, poiseuille_startup
 from jetsph.verify import air
-from jetsph.verify.exact import couette_startup, poiseuille_startup
 
 NU_AIR = air.AIR["viscosity"] / air.AIR["density"]
 
@@ -31,9 +31,7 @@ def test_artificial_viscosity_thickens_the_air(tmp_path):
     """alpha = 0.2 acts as a kinematic viscosity of about alpha h c / 8 (docs/numerics.md),
     97 times air's at 16 across: the measurement must see a thickened gas. Short run
     (0.1 ms, ~2 400 steps) at 16 across."""
-    out = air.measure(
-        "poiseuille", 16, tmp_path, {"artificial_viscosity": 0.2}, times=(5e-5, 1e-4)
-    )
+    out = air.measure("poiseuille", 16, tmp_path, {"artificial_viscosity": 0.2}, times=(5e-5, 1e-4))
     print(f"\nalpha = 0.2, 16 across: {out}")
     assert "failed_at_step" not in out
     assert out["nu_ratio_t0.1ms"] > 5.0

@@ -21,8 +21,8 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from ..driver import Simulation
+from ..exact_solutions import couette_startup, poiseuille_startup, relative_l2
 from ..health import SimulationError
-from .exact import couette_startup, poiseuille_startup, relative_l2
 
 AIR = {"name": "air", "density": 1.2, "viscosity": 1.8e-5, "sound_speed": 580.0}
 GAP = 1.6e-3  # m: the gas annulus H_g of the nozzle (SPEC.md)
