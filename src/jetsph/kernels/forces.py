@@ -141,32 +141,29 @@ def make_force_pass(
                 pb = p[k]
                 if mirrored and not has_fluid_state(kind[k]):
                     pb = pa + pb - p_back  # the wall's p: p_back + its hydrostatic part
-                if dissipative:
-                    du = u[k] - u[i]
-                    dv = v[k] - v[i]
-                    if reconstruction:
-                        # remove the linear part G r_ba of the jump (G of the pair, or a's
-                        # own for a wall neighbour, which has none); r_ba = -(dx, dy)
-                        if has_fluid_state(kind[k]):
-                            gxx = 0.5 * (dudx[i] + dudx[k])
-                            gxy = 0.5 * (dudy[i] + dudy[k])
-                            gyx = 0.5 * (dvdx[i] + dvdx[k])
-                            gyy = 0.5 * (dvdy[i] + dvdy[k])
-                        else:
-                            gxx, gxy, gyx, gyy = dudx[i], dudy[i], dvdx[i], dvdy[i]
-                        du += gxx * dx + gxy * dy
-                        dv += gyx * dx + gyy * dy
-                    # pressure jump of the acoustic Riemann problem along r_ab, added to both
-                    # sides' pressures as (p_a + p_b) -> 2 P* (Zhang et al. 2017)
-                    pb += riemann_pressure_jump(
-                        du * dx + dv * dy, r2**0.5, rho0[phase[i]], ca,
-                        rho0[phase[k]], sound_speed[phase[k]], limited,
-                    )  # fmt: skip
                 if weighted_pressure:
                     # (va^2 + vb^2) / va (rhob pa + rhoa pb) / (rhoa + rhob), Hu & Adams 2006
                     s = -(vol[i] + vb * vb * inv_va) * (rhob * pa + rhoa * pb) * inv_rho_sum * F
                 else:
                     s = -vb * (pa + pb) * F
+                # Between fluid particles only: a wall's velocity is the no-slip mirror, whose
+                # tangential jump across a thin boundary layer the solver would damp as if it
+                # were a compression (measured: 3-13 x air's viscosity in the Couette lid).
+                if dissipative and has_fluid_state(kind[k]):
+                    du = u[k] - u[i]
+                    dv = v[k] - v[i]
+                    if reconstruction:
+                        # remove the linear part G r_ba of the jump, G averaged over the pair
+                        # (r_ba = -(dx, dy))
+                        du += 0.5 * ((dudx[i] + dudx[k]) * dx + (dudy[i] + dudy[k]) * dy)
+                        dv += 0.5 * ((dvdx[i] + dvdx[k]) * dx + (dvdy[i] + dvdy[k]) * dy)
+                    # pressure jump of the acoustic Riemann problem along r_ab: (p_a + p_b)
+                    # -> 2 P* (Zhang et al. 2017), with the same V_b for any pressure form so
+                    # that the pair force stays antisymmetric
+                    s -= vb * F * riemann_pressure_jump(
+                        du * dx + dv * dy, r2**0.5, rho0[phase[i]], ca,
+                        rho0[phase[k]], sound_speed[phase[k]], limited,
+                    )  # fmt: skip
                 if artificial_viscosity:
                     # Approaching pairs only (Monaghan 1992), without a branch: the sign of
                     # u_ab . r_ab is unpredictable, and min() costs less than a mispredict.
