@@ -35,3 +35,28 @@ def test_artificial_viscosity_thickens_the_air(tmp_path):
     print(f"\nalpha = 0.2, 16 across: {out}")
     assert "failed_at_step" not in out
     assert out["nu_ratio_t0.1ms"] > 5.0
+
+
+def test_riemann_pressure_jump_acts_in_compression_only():
+    """The limited dissipative pressure of the acoustic Riemann solver (Zhang et al. 2017):
+    zero for a receding pair, 3 rho0 u_j^2 for a slow approach (quadratic: not a
+    viscosity proportional to c), rho0 c u_j once u_j > c/3, and the same for a and b."""
+    from jetsph.kernels.forces import riemann_pressure_jump
+
+    rho0, c, r = 1.2, 580.0, 1e-4
+    for u_j in (-50.0, -1.0):
+        assert riemann_pressure_jump(u_j * r, r, rho0, c, rho0, c, True) == 0.0
+    for u_j in (0.1, 1.0, 10.0):
+        jump = riemann_pressure_jump(u_j * r, r, rho0, c, rho0, c, True)
+        assert jump == pytest.approx(3.0 * rho0 * u_j**2, rel=1e-12)
+    assert riemann_pressure_jump(300.0 * r, r, rho0, c, rho0, c, True) == pytest.approx(
+        rho0 * c * 300.0, rel=1e-12
+    )
+    # full: linear in the jump, in expansion too
+    assert riemann_pressure_jump(-r, r, rho0, c, rho0, c, False) == pytest.approx(-rho0 * c)
+    # a liquid/gas pair: symmetric in a and b, at twice the impedance-harmonic mean
+    liquid = (1233.0, 580.0 * (1.2 / 1233.0) ** 0.5)
+    ab = riemann_pressure_jump(r, r, rho0, c, *liquid, False)
+    ba = riemann_pressure_jump(r, r, *liquid, rho0, c, False)
+    za, zb = rho0 * c, liquid[0] * liquid[1]
+    assert ab == ba == pytest.approx(2.0 * za * zb / (za + zb))
