@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from ..driver import Simulation
 from ..exact_solutions import couette_startup, poiseuille_startup, relative_l2
 from ..health import SimulationError
+from ..scenes import simulation
 
 AIR = {"name": "air", "density": 1.2, "viscosity": 1.8e-5, "sound_speed": 580.0}
 GAP = 1.6e-3  # m: the gas annulus H_g of the nozzle (SPEC.md)
@@ -93,7 +93,7 @@ def measure(
     viscosity ratio nu_fit / nu_air and the centreline (Poiseuille) or mid-gap (Couette)
     speed. A health stop ends the run: the row then says when ('failed_at_step')."""
     config = air_config(scene, resolution, directory, physics, end=times[-1])
-    sim = Simulation(config)
+    sim = simulation(config)
     nu = AIR["viscosity"] / AIR["density"]
     out: dict = {"particles": sim.n_fluid}
     errors, ratios = [], []

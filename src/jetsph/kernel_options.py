@@ -1,4 +1,5 @@
-"""Frozen, hashable run options: what the kernels are compiled for."""
+"""The kernels' compile-time options: one frozen, hashable object per run, derived from the
+scene's models. The force pass is compiled (and cached on disk) once per distinct value."""
 
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ from .models import (
 
 
 @dataclass(frozen=True)
-class Options:
+class KernelOptions:
     """Compile-time switches; a switched-off term is absent from the compiled step."""
 
     has_walls: bool = False
@@ -37,16 +38,11 @@ class Options:
     slice_curvature: bool = False  # Eq. 14
     radial_velocity: bool = False  # Eq. 16
     riemann: str = "none"  # pressure dissipation of the acoustic Riemann solver
-    wall_pressure: str = "extrapolated"
-    reconstruction: bool = False  # linear reconstruction of the Riemann states
-
-    @property
-    def velocity_gradient(self) -> bool:
-        """Whether the step has the velocity-gradient stage (kernels/rheology.py)."""
-        return self.cross or self.cylindrical_viscosity or self.reconstruction
+    riemann_reconstruction: bool = False  # its states linearly reconstructed (all of grad u)
+    wall_pressure: str = "extrapolated"  # or 'mirrored'
 
     @classmethod
-    def from_models(cls, models: Iterable[Model]) -> Options:
+    def from_models(cls, models: Iterable[Model]) -> KernelOptions:
         models = tuple(models)
         eos = [m for m in models if isinstance(m, TaitEOS)]
         viscosity = [m for m in models if isinstance(m, NewtonianViscosity)]
@@ -64,6 +60,6 @@ class Options:
             slice_curvature=any(isinstance(m, SliceCurvature) for m in models),
             radial_velocity=any(isinstance(m, RadialVelocityCorrection) for m in models),
             riemann=eos[0].riemann if eos else "none",
-            reconstruction=any(isinstance(m, RiemannReconstruction) for m in models),
+            riemann_reconstruction=any(isinstance(m, RiemannReconstruction) for m in models),
             wall_pressure=walls[0].pressure if walls else "extrapolated",
         )
