@@ -125,6 +125,9 @@ class Physics:
     body_force: tuple[float, ...]
     body_force_ramp: float
     pressure_operator: str
+    riemann_dissipation: str
+    riemann_reconstruction: bool
+    wall_pressure: str
     viscous_operator: str
     surface_tension: tuple[SurfaceTensionPair, ...]
     artificial_viscosity: float
