@@ -40,6 +40,9 @@ campaigns:
       liquid_sheet_off:       {smoke: [40],     demo: [40],             full: [40]}
       radial_flux:            {smoke: [4],      demo: [4],              full: [4]}
       probe_advection:        {smoke: [32],     demo: [32],             full: [32, 64]}
+      # air at 58 m/s in the 1.6 mm annulus (issue 14): ~1e5 steps at 32, no smoke rung
+      air_poiseuille:         {smoke: [],       demo: [16, 32],         full: [16, 32]}
+      air_couette:            {smoke: [],       demo: [16, 32],         full: [16, 32]}
 
   # Scene runs (the atomizer cases A-E join here): `jetsph run` of a scene's config with the
   # blocks of `set` merged over it and `resolution_key` (default scene.particles_across) set
