@@ -3,8 +3,9 @@ the package), so that a command that only reads files (`jetsph analyse`) loads n
 nor the scenes to report an error.
 
 Exit codes: 0 success, 1 a verification case or benchmark check failed, 2 bad input (config,
-arguments, checkpoint, an output that cannot be written), 3 the run went unstable, 4 an MPI
-run aborted (an unexpected error on one rank).
+arguments, checkpoint, an output directory another live run owns, an output that cannot be
+written), 3 the run went unstable, 4 an MPI run aborted (an unexpected error on one rank, or
+a rank that waited at a sync point longer than run.collective_timeout).
 """
 
 from __future__ import annotations
@@ -33,6 +34,10 @@ class CheckpointError(Exception):
         self.path = Path(path)
         self.reason = reason
         super().__init__(f"invalid checkpoint {self.path}: {reason}")
+
+
+class DirectoryLockedError(Exception):
+    """Another live run owns the output directory (io/lock.py)."""
 
 
 class SimulationError(RuntimeError):
