@@ -60,3 +60,10 @@ def test_riemann_pressure_jump_acts_in_compression_only():
     ba = riemann_pressure_jump(r, r, *liquid, rho0, c, False)
     za, zb = rho0 * c, liquid[0] * liquid[1]
     assert ab == ba == pytest.approx(2.0 * za * zb / (za + zb))
+
+
+def test_reconstruction_without_riemann_dissipation_is_a_config_error(tmp_path):
+    from jetsph.config import ConfigError
+
+    with pytest.raises(ConfigError, match="physics.riemann_reconstruction"):
+        air.measure("poiseuille", 8, tmp_path, {"riemann_reconstruction": True}, times=(1e-6,))

@@ -38,7 +38,9 @@ class TaitEOS(Model):
 
     stages: ClassVar[tuple[str, ...]] = ("density",)
     pressure_operator: str = "sum"
-    riemann: str = "none"  # pressure dissipation of the acoustic Riemann solver (forces.py)
+    # 'limited' / 'full': the pair pressure p_a + p_b becomes 2 P* of the acoustic Riemann
+    # problem (Zhang, Hu & Adams 2017; kernels.forces.riemann_pressure_jump)
+    riemann: str = "none"
 
 
 @dataclass(frozen=True)

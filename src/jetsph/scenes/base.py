@@ -105,7 +105,13 @@ def common_models(
     models.append(BodyForce(tuple(physics["body_force"]), physics["body_force_ramp"]))
     if walls:
         models.append(AdamiWalls(physics["wall_pressure"]))
-    if physics["riemann_reconstruction"] and physics["riemann_dissipation"] != "none":
+    if physics["riemann_reconstruction"]:
+        if physics["riemann_dissipation"] == "none":
+            raise ConfigError(
+                "physics.riemann_reconstruction: reconstructs the states of the Riemann"
+                " dissipation, which is off; set physics.riemann_dissipation to one of:"
+                " limited, full"
+            )
         models.append(RiemannReconstruction())
     shifting = physics["shifting"]
     if shifting["enabled"]:
