@@ -43,6 +43,7 @@ campaigns:
       # air at 58 m/s in the 1.6 mm annulus (issue 14): ~1e5 steps at 32, no smoke rung
       air_poiseuille:         {smoke: [],       demo: [16, 32],         full: [16, 32]}
       air_couette:            {smoke: [],       demo: [16, 32],         full: [16, 32]}
+      open_channel:           {smoke: [12],     demo: [12, 20],         full: [10, 20, 40]}
 
   # Scene runs (the atomizer cases A-E join here): `jetsph run` of a scene's config with the
   # blocks of `set` merged over it and `resolution_key` (default scene.particles_across) set

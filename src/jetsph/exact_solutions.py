@@ -93,3 +93,10 @@ def cross_channel(
     steps = 0.5 * (rate[1:] + rate[:-1]) * np.diff(grid)
     u_grid = np.concatenate([np.cumsum(steps[::-1])[::-1], [0.0]])
     return np.sign(force) * np.interp(np.abs(np.asarray(s, dtype=float)), grid, u_grid)
+
+
+def plane_poiseuille(y, width: float, mean_velocity: float) -> np.ndarray:
+    """Steady plane Poiseuille flow of mean velocity U between walls at y = 0 and width H:
+    u = 6 U (y/H) (1 - y/H), driven by -dp/dx = 12 mu U / H^2."""
+    eta = np.asarray(y, dtype=float) / width
+    return 6.0 * mean_velocity * eta * (1.0 - eta)

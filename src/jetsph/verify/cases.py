@@ -22,6 +22,7 @@ from ..scenes import builtin_config, scene_schemas, simulation
 from . import air
 from . import multiphase as mp
 from . import slice as sl
+from .open_channel import open_channel
 from .probe_advection import probe_advection
 
 MORRIS_TIMES = (0.0225, 0.1125, 0.225)  # Morris, Fox & Zhu (1997), Fig. 3 and 4
@@ -205,6 +206,11 @@ CASES = {
         Case("air_couette", "max relative L2 error of u(y) at t = 0.5, 1, 1.5, 2 ms of an air"
              " Couette start-up (lid 58 m/s, 1e5 steps at 32); |nu_fit/nu_air - 1| <= 0.1",
              0.03, 32, (16, 32), (), air.air_channel("couette"), (("nu_ratio_error", 0.10),)),
+        # Open boundaries: a plane channel with a parabolic inflow and an outflow at fixed
+        # pressure; the four errors of verify/open_channel.py over their tolerances.
+        Case("open_channel", "largest of profile L2 / 2 %, pressure drop / 3 %, inflow rate"
+             " / 1 %, mass balance / 0.1 % (pass at 1)",
+             1.0, 40, (10, 20, 40), (12,), open_channel(case_config)),
         # Probes: an interface pattern advected at 1 m/s past a row of probes.
         Case("probe_advection", "error of the frequency and velocity found from probe signals",
              0.02, 32, (32, 64), (32,), probe_advection(case_config)),
