@@ -123,6 +123,7 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "max_density_deviation": 0.2,
         "max_mach": 0.3,
         "check_interval": 1,
+        "collective_timeout": 300.0,
     }
     assert config["scene"]["length"] == 1.0
     config["physics"]["body_force"][1] = 0.0
