@@ -94,6 +94,9 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "body_force_ramp": 0.0,
         "viscous_operator": "morris",
         "pressure_operator": "sum",
+        "riemann_dissipation": "none",
+        "riemann_reconstruction": False,
+        "wall_pressure": "extrapolated",
         "artificial_viscosity": 0.0,
         "surface_tension": [],
         "relaxation": {"duration": 0.0, "timescale": 0.01},
@@ -120,6 +123,7 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "max_density_deviation": 0.2,
         "max_mach": 0.3,
         "check_interval": 1,
+        "collective_timeout": 300.0,
     }
     assert config["scene"]["length"] == 1.0
     config["physics"]["body_force"][1] = 0.0

@@ -15,6 +15,7 @@ from .models import (
     NewtonianViscosity,
     ParticleShifting,
     RadialVelocityCorrection,
+    RiemannReconstruction,
     SliceCurvature,
     SurfaceTensionCSF,
     TaitEOS,
@@ -36,14 +37,18 @@ class KernelOptions:
     cylindrical_viscosity: bool = False  # Eq. 15a, b
     slice_curvature: bool = False  # Eq. 14
     radial_velocity: bool = False  # Eq. 16
+    riemann: str = "none"  # pressure dissipation of the acoustic Riemann solver
+    riemann_reconstruction: bool = False  # its states linearly reconstructed (all of grad u)
+    wall_pressure: str = "extrapolated"  # or 'mirrored'
 
     @classmethod
     def from_models(cls, models: Iterable[Model]) -> KernelOptions:
         models = tuple(models)
         eos = [m for m in models if isinstance(m, TaitEOS)]
         viscosity = [m for m in models if isinstance(m, NewtonianViscosity)]
+        walls = [m for m in models if isinstance(m, AdamiWalls)]
         return cls(
-            has_walls=any(isinstance(m, AdamiWalls) for m in models),
+            has_walls=bool(walls),
             viscous=bool(viscosity),
             viscous_operator=viscosity[0].operator if viscosity else "morris",
             shifting=any(isinstance(m, ParticleShifting) for m in models),
@@ -54,4 +59,7 @@ class KernelOptions:
             cylindrical_viscosity=any(isinstance(m, CylindricalViscosity) for m in models),
             slice_curvature=any(isinstance(m, SliceCurvature) for m in models),
             radial_velocity=any(isinstance(m, RadialVelocityCorrection) for m in models),
+            riemann=eos[0].riemann if eos else "none",
+            riemann_reconstruction=any(isinstance(m, RiemannReconstruction) for m in models),
+            wall_pressure=walls[0].pressure if walls else "extrapolated",
         )

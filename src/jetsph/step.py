@@ -77,7 +77,7 @@ HALO_FIELDS = {
     "density": ("rho", "p", "vol"),
     "buffers": ("rho", "p", "vol", "u", "v"),
     "walls": ("rho", "p", "vol", "u", "v"),
-    "velocity_gradient": ("shear_rate", "mu", "dudy", "dvdy"),
+    "velocity_gradient": ("shear_rate", "mu", "dudx", "dudy", "dvdx", "dvdy"),
     "interface": ("cx", "cy", "nx", "ny"),
     "curvature": ("kappa",),
     "forces": ("ax", "ay"),
@@ -171,6 +171,7 @@ class Stepper:
             s["kind"], s["phase"], s["m"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"],
             s["vol"], s["u_wall"], s["v_wall"], ns.nbr, ns.nbr_count, self.inv_h,
             ns.period_x, ns.period_y, gx, gy, ph.rho0, ph.sound_speed, ph.gamma, self.p_back,
+            self.options.wall_pressure == "mirrored",
         )  # fmt: skip
 
     def _velocity_gradient(self, t: float) -> None:
@@ -179,7 +180,8 @@ class Stepper:
             s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["vol"], ns.nbr,
             ns.nbr_count, self.inv_h, ns.period_x, ns.period_y, ph.is_cross, ph.mu, ph.mu0,
             ph.mu_inf, ph.tau, ph.m, self.options.cross, self.options.cylindrical_viscosity,
-            s.get("shear_rate", e), s.get("mu", e), s.get("dudy", e), s.get("dvdy", e),
+            self.options.riemann_reconstruction, s.get("shear_rate", e), s.get("mu", e),
+            s.get("dudx", e), s.get("dudy", e), s.get("dvdx", e), s.get("dvdy", e),
         )  # fmt: skip
 
     def _interface(self, t: float) -> None:
@@ -213,7 +215,8 @@ class Stepper:
             colour_gy=s.get("cy", e), nx=s.get("nx", e), ny=s.get("ny", e),
             kappa=s.get("kappa", e), alpha=self.alpha, sound_speed=ph.sound_speed,
             mu_p=s.get("mu", e), dudy=s.get("dudy", e), dvdy=s.get("dvdy", e),
-            inv_lc=self.inv_lc,
+            inv_lc=self.inv_lc, rho0=ph.rho0, p_back=self.p_back, dudx=s.get("dudx", e),
+            dvdx=s.get("dvdx", e),
         )  # fmt: skip
 
     # -- the step -------------------------------------------------------------------------

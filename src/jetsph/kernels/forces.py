@@ -103,6 +103,26 @@ def artificial_viscosity(alpha, ca, cb, inv_h, du_dot_dr, r2, eps2, rhoa, rhob, 
 
 
 @njit(inline="always", cache=True)
+def riemann_pressure_jump(du_dot_r, r, rho0_a, c_a, rho0_b, c_b, limited):
+    """Dissipative pressure of the linearised (acoustic) Riemann problem between a and b
+    along e = (r_a - r_b)/r (Zhang, Hu & Adams 2017, JCP 335, Eq. 20-21):
+      P_d = Z u_j beta,  u_j = (u_b - u_a) . (r_a - r_b)/r (> 0 when the pair approaches),
+      Z = 2 Z_a Z_b/(Z_a + Z_b),  Z = rho0 c,
+    with their low-dissipation limiter beta = min(3 max(u_j, 0)/c_ab, 1) ('limited'; c_ab
+    = (Z_a + Z_b) / (rho0_a + rho0_b)): zero in expansion and quadratic, rho0 u_j^2, for
+    slow approach, so that it does not act as a viscosity proportional to c (the artificial
+    viscosity's alpha h c / 8). 'full' is beta = 1 (dissipation in expansion too)."""
+    u_j = du_dot_r / r
+    za = rho0_a * c_a
+    zb = rho0_b * c_b
+    inv_z_sum = 1.0 / (za + zb)
+    jump = 2.0 * za * zb * inv_z_sum * u_j
+    if limited:
+        jump *= min(3.0 * max(u_j, 0.0) * (rho0_a + rho0_b) * inv_z_sum, 1.0)
+    return jump
+
+
+@njit(inline="always", cache=True)
 def pair_viscosity(rhoa, rhob, mua, mub, inv_rho_sum):
     """rho_a rho_b / (rho_a + rho_b) (nu_a + nu_b) of Eq. 10 (half of mu_ab), one division."""
     return (rhob * mua + rhoa * mub) * inv_rho_sum
@@ -156,6 +176,13 @@ def make_force_pass(options: KernelOptions):
     """Compile the force pass for one set of kernel options (once per process; on disk, the
     compiled pass is cached per distinct options, see `numba_cache_key`).
 
+    With options.riemann 'limited' / 'full' the pair pressure gains the dissipation of the
+    acoustic Riemann solver (Zhang, Hu & Adams 2017, `riemann_pressure_jump`), between fluid
+    particles, on the jump left after the linear reconstruction with
+    options.riemann_reconstruction; with options.wall_pressure 'mirrored' a wall neighbour
+    exerts the pressure of the fluid particle it acts on plus the hydrostatic part of the
+    wall pass's extrapolation (kernels/walls.py).
+
     With shifting, the pass also accumulates the particle-concentration gradient of Lind et
     al. (2012) into gc[:, 0:2] and the velocity gradient of Eq. 13 into gc[:, 2:6] (du/dx,
     du/dy, dv/dx, dv/dy), so the shift can carry the velocity along.
@@ -173,12 +200,16 @@ def make_force_pass(options: KernelOptions):
     cylindrical = options.cylindrical_viscosity
     slice_curvature = options.slice_curvature
     radial = options.radial_velocity
+    dissipative = options.riemann != "none"
+    limited = options.riemann == "limited"
+    reconstruction = options.riemann_reconstruction
+    mirrored = options.wall_pressure == "mirrored"
 
     @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
     def force_pass(
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
         gx, gy, mu, ax, ay, gc, partner, sigma, colour_gx, colour_gy, nx, ny, kappa, alpha,
-        sound_speed, mu_p, dudy, dvdy, inv_lc,
+        sound_speed, mu_p, dudy, dvdy, inv_lc, rho0, p_back, dudx, dvdx,
     ):  # fmt: skip
         """Acceleration of every fluid particle; mu is the dynamic viscosity per phase (mu_p
         per particle with `cross`), partner and sigma the surface-tension partner phase and
@@ -221,12 +252,32 @@ def make_force_pass(options: KernelOptions):
                 rhob = rho[k]
                 # One reciprocal per pair serves the pressure, viscosity and damping terms.
                 inv_rho_sum = 1.0 / (rhoa + rhob)
+                pb = p[k]
+                if mirrored and not has_fluid_state(kind[k]):
+                    pb = pa + pb - p_back  # the wall's p is p_back + its hydrostatic part
                 if weighted_pressure:
                     s = pressure_density_weighted(
-                        vol[i], vb, inv_va, rhoa, rhob, pa, p[k], inv_rho_sum, F
+                        vol[i], vb, inv_va, rhoa, rhob, pa, pb, inv_rho_sum, F
                     )
                 else:
-                    s = pressure_sum(vb, pa, p[k], F)
+                    s = pressure_sum(vb, pa, pb, F)
+                # Between fluid particles only: a wall's velocity is the no-slip mirror, whose
+                # tangential jump across a thin boundary layer the solver would damp as if it
+                # were a compression (measured: 3-13 x air's viscosity in the Couette lid).
+                if dissipative and has_fluid_state(kind[k]):
+                    du = u[k] - u[i]
+                    dv = v[k] - v[i]
+                    if reconstruction:
+                        # remove the linear part G r_ba of the jump, G averaged over the pair
+                        # (r_ba = -(dx, dy))
+                        du += 0.5 * ((dudx[i] + dudx[k]) * dx + (dudy[i] + dudy[k]) * dy)
+                        dv += 0.5 * ((dvdx[i] + dvdx[k]) * dx + (dvdy[i] + dvdy[k]) * dy)
+                    # (p_a + p_b) -> 2 P*, with the same V_b for either pressure form so that
+                    # the pair force stays antisymmetric
+                    s -= vb * F * riemann_pressure_jump(
+                        du * dx + dv * dy, r2**0.5, rho0[phase[i]], ca,
+                        rho0[phase[k]], sound_speed[phase[k]], limited,
+                    )  # fmt: skip
                 if artificial:
                     s += artificial_viscosity(
                         alpha, ca, sound_speed[phase[k]], inv_h,

@@ -38,6 +38,9 @@ class TaitEOS(Model):
 
     stages: ClassVar[tuple[str, ...]] = ("density",)
     pressure_operator: str = "sum"
+    # 'limited' / 'full': the pair pressure p_a + p_b becomes 2 P* of the acoustic Riemann
+    # problem (Zhang, Hu & Adams 2017; kernels.forces.riemann_pressure_jump)
+    riemann: str = "none"
 
 
 @dataclass(frozen=True)
@@ -76,6 +79,7 @@ class AdamiWalls(Model):
     """Generalized wall boundary (Adami, Hu & Adams 2012) with prescribed wall velocity."""
 
     stages: ClassVar[tuple[str, ...]] = ("walls",)
+    pressure: str = "extrapolated"  # or 'mirrored' (kernels/walls.py)
 
     def fields(self) -> tuple[FieldSpec, ...]:
         return (
@@ -215,6 +219,25 @@ class CylindricalViscosity(Model):
         return (
             FieldSpec("dudy", doc="du/dy [1/s] for Eq. 15"),
             FieldSpec("dvdy", doc="dv/dy [1/s] for Eq. 15"),
+        )
+
+
+@dataclass(frozen=True)
+class RiemannReconstruction(Model):
+    """Linear reconstruction of the velocities of a pair to their midpoint before the
+    Riemann dissipation (forces.py) sees their jump: u_R - u_L = u_b - u_a - G_ab r_ba, G_ab
+    the mean of the pair's corrected velocity gradients (Eq. 13, kernels/rheology.py), so
+    that a linear field (a shear flow) carries no dissipation and only the particle-scale
+    departure from it is damped (the MUSCL reconstruction of Vila 1999)."""
+
+    stages: ClassVar[tuple[str, ...]] = ("velocity_gradient",)
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return (
+            FieldSpec("dudx", doc="du/dx [1/s]"),
+            FieldSpec("dudy", doc="du/dy [1/s]"),
+            FieldSpec("dvdx", doc="dv/dx [1/s]"),
+            FieldSpec("dvdy", doc="dv/dy [1/s]"),
         )
 
 

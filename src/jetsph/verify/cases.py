@@ -19,6 +19,7 @@ from ..driver import Simulation
 from ..exact_solutions import relative_l2
 from ..kernels.interpolation import interpolate_at_particles
 from ..scenes import builtin_config, scene_schemas, simulation
+from . import air
 from . import multiphase as mp
 from . import slice as sl
 from .open_channel import open_channel
@@ -150,6 +151,8 @@ class Case:
     ladder: tuple[int, ...]  # resolutions of the verification suite
     quick: tuple[int, ...]  # resolutions of the test suite
     run: Callable[[int, Path], dict]
+    # further measured quantities judged with the error: name -> largest allowed value
+    also: tuple[tuple[str, float], ...] = ()
 
 
 CASES = {
@@ -194,6 +197,15 @@ CASES = {
              1e-6, 40, (40,), (40,), sl.liquid_sheet(False, 1, case_config)),
         Case("radial_flux", "change of the radial flux y v along tracer paths (Eq. 16)",
              2e-3, 4, (4,), (4,), sl.radial_flux(True)),
+        # Air at atomizer speeds in the 1.6 mm gas annulus (issue 14): resolution = particles
+        # across; the fitted viscosity is judged beside the profile error.
+        Case("air_poiseuille", "max relative L2 error of u(y) at t = 0.5, 1, 1.5, 2 ms of an"
+             " air Poiseuille start-up (centreline 58 m/s); |nu_fit/nu_air - 1| <= 0.1 beside",
+             0.03, 32, (16, 32), (), air.air_channel("poiseuille"),
+             (("nu_ratio_error", 0.10),)),
+        Case("air_couette", "max relative L2 error of u(y) at t = 0.5, 1, 1.5, 2 ms of an air"
+             " Couette start-up (lid 58 m/s, 1e5 steps at 32); |nu_fit/nu_air - 1| <= 0.1",
+             0.03, 32, (16, 32), (), air.air_channel("couette"), (("nu_ratio_error", 0.10),)),
         # Open boundaries: a plane channel with a parabolic inflow and an outflow at fixed
         # pressure; the four errors of verify/open_channel.py over their tolerances.
         Case("open_channel", "largest of profile L2 / 2 %, pressure drop / 3 %, inflow rate"
