@@ -192,7 +192,9 @@ def stratified_layer(steps: int, case_config) -> Callable[[int, Path], dict]:
 
     def run(resolution: int, directory: Path) -> dict:
         config = case_config("stratified_layer", resolution, directory)
+        # Bounded by its step count, not by a time (the run budget needs one of them).
         config["time"]["end"] = 1.0e9
+        config["time"]["max_steps"] = steps
         sim = simulation(config)
         info, s, dx = sim.setup.info, sim.store, sim.setup.dx
         yi = info["interface"]
