@@ -19,7 +19,7 @@ demo: venv            ## the default campaign (snakemake --cores 2) and its HTML
 	$(BIN)/snakemake --report results/report.html
 
 scenes: venv          ## run every built-in scene at its default config into results/scenes
-	for scene in poiseuille couette taylor_green hydrostatic static_droplet square_droplet shear_layer stratified_layer liquid_sheet; do $(BIN)/jetsph run $$scene || exit 1; done
+	for scene in poiseuille couette taylor_green hydrostatic static_droplet square_droplet shear_layer stratified_layer liquid_sheet open_channel separated_layers atomizer; do $(BIN)/jetsph run $$scene || exit 1; done
 
 test: venv            ## lint and the test suite
 	$(BIN)/ruff check src tests benchmarks docs/examples

@@ -619,8 +619,10 @@ def test_run_config_is_frozen_typed_and_gives_the_plain_dict_back(tmp_path):
         typed = run_config(plain, SCENES[name].SCHEMA)
         assert isinstance(typed, RunConfig) and typed.to_dict() == plain
         assert run_config(plain).to_dict() == plain  # the core's view, without the schema
-        assert typed.scene.type == name and typed.scene.particles_across == plain["scene"][
-            "particles_across"]  # fmt: skip
+        assert typed.scene.type == name
+        for key, value in plain["scene"].items():  # every scene parameter, by attribute
+            if isinstance(value, (int, float, str)):
+                assert getattr(typed.scene, key) == value, (name, key)
     typed = run_config(scene_config("taylor_green", tmp_path, time={"dt": 1.0e-3}))
     assert typed.physics.shifting.enabled and typed.physics.shifting.coefficient == 5.0
     assert typed.time.dt == 1.0e-3 and typed.time.max_steps is None  # absent: None
