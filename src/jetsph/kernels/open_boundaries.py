@@ -11,8 +11,15 @@ exact for a linear field (the pressure of a Poiseuille flow). Where the fit is s
 (fewer than three independent fluid points, e.g. a corner) the Shepard average is used.
 
 - inflow: the velocity is prescribed (the particle's own); the pressure is extrapolated;
-- outflow: the velocity is extrapolated; the pressure is the prescribed one on the line,
-  extended with the fluid's normal gradient, p_b = p_out - d n . grad p_g.
+- outflow: the velocity is the normal component of the fit's value at the ghost point,
+  u_b = (u_g . n) n: zero normal gradient (the outlet's Neumann condition), and no motion
+  across the straight duct of the buffer, whose side walls are parallel to n (a slip wall
+  beside it does not push buffer particles, which do not accelerate). The first-order
+  continuation f_g + grad f_g . (r_b - r_g) of the velocity reaches up to 2 supports from g
+  and multiplies the particle-scale noise of grad u_g by up to 5 (d / h up to 2.5, twice):
+  in the nearly inviscid gas of the atomizer it pumped the buffer at the outlet's corner
+  with a side wall to Mach 0.3 in 1000 steps. The pressure is the prescribed one on the
+  line, extended with the fluid's normal gradient, p_b = p_out - d n . grad p_g.
 Then rho_b from the inverse of Eq. 9 and V_b = m_b / rho_b, as for walls.
 """
 
@@ -129,10 +136,11 @@ def buffer_pass(
             if s00 > 0.0:
                 fp, apx, apy = _solve3(s00, s01, s02, s11, s12, s22, p0, p1, p2)
                 pb -= depth * inv_h * (apx * nx + apy * ny)
-                fu, aux, auy = _solve3(s00, s01, s02, s11, s12, s22, u0, u1, u2)
-                fv, avx, avy = _solve3(s00, s01, s02, s11, s12, s22, v0, v1, v2)
-                u[i] = fu + aux * ox_b + auy * oy_b
-                v[i] = fv + avx * ox_b + avy * oy_b
+                fu, _, _ = _solve3(s00, s01, s02, s11, s12, s22, u0, u1, u2)
+                fv, _, _ = _solve3(s00, s01, s02, s11, s12, s22, v0, v1, v2)
+                un = fu * nx + fv * ny
+                u[i] = un * nx
+                v[i] = un * ny
             p[i] = pb
         rho[i] = tait_density(p[i], rho0[ph], sound_speed[ph], gamma[ph], p_back)
         vol[i] = m[i] / rho[i]
