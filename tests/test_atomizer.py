@@ -216,23 +216,28 @@ def test_typed_potential_core_is_refused():
 
 
 def test_smoke_atomizer_runs_with_its_inflows_and_outflow(tmp_path):
-    """The smoke scale (case A, 50 um, every feature on) to its end: mass balance, the
-    mass through the gas and co-flow inlets against the prescribed rates, the bulk velocity
-    at the gas exit against the inlet's (its profile's L2 error printed: the no-slip walls
-    reshape the power law in a duct of 1.5 mm), the probe signals. (In 10 us the liquid
-    moves 9 um, less than the half spacing it takes to cross its inlet: its rate is the open
-    channel's test.)"""
+    """The smoke scale (case A, 50 um, a nozzle of D_l = 1 mm, every feature on) to its end:
+    mass balance, the mass through the gas and co-flow inlets against the prescribed rates,
+    the bulk velocity at the gas exit against the inlet's, the probe signals. The start
+    (primed duct, cavity at rest) is a water hammer of rho c U = 46 kPa that rings in the gas
+    duct (quarter-wave period 4 L_g / c = 6 us) and the exit's three columns are noisy
+    (+-15 % from one 25-step sample to the next), so the exit bulk is the mean of the
+    snapshots of the second half (its profile's L2 error printed: the no-slip walls reshape
+    the power law in a duct of 1 mm). (In 10 us the liquid moves 9 um, less than the half
+    spacing it takes to cross its inlet: its rate is the open channel's test.)"""
     import h5py
 
+    from jetsph.io import read_snapshot
     from jetsph.scenes import simulation
 
     config = copy.deepcopy(C.default_scene_config())
-    config["output"]["directory"] = str(tmp_path)
+    end = config["time"]["end"]
+    config["output"].update(directory=str(tmp_path), snapshot_interval=end / 20)
     config["run"] = {"progress_interval": 0.0}
     sim = simulation(validate_config(config, scene_schemas()))
     sim.run()
     t = sim.t
-    assert t == pytest.approx(config["time"]["end"])
+    assert t == pytest.approx(end)
     balance = sim.mass_balance.summary()
     assert abs(balance["imbalance"]) < 1e-3
     for model, crossed in zip(sim.open.boundaries, sim.open.crossed, strict=True):
@@ -241,17 +246,24 @@ def test_smoke_atomizer_runs_with_its_inflows_and_outflow(tmp_path):
             error = crossed / (rate * t) - 1.0
             print(f"inlet {model.index} ({model.profile}): mass {crossed:.6g} kg/m, {error:+.2%}")
             assert abs(error) < 0.02
-    s = sim.store
     g = sim.setup.info["geometry"]
     dx = sim.setup.dx
-    near_exit = (s["kind"] == FLUID) & (s["x"] > -4 * dx) & (s["x"] < -dx)
-    annulus = near_exit & (s["y"] > g.r_i) & (s["y"] < g.r_g)
-    eta = (s["y"][annulus] - g.r_i) / g.gas_height
-    prescribed = 58.3 * profile_shape("power_law", eta, 7.0)
-    l2 = np.linalg.norm(s["u"][annulus] - prescribed) / np.linalg.norm(prescribed)
-    bulk = s["u"][annulus].mean() / prescribed.mean() - 1.0
-    print(f"gas exit vs the inlet's power law: bulk {bulk:+.2%}, profile L2 {l2:.3f}; {balance}")
-    assert abs(bulk) < 0.05
+    bulks, l2s = [], []
+    for step in sim.writer.steps[len(sim.writer.steps) // 2 :]:
+        s, _ = read_snapshot(sim.writer.path_for(step))
+        x, y = s["position"][:, 0], s["position"][:, 1]
+        near_exit = (s["kind"] == FLUID) & (x > -4 * dx) & (x < -dx)
+        annulus = near_exit & (y > g.r_i) & (y < g.r_g)
+        eta = (y[annulus] - g.r_i) / g.gas_height
+        prescribed = 58.3 * profile_shape("power_law", eta, 7.0)
+        u = s["velocity"][annulus, 0]
+        l2s.append(np.linalg.norm(u - prescribed) / np.linalg.norm(prescribed))
+        bulks.append(u.mean() / prescribed.mean() - 1.0)
+    bulk = float(np.mean(bulks))
+    print(f"gas exit vs the inlet's power law over {len(bulks)} snapshots: bulk {bulk:+.2%}"
+          f" (each {min(bulks):+.1%} to {max(bulks):+.1%}), profile L2 {np.mean(l2s):.3f};"
+          f" {balance}")  # fmt: skip
+    assert len(bulks) >= 10 and abs(bulk) < 0.05
     with h5py.File(tmp_path / "probes.h5") as f:
         assert len(f["probes"].attrs["names"]) == 60
         assert f["probes"]["time"].shape[0] == round(t / config["probes"]["interval"]) + 1

@@ -34,17 +34,23 @@ if not MPIEXEC.exists():
     )
 
 STEPS = 500
+# The smoke atomizer (13 000 particles) in 60 steps: its fastest gas inflow rows create
+# particles from step 44 on, the rebalance at step 50 re-cuts the boxes.
+STEPS_OF = {"atomizer": 60}
+OPEN = ("open_channel", "atomizer")  # scenes with open boundaries
 TIMEOUT = 300
 
 
-def write_config(directory: Path, name: str, across: int, steps: int, **blocks) -> Path:
-    """The built-in config of scene `name`, small, `steps` steps, outputs at the end only."""
+def write_config(directory: Path, name: str, across: int | None, steps: int, **blocks) -> Path:
+    """The built-in config of scene `name`, small (`across` particles across, where the scene
+    has that knob), `steps` steps, outputs at the end only."""
     out = subprocess.run(
         [sys.executable, "-m", "jetsph.cli", "validate", name],
         check=True, capture_output=True, text=True,
     )  # fmt: skip
     config = yaml.safe_load(out.stdout)
-    config["scene"]["particles_across"] = across
+    if across is not None:
+        config["scene"]["particles_across"] = across
     config["time"]["max_steps"] = steps
     config["output"] = {"directory": str(directory / "out"), "checkpoint_interval": 1.0e3}
     # Re-cut often (every 50 steps at 1 % imbalance) so that rebalancing is exercised too.
@@ -82,23 +88,27 @@ def assert_bitwise(reference: dict, other: dict, label: str) -> None:
         assert np.array_equal(values, other[name]), f"{label}: {name} differs by up to {diff}"
 
 
-@pytest.fixture(scope="module", params=["taylor_green", "square_droplet", "open_channel"])
+@pytest.fixture(
+    scope="module", params=["taylor_green", "square_droplet", "open_channel", "atomizer"]
+)
 def runs(request, tmp_path_factory):
-    """The scene run for STEPS steps on 1, 2 and 3 ranks (TGV: periodic with shifting; the
-    droplet: liquid and gas at density ratio 1000 with surface tension; the open channel:
-    particles created at the inflow and removed at the outflow, which every rank must
-    agree on, ids included)."""
+    """The scene run for STEPS steps (STEPS_OF) on 1, 2 and 3 ranks (TGV: periodic with
+    shifting; the droplet: liquid and gas at density ratio 1000 with surface tension; the
+    open channel: particles created at the inflow and removed at the outflow, which every
+    rank must agree on, ids included; the smoke atomizer: inflow and outflow buffers, no-slip
+    and slip walls, surface tension, the slice corrections and the probes at once)."""
     scene = request.param
-    across = {"taylor_green": 24, "square_droplet": 20, "open_channel": 10}[scene]
+    across = {"taylor_green": 24, "square_droplet": 20, "open_channel": 10}.get(scene)
     out = {}
     for ranks in (1, 2, 3):
         directory = tmp_path_factory.mktemp(f"{scene}-{ranks}")
-        run(ranks, "run", str(write_config(directory, scene, across, STEPS)))
+        steps = STEPS_OF.get(scene, STEPS)
+        run(ranks, "run", str(write_config(directory, scene, across, steps)))
         out[ranks] = directory / "out"
     return scene, across, out
 
 
-def test_one_two_and_three_ranks_agree_bitwise_after_500_steps(runs):
+def test_one_two_and_three_ranks_agree_bitwise(runs):
     scene, _, out = runs
     reference = last_snapshot(out[1])
     for ranks in (2, 3):
@@ -120,10 +130,12 @@ def test_particle_count_and_mass_are_conserved_across_migrations(runs):
             assert migrated > 0, "the particles crossed no rank boundary: nothing was tested"
             assert rebalances > 0, "the vortex never unbalanced the counts: no re-cut tested"
         assert sum(owned) == profile["particles"]
-        if scene == "open_channel":
+        if scene in OPEN:
             balance = profile["mass_balance"]
             print(f"{scene} {ranks} ranks: mass balance {balance}")
-            assert balance["mass_created"] > 0 and balance["mass_removed"] > 0
+            assert balance["mass_created"] > 0
+            # the atomizer's cavity starts at rest: nothing reaches its outlet in 60 steps
+            assert balance["mass_removed"] > 0 or scene == "atomizer"
             assert abs(balance["imbalance"]) < 1e-12
     # Each global id once (a closed scene: its ids of the start, 0..N-1), with its mass
     # unchanged to the bit (the run checks the count at every health check too).
@@ -134,7 +146,7 @@ def test_particle_count_and_mass_are_conserved_across_migrations(runs):
         arrays = checkpoint.arrays
         gid = arrays["gid"]
         assert np.all(np.diff(gid) > 0) and gid.max() < checkpoint.scalars["next_gid"]
-        if scene != "open_channel":
+        if scene not in OPEN:
             assert np.array_equal(gid, np.arange(gid.size))
         if ranks == 1:
             mass, ids = arrays["m"], gid
@@ -143,7 +155,7 @@ def test_particle_count_and_mass_are_conserved_across_migrations(runs):
 
 def test_a_restart_on_another_rank_count_continues_bitwise(runs, tmp_path):
     scene, across, out = runs
-    config = write_config(tmp_path, scene, across, STEPS // 2)
+    config = write_config(tmp_path, scene, across, STEPS_OF.get(scene, STEPS) // 2)
     run(2, "run", str(config))
     run(3, "run", str(config), "--restart")
     assert_bitwise(last_snapshot(out[1]), last_snapshot(tmp_path / "out"), f"{scene} 2 -> 3")

@@ -25,6 +25,10 @@ CASES = {
     },
     # a lip of half a spacing between liquid and gas (walls with sides: body and side are
     # checkpointed, the pairs the lip hides are dropped again after the restart)
+    # the smoke atomizer (inflow and outflow buffers, no-slip and slip walls, surface
+    # tension, the slice corrections, probes) for 1 us, 59 steps: its gas inflows create
+    # particles from 0.75 us, after the restart
+    "atomizer": {"time": {"end": 1.0e-6}},
     "separated_layers": {
         "scene": {"particles_across": 16, "separator_thickness": 0.5 / 16},
         "time": {"end": 0.004},
@@ -62,7 +66,7 @@ def test_restart_is_bit_identical(scene, make_config):
     fa, _ = read_snapshot(simulation(whole).writer.path_for(a.step))
     fb, _ = read_snapshot(resumed.writer.path_for(b.step))
     np.testing.assert_array_equal(fa["velocity"], fb["velocity"])
-    if scene == "open_channel":
+    if scene in ("open_channel", "atomizer"):
         created = a.scalars["open_created"] - load_checkpoint(resumed_from).scalars["open_created"]
         print(f"{scene}: {created:.0f} particles created after the restart")
         assert created > 0 and a.scalars == b.scalars

@@ -138,7 +138,7 @@ class Case:
             "time": {"end": scale["end"]},
             "output": {"directory": directory or f"results/atomizer/{name}",
                        "snapshot_interval": scale["snapshot_interval"], "fields": fields},
-            "probes": probes_block(scale["probe_interval"], PAPER_GEOMETRY["liquid_diameter"]),
+            "probes": probes_block(scale["probe_interval"], self.geometry.liquid_diameter),
         }  # fmt: skip
 
     def numbers(self) -> numbers.Numbers:

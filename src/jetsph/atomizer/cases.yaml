@@ -82,13 +82,13 @@ cases:
 # coarsest); `scene` overrides the paper geometry of the scene's defaults; probes sampled
 # every probe_interval (2 us: delays of 10 us are resolved to a fifth).
 scales:
-  smoke:                       # CI: seconds, every feature on; a small nozzle and cavity at
-    spacing_factor: 2.5        # 50 um, where the separator is two spacings (no pair across it)
-    coarsest_only: true
-    scene: {liquid_duct_length: 1.0e-3, gas_duct_length: 1.5e-3, nozzle_wall: 5.0e-4,
-            nozzle_protrusion: 1.0e-3, cavity_length: 4.5e-3, cavity_height: 3.8e-3,
-            coflow_height: 5.0e-4}
-    end: 1.0e-5
+  smoke:                       # CI: seconds, every feature on; at 50 um, where the separator
+    spacing_factor: 2.5        # is two spacings (no pair across it), a nozzle of half the
+    coarsest_only: true        # paper's liquid diameter in a cavity that holds the probes
+    scene: {liquid_diameter: 1.0e-3, gas_height: 1.2e-3, liquid_duct_length: 5.0e-4,
+            gas_duct_length: 1.0e-3, nozzle_wall: 4.0e-4, nozzle_protrusion: 5.0e-4,
+            cavity_length: 4.0e-3, cavity_height: 2.8e-3, coflow_height: 4.0e-4}
+    end: 1.0e-5                # the co-flow advances 2 spacings, the gas 11.7 (tests/test_atomizer.py)
     probe_interval: 1.0e-6
     snapshot_interval: 5.0e-6
   demo:                        # the campaign on this 2-core machine: about 22 min a case at

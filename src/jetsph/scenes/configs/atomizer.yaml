@@ -5,9 +5,9 @@
 # dimensions (scene schema defaults); sound speeds follow c >= 10 u_max with one Tait
 # stiffness; the probes are P0..P29 on y = +D_l/2 and P0_low..P29_low on y = -D_l/2.
 name: atomizer
-scene: {type: atomizer, spacing: 5.0e-05, liquid_duct_length: 0.001, gas_duct_length: 0.0015, nozzle_wall: 0.0005,
-  nozzle_protrusion: 0.001, cavity_length: 0.0045, cavity_height: 0.0038, coflow_height: 0.0005, liquid_velocity: 0.8574,
-  gas_velocity: 58.3, coflow_velocity: 10.0, gas_profile_exponent: 7.0}
+scene: {type: atomizer, spacing: 5.0e-05, liquid_diameter: 0.001, gas_height: 0.0012, liquid_duct_length: 0.0005,
+  gas_duct_length: 0.001, nozzle_wall: 0.0004, nozzle_protrusion: 0.0005, cavity_length: 0.004, cavity_height: 0.0028,
+  coflow_height: 0.0004, liquid_velocity: 0.8574, gas_velocity: 58.3, coflow_velocity: 10.0, gas_profile_exponent: 7.0}
 phases:
 - {name: liquid, density: 1233.0, viscosity: 0.2, sound_speed: 20.786}
 - {name: gas, density: 1.2, viscosity: 1.8e-05, sound_speed: 666.286}
@@ -29,10 +29,10 @@ probes:
   interval: 1.0e-06
   phase: liquid
   lines:
-  - start: [0.0005, 0.001]
+  - start: [0.0005, 0.0005]
     step: [0.0001, 0.0]
     count: 30
-  - start: [0.0005, -0.001]
+  - start: [0.0005, -0.0005]
     step: [0.0001, 0.0]
     count: 30
   names: [P0, P1, P2, P3, P4, P5, P6, P7, P8, P9, P10, P11, P12, P13, P14, P15, P16, P17, P18, P19, P20,
