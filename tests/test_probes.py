@@ -106,3 +106,23 @@ def test_probe_outside_the_fluid_region_is_refused(make_config):
     )  # fmt: skip
     with pytest.raises(ConfigError, match="outside the fluid region"):
         simulation(config)
+
+
+def test_a_probe_set_without_fields_resumes_and_writes(tmp_path):
+    """Liquid presence only (the atomizer's probes): the samples read back at a restart have
+    the (0, P) shape of those recorded, so the file is written again (before: a ragged array)."""
+    from jetsph.io.probe_file import ProbeRecorder
+
+    def recorder():
+        return ProbeRecorder(tmp_path, ["a", "b"], np.zeros((2, 2)), "liquid", [], 0.1)
+
+    first = recorder()
+    for t in (0.0, 0.1):
+        first.record(t, np.array([0.0, 1.0]), np.zeros((0, 2)))
+    first.write()
+    resumed = recorder()
+    resumed.resume(0.1)
+    resumed.record(0.2, np.array([1.0, 1.0]), np.zeros((0, 2)))
+    with h5py.File(resumed.write()) as f:
+        np.testing.assert_array_equal(f["probes"]["time"][...], [0.0, 0.1, 0.2])
+        np.testing.assert_array_equal(f["probes"]["liquid"][...], [[0, 1], [0, 1], [1, 1]])

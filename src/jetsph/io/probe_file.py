@@ -61,7 +61,12 @@ class ProbeRecorder:
             fields = [g["fields"][name][...][keep] for name in self.fields]
             self.time = list(g["time"][...][keep])
         self.fraction = list(frac)
-        self.values = [np.array([fv[i] for fv in fields]) for i in range(len(self.time))]
+        # (F, P) per sample, as record() keeps them (F = 0 for a liquid-presence-only probe set)
+        shape = (len(self.fields), len(self.names))
+        self.values = [
+            np.array([fv[i] for fv in fields], dtype=np.float64).reshape(shape)
+            for i in range(len(self.time))
+        ]
 
     def write(self) -> Path:
         n, p = len(self.time), len(self.names)

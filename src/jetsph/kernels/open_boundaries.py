@@ -5,12 +5,17 @@ of b outside the line, n the inward normal). At g a first-order moving-least-squ
 (Dilts 1999; the first-order consistent interpolation Tafuni et al. use) of the fluid
 particles k within the support,
     minimise sum_k V_k W(r_k - r_g) (f_k - f_g - grad f_g . (r_k - r_g))^2,
-gives f_g and grad f_g, and b takes the first-order extrapolation
-    f_b = f_g + grad f_g . (r_b - r_g),
-exact for a linear field (the pressure of a Poiseuille flow). Where the fit is singular
+gives f_g (first-order consistent: exact for a linear field) and grad f_g. The buffer
+particle takes f_g, mirrored (below), not Tafuni et al.'s continuation
+f_g + grad f_g . (r_b - r_g), whose lever arm of up to 5 h multiplies the noise of grad f_g;
+only the outflow pressure uses the gradient, over the depth d. Where the fit is singular
 (fewer than three independent fluid points, e.g. a corner) the Shepard average is used.
 
-- inflow: the velocity is prescribed (the particle's own); the pressure is extrapolated;
+- inflow: the velocity is prescribed (the particle's own); the pressure is the fit's value
+  at the ghost point, p_b = p_g (zero normal gradient: the mirror of the fluid's pressure,
+  as at a rigid wall, which a steady prescribed inflow is for a pressure wave; its first-
+  order continuation over the lever 2 d, up to 5 h, doubled the start-up water hammer of
+  the atomizer's gas duct at its inlet, -20 % density at step 1059 of case A at demo);
 - outflow: the velocity is the normal component of the fit's value at the ghost point,
   u_b = (u_g . n) n: zero normal gradient (the outlet's Neumann condition), and no motion
   across the straight duct of the buffer, whose side walls are parallel to n (a slip wall
@@ -124,13 +129,9 @@ def buffer_pass(
                     v1 += w * v[k] * qx
                     v2 += w * v[k] * qy
         ph = phase[i]
-        # Offsets of b from g and from its foot on the line, in units of h.
-        ox_b = (x[i] - gx) * inv_h
-        oy_b = (y[i] - gy) * inv_h
         if mode[b] == INFLOW:
             if s00 > 0.0:
-                fp, apx, apy = _solve3(s00, s01, s02, s11, s12, s22, p0, p1, p2)
-                p[i] = fp + apx * ox_b + apy * oy_b
+                p[i], _, _ = _solve3(s00, s01, s02, s11, s12, s22, p0, p1, p2)
         else:
             pb = pressure[b]
             if s00 > 0.0:
