@@ -168,6 +168,32 @@ def test_sided_separator_has_a_support_of_layers_on_each_side():
         assert y0 == y1 == pytest.approx(sign * (gl.r_l + 0.5 * gl.separator_thickness))
 
 
+# Fluid at rest at t = 0 around the end of a sided separator of e_s = 0.1 mm: the worst
+# summation density (Eq. 6) within 3 dx of the end; 1 % where e_s >= dx. At half a spacing a
+# layer lies on the lip's far face, half a spacing from the other side's first row, and the
+# end keeps +3.6 % (+21.4 % before the rule for particles beyond a body's end).
+LIP_END = {5e-5: 0.01, 1e-4: 0.01, 2e-4: 0.04}
+
+
+@pytest.mark.parametrize("dx", sorted(LIP_END))
+def test_sided_separator_counts_the_space_round_its_end_once(dx, tmp_path):
+    from jetsph.scenes import simulation
+
+    config = copy.deepcopy(C.default_scene_config())
+    config["scene"].update(spacing=dx, separator="sided")
+    config["output"]["directory"] = str(tmp_path)
+    sim = simulation(validate_config(config, scene_schemas()))
+    sim.initialise()
+    s, g = sim.store, sim.setup.info["geometry"]
+    mid = g.r_l + 0.5 * g.separator_thickness
+    near = (s["kind"] == FLUID) & (np.hypot(s["x"], np.abs(s["y"]) - mid) < 3 * dx)
+    deviation = s["rho"][near] / sim.phases.rho0[s["phase"][near]] - 1.0
+    worst = deviation[np.argmax(np.abs(deviation))]
+    print(f"e_s = {g.separator_thickness / dx:g} dx: {near.sum()} fluid round the end, worst"
+          f" rho/rho0 - 1 = {worst:+.4f}, mean {deviation.mean():+.5f}")  # fmt: skip
+    assert near.sum() > 40 and abs(worst) < LIP_END[dx]
+
+
 BAD = [
     ({"separator_thickness": 2e-3}, "scene.separator_thickness"),
     ({"cavity_length": 1e-3}, "scene.cavity_length"),  # the outlet inside the nozzle
