@@ -196,7 +196,7 @@ def test_sided_separator_counts_the_space_round_its_end_once(dx, tmp_path):
 
 BAD = [
     ({"separator_thickness": 2e-3}, "scene.separator_thickness"),
-    ({"cavity_length": 1e-3}, "scene.cavity_length"),  # the outlet inside the nozzle
+    ({"cavity_length": 4e-4}, "scene.cavity_length"),  # the outlet inside the nozzle
     ({"coflow_height": 6e-3}, "scene.coflow_height"),  # wider than the cavity
     ({"gas_velocity": 100.0}, r"phases\[1\].sound_speed"),
     ({"liquid_velocity": 2.0}, r"phases\[0\].sound_speed"),
@@ -324,7 +324,7 @@ def test_potential_core_from_the_scene():
     config = _config()
     m, l_c = potential_core(config, 0, 1)
     assert m == pytest.approx(1.2 * 58.3**2 / (1233 * 0.8574**2), rel=1e-12)
-    assert l_c == pytest.approx(6 * 2e-3 / np.sqrt(m), rel=1e-12)
+    assert l_c == pytest.approx(6 * 1e-3 / np.sqrt(m), rel=1e-12)  # the smoke nozzle: D_l 1 mm
     assert SliceCurvature(l_c).potential_core_length == l_c
 
 

@@ -153,9 +153,10 @@ def check_probes(config: Mapping, g: geo.Geometry) -> None:
     region = geo.classify(g, points[:, 0], points[:, 1], 0.0)
     for name, (x, y), code in zip(names, points, region, strict=True):
         if code not in (geo.LIQUID, geo.GAS):
-            where = geo.REGION_NAMES.get(int(code), "outside the domain")
+            region = geo.REGION_NAMES.get(int(code))
+            where = f"in the {region}" if region else "outside the domain"
             raise ConfigError(
-                f"probes: {name} at ({x:g}, {y:g}) m is in the {where}, not in the fluid;"
+                f"probes: {name} at ({x:g}, {y:g}) m is {where}, not in the fluid;"
                 f" allowed: points in the ducts or the cavity (x_out = {g.x_out:g} m)"
             )
 
