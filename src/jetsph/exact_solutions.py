@@ -100,3 +100,68 @@ def plane_poiseuille(y, width: float, mean_velocity: float) -> np.ndarray:
     u = 6 U (y/H) (1 - y/H), driven by -dp/dx = 12 mu U / H^2."""
     eta = np.asarray(y, dtype=float) / width
     return 6.0 * mean_velocity * eta * (1.0 - eta)
+
+
+def capillary_wave_amplitude(
+    t, wavenumber: float, sigma: float, rho1: float, rho2: float, nu: float
+) -> np.ndarray:
+    """Amplitude a(t)/a0 of a plane capillary wave between two unbounded fluids of equal
+    kinematic viscosity nu, released from rest with the interface at a0 cos(k x): the exact
+    solution of the initial-value problem of Prosperetti (1981, Phys. Fluids 24, 1217, Eq. 21;
+    the form of Popinet 2009, J. Comput. Phys. 228, Eq. 26), no gravity:
+
+      a/a0 = 4 (1 - 4 beta) nu^2 k^4 / (8 (1 - 4 beta) nu^2 k^4 + w0^2) erfc(sqrt(nu k^2 t))
+             + sum_i z_i / Z_i  w0^2 / (z_i^2 - nu k^2) exp((z_i^2 - nu k^2) t) erfc(z_i sqrt t)
+
+    with w0^2 = sigma k^3 / (rho1 + rho2), beta = rho1 rho2 / (rho1 + rho2)^2, z_i the four
+    roots of z^4 - 4 beta sqrt(nu k^2) z^3 + 2 (1 - 6 beta) nu k^2 z^2
+    + 4 (1 - 3 beta) (nu k^2)^(3/2) z + (1 - 4 beta) nu^2 k^4 + w0^2 = 0 and
+    Z_i = prod_{j != i} (z_j - z_i). The products exp(z^2 t) erfc(z sqrt t) are evaluated as
+    w(i z sqrt t) with the Faddeeva function w (scipy.special.wofz), which does not overflow
+    where exp(z^2 t) alone would."""
+    from scipy.special import erfc, wofz
+
+    t = np.asarray(t, dtype=float)
+    k2nu = wavenumber * wavenumber * nu
+    w02 = sigma * wavenumber**3 / (rho1 + rho2)
+    beta = rho1 * rho2 / (rho1 + rho2) ** 2
+    roots = np.roots(
+        [
+            1.0,
+            -4.0 * beta * np.sqrt(k2nu),
+            2.0 * (1.0 - 6.0 * beta) * k2nu,
+            4.0 * (1.0 - 3.0 * beta) * k2nu**1.5,
+            (1.0 - 4.0 * beta) * k2nu * k2nu + w02,
+        ]
+    ).astype(complex)
+    c = 1.0 - 4.0 * beta
+    out = 4.0 * c * k2nu * k2nu / (8.0 * c * k2nu * k2nu + w02) * erfc(np.sqrt(k2nu * t))
+    sqrt_t = np.sqrt(t)
+    total = np.zeros(t.shape, dtype=complex)
+    for i, z in enumerate(roots):
+        big_z = np.prod([roots[j] - z for j in range(4) if j != i])
+        total += z / big_z * w02 / (z * z - k2nu) * np.exp(-k2nu * t) * wofz(1j * z * sqrt_t)
+    return out + total.real
+
+
+def lamb_frequency(mode: int, sigma: float, rho_in: float, rho_out: float, radius: float) -> float:
+    """Angular frequency of the small inviscid oscillation of mode n of a 2D (cylindrical)
+    droplet of radius R in another fluid (Lamb 1932, Sec. 275; Rayleigh 1879):
+    omega^2 = n (n^2 - 1) sigma / ((rho_in + rho_out) R^3)."""
+    n = mode
+    return float(np.sqrt(n * (n * n - 1) * sigma / ((rho_in + rho_out) * radius**3)))
+
+
+def lamb_mode_velocity(x, y, radius: float, rate: float) -> tuple[np.ndarray, np.ndarray]:
+    """Potential flow of the n = 2 mode of a 2D droplet centred at the origin whose outline
+    r = R + a(t) cos(2 theta) moves at da/dt = rate: inside phi = rate r^2 cos(2 theta) /
+    (2 R), u = rate (x, -y) / R; outside phi = -rate R^3 cos(2 theta) / (2 r^2), whose
+    radial velocity rate (R/r)^3 cos(2 theta) meets the inner one at r = R."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    r = np.maximum(np.hypot(x, y), 1e-300)
+    cos2, sin2 = (x * x - y * y) / (r * r), 2.0 * x * y / (r * r)
+    outer = rate * (radius / r) ** 3  # u_r = outer cos(2 theta), u_theta = outer sin(2 theta)
+    ux = outer * (cos2 * x - sin2 * y) / r
+    uy = outer * (cos2 * y + sin2 * x) / r
+    inside = r < radius
+    return np.where(inside, rate * x / radius, ux), np.where(inside, -rate * y / radius, uy)

@@ -115,5 +115,6 @@ def build(config: Mapping) -> SceneSetup:
         info={"wavenumber": k, "interfaces": interfaces, "sigma": sigma,
               "mean_velocity": float(sc.mean_velocity),
               "growth_rate": growth_rate(k, r1, r2, du, sigma),
-              "sigma_cutoff": r1 * r2 * du * du / (k * (r1 + r2)), "velocity_difference": du},
+              "sigma_cutoff": r1 * r2 * du * du / (k * (r1 + r2)), "velocity_difference": du,
+              "layer_phase": inner},
     )  # fmt: skip

@@ -20,6 +20,7 @@ from ..exact_solutions import relative_l2
 from ..kernels.interpolation import interpolate_at_particles
 from ..scenes import builtin_config, scene_schemas, simulation
 from . import air
+from . import capillary as cap
 from . import multiphase as mp
 from . import slice as sl
 from .open_channel import open_channel
@@ -182,6 +183,16 @@ CASES = {
              0.5, 32, (32, 64), (32,), mp.kelvin_helmholtz(2.0, 0.05, case_config)),
         Case("layer_at_rest", "largest crossing of the interface in dx over 20 000 steps",
              0.0, 40, (40,), (), mp.stratified_layer(mp.LAYER_STEPS, case_config)),
+        # Surface tension in motion (issue 14): droplet resolution = R / dx; capillary wave
+        # resolution = particles per wavelength.
+        Case("droplet_oscillation", "relative error of the period of the n = 2 mode of a 2D"
+             " droplet against Lamb's, density ratio 1", 0.05, 20, (10, 20), (10,),
+             cap.droplet_oscillation(1, case_config)),
+        Case("droplet_oscillation_ratio1000", "same at density ratio 1000", 0.05, 20,
+             (10, 20), (), cap.droplet_oscillation(1000, case_config)),
+        Case("capillary_wave", "rms of a(t)/a(0) against Prosperetti (1981) over omega0 t in"
+             " [0, 25], density ratio 1, La = 3000", 0.05, 64, (32, 64), (32,),
+             cap.capillary_wave(case_config)),
         # Cross viscosity (Eq. 1, 11-13) and the 2D-slice corrections (Eq. 14-16).
         Case("cross_channel", "relative L2 error of the steady u(y) of liquid L2 (Cross)",
              0.03, 40, (20, 40), (20,), sl.cross_channel(case_config)),
