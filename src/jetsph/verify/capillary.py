@@ -71,45 +71,55 @@ def fit_damped_sine(t: np.ndarray, a: np.ndarray, omega_guess: float) -> tuple[f
     return float(popt[2]), float(popt[1])
 
 
+def oscillating_droplet(ratio: int, resolution: int, directory: Path, case_config):
+    """(config, setup, omega): the round droplet given the potential flow of the n = 2 mode,
+    da/dt(0) = DROPLET_AMPLITUDE R omega, and Lamb's omega."""
+    config = _droplet_config(ratio, resolution, directory, case_config)
+    setup = SCENES["static_droplet"].build(config)
+    info, p = setup.info, setup.particles
+    (cx, cy), radius = info["centre"], info["radius"]
+    rho_in, rho_out = (ph["density"] for ph in config["phases"])
+    omega = lamb_frequency(2, DROPLET_SIGMA, rho_in, rho_out, radius)
+    rate = DROPLET_AMPLITUDE * radius * omega
+    p["u"], p["v"] = lamb_mode_velocity(p["x"] - cx, p["y"] - cy, radius, rate)
+    return config, setup, omega
+
+
+def droplet_deformation(store, info: dict) -> tuple[float, float]:
+    """(a, da/dt) of the outline r = R + a cos(2 theta): a = sum_drop V (x^2 - y^2) /
+    (pi R^3) and its rate sum_drop V 2 (x u - y v) / (pi R^3) (volumes held fixed)."""
+    d = store["phase"] == info["droplet_phase"]
+    (cx, cy), radius = info["centre"], info["radius"]
+    x, y, vol = store["x"][d] - cx, store["y"][d] - cy, store["vol"][d]
+    norm = math.pi * radius**3
+    rate = np.sum(vol * 2.0 * (x * store["u"][d] - y * store["v"][d])) / norm
+    return float(np.sum(vol * (x * x - y * y)) / norm), float(rate)
+
+
 def droplet_oscillation(ratio: int, case_config) -> Callable[[int, Path], dict]:
     """Lamb's n = 2 mode of a 2D droplet (resolution = R / dx), started round with the
     potential flow of the mode (a(0) = 0, da/dt(0) = a_max omega): relative error of the
     fitted period against 2 pi / omega, omega^2 = 6 sigma / ((rho_in + rho_out) R^3)."""
 
     def run(resolution: int, directory: Path) -> dict:
-        config = _droplet_config(ratio, resolution, directory, case_config)
-        setup = SCENES["static_droplet"].build(config)
-        info, p = setup.info, setup.particles
-        (cx, cy), radius = info["centre"], info["radius"]
-        rho_in, rho_out = (ph["density"] for ph in config["phases"])
-        omega = lamb_frequency(2, DROPLET_SIGMA, rho_in, rho_out, radius)
-        rate = DROPLET_AMPLITUDE * radius * omega
-        p["u"], p["v"] = lamb_mode_velocity(p["x"] - cx, p["y"] - cy, radius, rate)
+        config, setup, omega = oscillating_droplet(ratio, resolution, directory, case_config)
         end = DROPLET_PERIODS * 2.0 * math.pi / omega
         config["time"]["end"] = end
         sim = simulation(config, setup)
-        s = sim.store
-        drop = info["droplet_phase"]
-
-        def deformation() -> float:
-            d = s["phase"] == drop
-            x, y = s["x"][d] - cx, s["y"][d] - cy
-            return float(np.sum(s["vol"][d] * (x * x - y * y)) / (math.pi * radius**3))
-
         times = np.linspace(0.0, end, int(DROPLET_PERIODS * DROPLET_SAMPLES_PER_PERIOD) + 1)
         sim.initialise()
         t0 = time.perf_counter()
-        a = [deformation()]
+        a = [droplet_deformation(sim.store, setup.info)[0]]
         for t in times[1:]:
             sim.advance_to(t)
-            a.append(deformation())
+            a.append(droplet_deformation(sim.store, setup.info)[0])
         wall = time.perf_counter() - t0
         w, g = fit_damped_sine(times, np.array(a), omega)
         return {
             "particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall,
             "error": abs(omega / w - 1.0), "period_error_signed": omega / w - 1.0,
             "period_s": 2.0 * math.pi / w, "period_exact_s": 2.0 * math.pi / omega,
-            "damping_over_omega": g / omega, "radius_over_dx": radius / setup.dx,
+            "damping_over_omega": g / omega, "radius_over_dx": setup.info["radius"] / setup.dx,
         }  # fmt: skip
 
     return run
@@ -117,6 +127,8 @@ def droplet_oscillation(ratio: int, case_config) -> Callable[[int, Path], dict]:
 
 # Capillary wave: resolution = particles per wavelength; the shear-layer box (1 x 2
 # wavelengths, two interfaces one wavelength apart) at rest, both interfaces displaced.
+WAVE_SIGMA = 1.0  # N/m
+WAVE_DENSITY = 1.0  # kg/m^3, both phases
 WAVE_LAPLACE = 3000.0  # La = sigma rho lambda / mu^2, the case of Popinet (2009)
 WAVE_AMPLITUDE = 0.02  # a0 / lambda: k a0 = 0.13 (linear), 0.64 dx at 32 per wavelength
 WAVE_SOUND_SPEED = 10.0  # m/s: 70 x the largest speed a0 omega0
@@ -125,7 +137,7 @@ WAVE_SAMPLES = 100
 WAVE_WINDOW = 0.4  # w / lambda of the weight phi (the interfaces are 1 wavelength apart)
 
 
-def _wave_amplitude(sim, k: float, lam: float) -> float:
+def wave_amplitude(sim, k: float, lam: float) -> float:
     """Mean of the two interfaces' sin(k x) displacement (sign of the lower one) in m."""
     s, info = sim.store, sim.setup.info
     sign = np.where(s["phase"] == info["layer_phase"], 1.0, -1.0)
@@ -138,6 +150,20 @@ def _wave_amplitude(sim, k: float, lam: float) -> float:
     return 0.5 * out
 
 
+def wave_config(resolution: int, directory: Path, case_config) -> dict:
+    """The shear-layer box at rest, both interfaces displaced by WAVE_AMPLITUDE, density ratio
+    1 with equal viscosities set by WAVE_LAPLACE."""
+    config = case_config(
+        "shear_layer", resolution, directory, velocity_difference=0.0, amplitude=0.0,
+        displacement=WAVE_AMPLITUDE,
+    )  # fmt: skip
+    config["physics"]["surface_tension"][0]["coefficient"] = WAVE_SIGMA
+    mu = math.sqrt(WAVE_SIGMA * WAVE_DENSITY * config["scene"]["wavelength"] / WAVE_LAPLACE)
+    for ph in config["phases"]:
+        ph.update(density=WAVE_DENSITY, viscosity=mu, sound_speed=WAVE_SOUND_SPEED)
+    return config
+
+
 def capillary_wave(case_config) -> Callable[[int, Path], dict]:
     """Prosperetti's initial-value problem at density ratio 1 (equal kinematic viscosities,
     La = 3000): rms over omega0 t in [0, 25] of a(t)/a(0) against the exact solution,
@@ -145,16 +171,9 @@ def capillary_wave(case_config) -> Callable[[int, Path], dict]:
     next to the interface, a0 exp(-k dx / 2), not a0)."""
 
     def run(resolution: int, directory: Path) -> dict:
-        config = case_config(
-            "shear_layer", resolution, directory, velocity_difference=0.0, amplitude=0.0,
-            displacement=WAVE_AMPLITUDE,
-        )  # fmt: skip
-        lam = config["scene"]["wavelength"]
-        sigma = config["physics"]["surface_tension"][0]["coefficient"] = 1.0
-        rho = 1.0
-        mu = math.sqrt(sigma * rho * lam / WAVE_LAPLACE)
-        for ph in config["phases"]:
-            ph.update(density=rho, viscosity=mu, sound_speed=WAVE_SOUND_SPEED)
+        config = wave_config(resolution, directory, case_config)
+        lam, rho, sigma = config["scene"]["wavelength"], WAVE_DENSITY, WAVE_SIGMA
+        mu = config["phases"][0]["viscosity"]
         k = 2.0 * math.pi / lam
         omega0 = math.sqrt(sigma * k**3 / (2.0 * rho))
         end = WAVE_END / omega0
@@ -163,10 +182,10 @@ def capillary_wave(case_config) -> Callable[[int, Path], dict]:
         times = np.linspace(0.0, end, WAVE_SAMPLES + 1)
         sim.initialise()
         t0 = time.perf_counter()
-        a = [_wave_amplitude(sim, k, lam)]
+        a = [wave_amplitude(sim, k, lam)]
         for t in times[1:]:
             sim.advance_to(t)
-            a.append(_wave_amplitude(sim, k, lam))
+            a.append(wave_amplitude(sim, k, lam))
         wall = time.perf_counter() - t0
         a = np.array(a)
         exact = capillary_wave_amplitude(times, k, sigma, rho, rho, mu / rho)
