@@ -18,11 +18,12 @@ def test_droplet_starts_round_in_the_lamb_mode(ratio, tmp_path):
     config, setup, omega = cap.oscillating_droplet(ratio, 8, tmp_path, case_config)
     sim = simulation(config, setup)
     sim.initialise()
-    a, rate = cap.droplet_deformation(sim.store, setup.info)
+    rho0 = config["phases"][0]["density"]
+    a, rate = cap.droplet_deformation(sim.store, setup.info, rho0)
     radius, s = setup.info["radius"], sim.store
     (cx, cy) = setup.info["centre"]
     d = s["phase"] == setup.info["droplet_phase"]
-    moment = float(((s["x"][d] - cx) ** 2 + (s["y"][d] - cy) ** 2) @ s["vol"][d])
+    moment = float(((s["x"][d] - cx) ** 2 + (s["y"][d] - cy) ** 2) @ s["m"][d]) / rho0
     expected = cap.DROPLET_AMPLITUDE * radius * omega * moment / (0.5 * math.pi * radius**4)
     print(f"\nratio {ratio}: a(0) / R = {a / setup.info['radius']:.2e}, rate / exact"
           f" = {rate / expected:.4f}")  # fmt: skip

@@ -2,13 +2,16 @@
 Lamb's frequency, and Prosperetti's (1981) capillary wave released from rest against the
 exact solution of the initial-value problem (jetsph.exact_solutions).
 
-Both measure the interface by smooth area integrals of the phase labels (sums of V_b over
-particles of one phase times a smooth weight), which do not change when particles move
-inside their phase, so that particle noise away from the interface does not enter:
-- droplet: a(t) = sum_{drop} V (x^2 - y^2) / (pi R^3), the cos(2 theta) deformation of the
+Both measure the interface by smooth area integrals of the phase labels (sums over the
+particles of one phase of V0 = m / rho0 times a smooth weight), which do not change when
+particles move inside their phase, so that particle noise away from the interface does not
+enter. V0 rather than the volume of Eq. 6: an acoustic compression does not move the
+interface, but it changes V by delta rho / rho, which the weight (of order the window, 20 x
+a0 in the wave) would turn into an apparent displacement:
+- droplet: a(t) = sum_{drop} V0 (x^2 - y^2) / (pi R^3), the cos(2 theta) deformation of the
   outline r = R + a cos(2 theta) to first order;
 - wave: with s = +1 in the middle band and -1 outside, and phi(y) = cos^2(pi d / (2 w)) for
-  |d| = |y - y_i| < w, sum V s phi sin(k x) = -+ a lambda phi(y_i) (1 - O((a/w)^2)).
+  |d| = |y - y_i| < w, sum V0 s phi sin(k x) = -+ a lambda phi(y_i) (1 - O((a/w)^2)).
 """
 
 from __future__ import annotations
@@ -85,12 +88,14 @@ def oscillating_droplet(ratio: int, resolution: int, directory: Path, case_confi
     return config, setup, omega
 
 
-def droplet_deformation(store, info: dict) -> tuple[float, float]:
-    """(a, da/dt) of the outline r = R + a cos(2 theta): a = sum_drop V (x^2 - y^2) /
-    (pi R^3) and its rate sum_drop V 2 (x u - y v) / (pi R^3) (volumes held fixed)."""
+def droplet_deformation(store, info: dict, rho0: float) -> tuple[float, float]:
+    """(a, da/dt) of the outline r = R + a cos(2 theta): a = sum_drop V0 (x^2 - y^2) /
+    (pi R^3) and its rate sum_drop V0 2 (x u - y v) / (pi R^3), V0 = m / rho0 (see the
+    module's docstring)."""
     d = store["phase"] == info["droplet_phase"]
     (cx, cy), radius = info["centre"], info["radius"]
-    x, y, vol = store["x"][d] - cx, store["y"][d] - cy, store["vol"][d]
+    x, y = store["x"][d] - cx, store["y"][d] - cy
+    vol = store["m"][d] / rho0
     norm = math.pi * radius**3
     rate = np.sum(vol * 2.0 * (x * store["u"][d] - y * store["v"][d])) / norm
     return float(np.sum(vol * (x * x - y * y)) / norm), float(rate)
@@ -103,16 +108,17 @@ def droplet_oscillation(ratio: int, case_config) -> Callable[[int, Path], dict]:
 
     def run(resolution: int, directory: Path) -> dict:
         config, setup, omega = oscillating_droplet(ratio, resolution, directory, case_config)
+        rho_in = config["phases"][setup.info["droplet_phase"]]["density"]
         end = DROPLET_PERIODS * 2.0 * math.pi / omega
         config["time"]["end"] = end
         sim = simulation(config, setup)
         times = np.linspace(0.0, end, int(DROPLET_PERIODS * DROPLET_SAMPLES_PER_PERIOD) + 1)
         sim.initialise()
         t0 = time.perf_counter()
-        a = [droplet_deformation(sim.store, setup.info)[0]]
+        a = [droplet_deformation(sim.store, setup.info, rho_in)[0]]
         for t in times[1:]:
             sim.advance_to(t)
-            a.append(droplet_deformation(sim.store, setup.info)[0])
+            a.append(droplet_deformation(sim.store, setup.info, rho_in)[0])
         wall = time.perf_counter() - t0
         w, g = fit_damped_sine(times, np.array(a), omega)
         return {
@@ -141,12 +147,13 @@ def wave_amplitude(sim, k: float, lam: float) -> float:
     """Mean of the two interfaces' sin(k x) displacement (sign of the lower one) in m."""
     s, info = sim.store, sim.setup.info
     sign = np.where(s["phase"] == info["layer_phase"], 1.0, -1.0)
+    vol0 = s["m"] / WAVE_DENSITY
     w = WAVE_WINDOW * lam
     out = 0.0
     for yi, orient in zip(info["interfaces"], (-1.0, 1.0), strict=True):
         d = s["y"] - yi
         phi = np.where(np.abs(d) < w, np.cos(0.5 * math.pi * d / w) ** 2, 0.0)
-        out += orient * float(np.sum(s["vol"] * sign * phi * np.sin(k * s["x"]))) / lam
+        out += orient * float(np.sum(vol0 * sign * phi * np.sin(k * s["x"]))) / lam
     return 0.5 * out
 
 
