@@ -44,6 +44,11 @@ campaigns:
       air_poiseuille:         {smoke: [],       demo: [16, 32],         full: [16, 32]}
       air_couette:            {smoke: [],       demo: [16, 32],         full: [16, 32]}
       open_channel:           {smoke: [12],     demo: [12, 20],         full: [10, 20, 40]}
+      # surface tension in motion (issue 14): minutes per rung; the ratio-1000 droplet
+      # takes about 1e5 steps per period at R = 10 dx, so full scale only
+      droplet_oscillation:    {smoke: [],       demo: [10],             full: [10, 20]}
+      droplet_oscillation_ratio1000: {smoke: [], demo: [],              full: [10, 20]}
+      capillary_wave:         {smoke: [16],     demo: [16, 32],         full: [16, 32, 64]}
 
   # Scene runs (the atomizer cases A-E join here): `jetsph run` of a scene's config with the
   # blocks of `set` merged over it and `resolution_key` (default scene.particles_across) set

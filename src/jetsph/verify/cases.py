@@ -185,13 +185,15 @@ CASES = {
              0.0, 40, (40,), (), mp.stratified_layer(mp.LAYER_STEPS, case_config)),
         # Surface tension in motion (issue 14): droplet resolution = R / dx; capillary wave
         # resolution = particles per wavelength.
+        # No quick rungs: their smallest rungs miss the tolerance (docs/numerics.md, "Surface
+        # tension in motion"); tests/test_capillary.py checks their starts and measures.
         Case("droplet_oscillation", "relative error of the period of the n = 2 mode of a 2D"
-             " droplet against Lamb's, density ratio 1", 0.05, 20, (10, 20), (10,),
+             " droplet against Lamb's, density ratio 1", 0.05, 20, (10, 20), (),
              cap.droplet_oscillation(1, case_config)),
         Case("droplet_oscillation_ratio1000", "same at density ratio 1000", 0.05, 20,
              (10, 20), (), cap.droplet_oscillation(1000, case_config)),
         Case("capillary_wave", "rms of a(t)/a(0) against Prosperetti (1981) over omega0 t in"
-             " [0, 25], density ratio 1, La = 3000", 0.05, 64, (32, 64), (32,),
+             " [0, 25], density ratio 1, La = 3000", 0.05, 64, (16, 32, 64), (),
              cap.capillary_wave(case_config)),
         # Cross viscosity (Eq. 1, 11-13) and the 2D-slice corrections (Eq. 14-16).
         Case("cross_channel", "relative L2 error of the steady u(y) of liquid L2 (Cross)",
