@@ -35,7 +35,7 @@ def test_wave_measure_sees_the_displacement(tmp_path):
     """The windowed area integral of the labels gives the scene's displacement a0 at t = 0
     (to the quadrature of the moved lattice), with the sign of the lower interface."""
     config = cap.wave_config(16, tmp_path, case_config)
-    sim = simulation(config)
+    sim = simulation(config, cap.wave_setup(config))
     sim.initialise()
     lam = config["scene"]["wavelength"]
     a = cap.wave_amplitude(sim, 2.0 * math.pi / lam, lam)

@@ -158,12 +158,11 @@ def wave_amplitude(sim, k: float, lam: float) -> float:
 
 
 def wave_config(resolution: int, directory: Path, case_config) -> dict:
-    """The shear-layer box at rest, both interfaces displaced by WAVE_AMPLITUDE, density ratio
-    1 with equal viscosities set by WAVE_LAPLACE."""
+    """The shear-layer box at rest with flat interfaces, density ratio 1, equal viscosities
+    set by WAVE_LAPLACE (`wave_setup` displaces the interfaces)."""
     config = case_config(
-        "shear_layer", resolution, directory, velocity_difference=0.0, amplitude=0.0,
-        displacement=WAVE_AMPLITUDE,
-    )  # fmt: skip
+        "shear_layer", resolution, directory, velocity_difference=0.0, amplitude=0.0
+    )
     config["physics"]["surface_tension"][0]["coefficient"] = WAVE_SIGMA
     mu = math.sqrt(WAVE_SIGMA * WAVE_DENSITY * config["scene"]["wavelength"] / WAVE_LAPLACE)
     for ph in config["phases"]:
@@ -171,11 +170,34 @@ def wave_config(resolution: int, directory: Path, case_config) -> dict:
     return config
 
 
+def wave_setup(config: dict):
+    """The scene with both interfaces moved to y_i + a0 sin(k x) by the smooth
+    divergence-free displacement s_y = a0 sin(k x) f, s_x = (a0 / k) cos(k x) df/dy,
+    f = exp(-(k d)^2 / 2), d = y - y_i. The fluid is at rest, as in Prosperetti's problem;
+    unlike the vortex-sheet displacement of the scene (a0 e^{-k |d|}, whose tangential part
+    jumps by 2 a0 cos(k x) across the interface and whose rows next to it move by
+    a0 e^{-k dx / 2} only), this one has no tangential jump and moves the rows next to the
+    interface by a0 (1 - (k dx)^2 / 8)."""
+    setup = SCENES["shear_layer"].build(config)
+    p, info = setup.particles, setup.info
+    k, lam = info["wavenumber"], config["scene"]["wavelength"]
+    a0 = WAVE_AMPLITUDE * lam
+    x, y = p["x"], p["y"]
+    sx, sy = np.zeros_like(x), np.zeros_like(y)
+    for yi in info["interfaces"]:
+        d = y - yi
+        f = np.exp(-0.5 * (k * d) ** 2)
+        sy += a0 * np.sin(k * x) * f
+        sx -= a0 * k * d * np.cos(k * x) * f  # (a0 / k) cos(k x) df/dy
+    p["x"], p["y"] = (x + sx) % lam, (y + sy) % (2.0 * lam)
+    return setup
+
+
 def capillary_wave(case_config) -> Callable[[int, Path], dict]:
     """Prosperetti's initial-value problem at density ratio 1 (equal kinematic viscosities,
     La = 3000): rms over omega0 t in [0, 25] of a(t)/a(0) against the exact solution,
-    a(0) measured by the same area integral (which sees the displacement of the particle rows
-    next to the interface, a0 exp(-k dx / 2), not a0)."""
+    a(0) measured by the same area integral (the quadrature of the labels on the moved
+    lattice)."""
 
     def run(resolution: int, directory: Path) -> dict:
         config = wave_config(resolution, directory, case_config)
@@ -185,7 +207,7 @@ def capillary_wave(case_config) -> Callable[[int, Path], dict]:
         omega0 = math.sqrt(sigma * k**3 / (2.0 * rho))
         end = WAVE_END / omega0
         config["time"]["end"] = end
-        sim = simulation(config)
+        sim = simulation(config, wave_setup(config))
         times = np.linspace(0.0, end, WAVE_SAMPLES + 1)
         sim.initialise()
         t0 = time.perf_counter()
