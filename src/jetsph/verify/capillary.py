@@ -24,7 +24,10 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import curve_fit
 
+from ..driver import Simulation
 from ..exact_solutions import capillary_wave_amplitude, lamb_frequency, lamb_mode_velocity
+from ..particles import ParticleStore
+from ..scene_setup import SceneSetup
 from ..scenes import SCENES, simulation
 from .multiphase import with_density_ratio
 
@@ -74,7 +77,9 @@ def fit_damped_sine(t: np.ndarray, a: np.ndarray, omega_guess: float) -> tuple[f
     return float(popt[2]), float(popt[1])
 
 
-def oscillating_droplet(ratio: int, resolution: int, directory: Path, case_config):
+def oscillating_droplet(
+    ratio: int, resolution: int, directory: Path, case_config
+) -> tuple[dict, SceneSetup, float]:
     """(config, setup, omega): the round droplet given the potential flow of the n = 2 mode,
     da/dt(0) = DROPLET_AMPLITUDE R omega, and Lamb's omega."""
     config = _droplet_config(ratio, resolution, directory, case_config)
@@ -88,7 +93,7 @@ def oscillating_droplet(ratio: int, resolution: int, directory: Path, case_confi
     return config, setup, omega
 
 
-def droplet_deformation(store, info: dict, rho0: float) -> tuple[float, float]:
+def droplet_deformation(store: ParticleStore, info: dict, rho0: float) -> tuple[float, float]:
     """(a, da/dt) of the outline r = R + a cos(2 theta): a = sum_drop V0 (x^2 - y^2) /
     (pi R^3) and its rate sum_drop V0 2 (x u - y v) / (pi R^3), V0 = m / rho0 (see the
     module's docstring)."""
@@ -143,7 +148,7 @@ WAVE_SAMPLES = 100
 WAVE_WINDOW = 0.4  # w / lambda of the weight phi (the interfaces are 1 wavelength apart)
 
 
-def wave_amplitude(sim, k: float, lam: float) -> float:
+def wave_amplitude(sim: Simulation, k: float, lam: float) -> float:
     """Mean of the two interfaces' sin(k x) displacement (sign of the lower one) in m."""
     s, info = sim.store, sim.setup.info
     sign = np.where(s["phase"] == info["layer_phase"], 1.0, -1.0)
@@ -170,7 +175,7 @@ def wave_config(resolution: int, directory: Path, case_config) -> dict:
     return config
 
 
-def wave_setup(config: dict):
+def wave_setup(config: dict) -> SceneSetup:
     """The scene with both interfaces moved to y_i + a0 sin(k x) by the smooth
     divergence-free displacement s_y = a0 sin(k x) f, s_x = (a0 / k) cos(k x) df/dy,
     f = exp(-(k d)^2 / 2), d = y - y_i. The fluid is at rest, as in Prosperetti's problem;
