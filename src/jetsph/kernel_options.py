@@ -19,6 +19,7 @@ from .models import (
     SliceCurvature,
     SurfaceTensionCSF,
     TaitEOS,
+    TransportVelocity,
 )
 
 
@@ -40,6 +41,7 @@ class KernelOptions:
     riemann: str = "none"  # pressure dissipation of the acoustic Riemann solver
     riemann_reconstruction: bool = False  # its states linearly reconstructed (all of grad u)
     wall_pressure: str = "extrapolated"  # or 'mirrored'
+    transport_velocity: bool = False  # Adami, Hu & Adams 2013: a~ and the extra stress
 
     @classmethod
     def from_models(cls, models: Iterable[Model]) -> KernelOptions:
@@ -62,4 +64,5 @@ class KernelOptions:
             riemann=eos[0].riemann if eos else "none",
             riemann_reconstruction=any(isinstance(m, RiemannReconstruction) for m in models),
             wall_pressure=walls[0].pressure if walls else "extrapolated",
+            transport_velocity=any(isinstance(m, TransportVelocity) for m in models),
         )

@@ -37,6 +37,7 @@ from .models import (
     ParticleShifting,
     SidedWalls,
     SliceCurvature,
+    TransportVelocity,
     VelocityDamping,
 )
 from .neighbours import NeighbourSearch
@@ -80,7 +81,7 @@ HALO_FIELDS = {
     "velocity_gradient": ("shear_rate", "mu", "dudx", "dudy", "dvdx", "dvdy"),
     "interface": ("cx", "cy", "nx", "ny"),
     "curvature": ("kappa",),
-    "forces": ("ax", "ay"),
+    "forces": ("ax", "ay", "tax", "tay"),
 }
 
 
@@ -116,6 +117,8 @@ class Stepper:
         self.p_back = background_pressure
         self.shifting = _first(models, ParticleShifting)
         self.damping = _first(models, VelocityDamping)
+        transport = _first(models, TransportVelocity)
+        self.p_tv = transport.background_pressure if transport else 0.0
         # grad C and grad u for the shift: only allocated when the scene shifts particles.
         self._shift_gradients = np.zeros((store.capacity if self.shifting else 0, 6))
         self.sync = sync or SerialSync()
@@ -216,7 +219,8 @@ class Stepper:
             kappa=s.get("kappa", e), alpha=self.alpha, sound_speed=ph.sound_speed,
             mu_p=s.get("mu", e), dudy=s.get("dudy", e), dvdy=s.get("dvdy", e),
             inv_lc=self.inv_lc, rho0=ph.rho0, p_back=self.p_back, dudx=s.get("dudx", e),
-            dvdx=s.get("dvdx", e),
+            dvdx=s.get("dvdx", e), p_tv=self.p_tv, tu=s.get("tu", e), tv=s.get("tv", e),
+            tax=s.get("tax", e), tay=s.get("tay", e),
         )  # fmt: skip
 
     # -- the step -------------------------------------------------------------------------
@@ -236,11 +240,12 @@ class Stepper:
 
         u_max (the largest speed at t) scales the particle shifting, when the scene has it.
         """
-        s, d = self.store, self.domain
+        s, d, e = self.store, self.domain, self._empty
         t0 = time.perf_counter()
         kick_drift(
             s["kind"], s["x"], s["y"], s["u"], s["v"], s["ax"], s["ay"], dt,
-            d.lo[0], d.lo[1], d.period(0), d.period(1),
+            d.lo[0], d.lo[1], d.period(0), d.period(1), self.options.transport_velocity,
+            s.get("tax", e), s.get("tay", e), s.get("tu", e), s.get("tv", e),
         )  # fmt: skip
         if self.open_boundaries:
             self.open_boundaries.drift(dt)

@@ -383,6 +383,24 @@ RUN_SCHEMA: dict[str, Any] = {
                     },
                 },
                 "slice_corrections": _SLICE_CORRECTIONS,
+                "transport_velocity": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "default": {},
+                    "description": "transport-velocity formulation (Adami, Hu & Adams 2013;"
+                    " not in the paper): particles advected with u + dt/2 a~, a~ from a"
+                    " background pressure acting on the advection only, and the extra stress"
+                    " rho u (u~ - u) in the momentum; see docs/numerics.md",
+                    "properties": {
+                        "enabled": {"type": "boolean", "default": False},
+                        "background_pressure": {
+                            "type": "number",
+                            "exclusiveMinimum": 0,
+                            "description": "p_tv of a~ in Pa, > 0 (default: the largest Tait"
+                            " stiffness rho0 c^2 / gamma of the phases, Adami's p_b = p_0)",
+                        },
+                    },
+                },
                 "shifting": {
                     "type": "object",
                     "additionalProperties": False,

@@ -102,6 +102,12 @@ class Shifting:
 
 
 @dataclass(frozen=True)
+class TransportVelocitySettings:
+    enabled: bool
+    background_pressure: float | None = None
+
+
+@dataclass(frozen=True)
 class Switch:
     enabled: bool
 
@@ -135,6 +141,7 @@ class Physics:
     relaxation: Relaxation
     slice_corrections: SliceCorrections
     shifting: Shifting
+    transport_velocity: TransportVelocitySettings
 
 
 @dataclass(frozen=True)

@@ -156,6 +156,18 @@ def shifting_gradients(vb, F, wr, dx, dy, du, dv):
 
 
 @njit(inline="always", cache=True)
+def transport_stress(vol_b, F, dx, dy, rhoa, ua, va, tua, tva, rhob, ub, vb, tub, tvb):
+    """Pair force of the extra stress of the transport-velocity formulation (Adami, Hu &
+    Adams 2013, Eq. 8), V_b (A_a + A_b) . grad W_ab with A = rho u (x) (u~ - u) and
+    grad W_ab = F_ab r_ab: A . grad W = rho u ((u~ - u) . grad W). Antisymmetric in a and b
+    as Eq. 8a (momentum is conserved); (tu, tv) = u~ - u."""
+    sa = rhoa * (tua * dx + tva * dy)
+    sb = rhob * (tub * dx + tvb * dy)
+    m = vol_b * F
+    return m * (sa * ua + sb * ub), m * (sa * va + sb * vb)
+
+
+@njit(inline="always", cache=True)
 def cylindrical_viscosity(mua, y, v, dudy, dvdy, inv_h):
     """The axisymmetric viscous terms of a slice, Eq. 15a, b:
     mu_a eps_y ((1/y) du/dy, (1/y) dv/dy - v/y^2)."""
@@ -183,6 +195,11 @@ def make_force_pass(options: KernelOptions):
     exerts the pressure of the fluid particle it acts on plus the hydrostatic part of the
     wall pass's extrapolation (kernels/walls.py).
 
+    With options.transport_velocity (Adami, Hu & Adams 2013; models.TransportVelocity) the
+    momentum gains the extra stress term between fluid particles (`transport_stress`) and the
+    pass writes the transport acceleration a~_a = -2 p_tv / rho_a sum_b V_b grad W_ab (every
+    neighbour, walls included, as in Eq. 6) for the next drift.
+
     With shifting, the pass also accumulates the particle-concentration gradient of Lind et
     al. (2012) into gc[:, 0:2] and the velocity gradient of Eq. 13 into gc[:, 2:6] (du/dx,
     du/dy, dv/dx, dv/dy), so the shift can carry the velocity along.
@@ -204,17 +221,21 @@ def make_force_pass(options: KernelOptions):
     limited = options.riemann == "limited"
     reconstruction = options.riemann_reconstruction
     mirrored = options.wall_pressure == "mirrored"
+    transport = options.transport_velocity
 
     @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
     def force_pass(
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
         gx, gy, mu, ax, ay, gc, partner, sigma, colour_gx, colour_gy, nx, ny, kappa, alpha,
-        sound_speed, mu_p, dudy, dvdy, inv_lc, rho0, p_back, dudx, dvdx,
+        sound_speed, mu_p, dudy, dvdy, inv_lc, rho0, p_back, dudx, dvdx, p_tv, tu, tv, tax,
+        tay,
     ):  # fmt: skip
         """Acceleration of every fluid particle; mu is the dynamic viscosity per phase (mu_p
         per particle with `cross`), partner and sigma the surface-tension partner phase and
         coefficient per phase, colour_gx, colour_gy the colour gradient grad C of the
-        interface stage; inv_lc = 1 / L_c of Eq. 14 (0: eps_x = 1)."""
+        interface stage; inv_lc = 1 / L_c of Eq. 14 (0: eps_x = 1). With the transport
+        velocity, p_tv is its background pressure, tu, tv the u~ - u of the drift, and the
+        pass writes the transport acceleration into tax, tay (TransportVelocity)."""
         eta2 = (ETA_OVER_H / inv_h) ** 2
         eps2 = 0.01 / (inv_h * inv_h)
         inv_h2 = inv_h * inv_h
@@ -236,6 +257,9 @@ def make_force_pass(options: KernelOptions):
             uxy = 0.0
             uyx = 0.0
             uyy = 0.0
+            # the transport velocity's sum_b V_b grad W_ab
+            tgx = 0.0
+            tgy = 0.0
             if surface_tension:
                 pha = phase[i]
                 q = partner[pha]
@@ -297,6 +321,17 @@ def make_force_pass(options: KernelOptions):
                         fy += vfy
                 fx += s * dx
                 fy += s * dy
+                if transport:
+                    tgx += vb * F * dx
+                    tgy += vb * F * dy
+                    # the extra stress between fluid particles: a wall's u~ is its u (A = 0)
+                    if has_fluid_state(kind[k]):
+                        afx, afy = transport_stress(
+                            vb, F, dx, dy, rhoa, u[i], v[i], tu[i], tv[i], rhob, u[k], v[k],
+                            tu[k], tv[k],
+                        )  # fmt: skip
+                        fx += afx
+                        fy += afy
                 # The curvature average over neighbours with a reliable normal, on a's
                 # side or the partner's (other phases and walls do not take part).
                 if (
@@ -337,6 +372,9 @@ def make_force_pass(options: KernelOptions):
             ay[i] = fy / rhoa + gy
             if radial:
                 ay[i] -= radial_velocity(y[i], v[i], inv_h)
+            if transport:
+                tax[i] = -2.0 * p_tv * tgx / rhoa
+                tay[i] = -2.0 * p_tv * tgy / rhoa
             if shifting:
                 gc[i, 0] = conc_gx
                 gc[i, 1] = conc_gy

@@ -10,18 +10,31 @@ from .cells import wrap_coordinate
 
 
 @njit(cache=True)
-def kick_drift(kind, x, y, u, v, ax, ay, dt, origin_x, origin_y, period_x, period_y):
+def kick_drift(
+    kind, x, y, u, v, ax, ay, dt, origin_x, origin_y, period_x, period_y, transport, tax, tay,
+    tu, tv,
+):  # fmt: skip
     """u += dt/2 a for accelerated particles, then x += dt u for moving ones; wrap periodic
-    coordinates."""
+    coordinates. With `transport` (Adami, Hu & Adams 2013, Eq. 14) accelerated particles
+    drift with the transport velocity u~ = u + dt/2 a~ instead (a~ = tax, tay of the last
+    force pass), and u~ - u is kept in tu, tv for the extra stress of the next force pass
+    (without it the four arrays may be empty)."""
     half = 0.5 * dt
     for i in range(x.shape[0]):
         if not moves(kind[i]):
             continue
+        su = 0.0
+        sv = 0.0
         if accelerates(kind[i]):
             u[i] += half * ax[i]
             v[i] += half * ay[i]
-        x[i] = wrap_coordinate(x[i] + dt * u[i], origin_x, period_x)
-        y[i] = wrap_coordinate(y[i] + dt * v[i], origin_y, period_y)
+            if transport:
+                su = half * tax[i]
+                sv = half * tay[i]
+                tu[i] = su
+                tv[i] = sv
+        x[i] = wrap_coordinate(x[i] + dt * (u[i] + su), origin_x, period_x)
+        y[i] = wrap_coordinate(y[i] + dt * (v[i] + sv), origin_y, period_y)
 
 
 @njit(cache=True)

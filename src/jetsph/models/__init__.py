@@ -138,6 +138,30 @@ class ParticleShifting(Model):
 
 
 @dataclass(frozen=True)
+class TransportVelocity(Model):
+    """Transport-velocity formulation (Adami, Hu & Adams 2013, JCP 241): particles are
+    advected with u~ = u + dt/2 a~ (their Eq. 14), where the transport acceleration
+      a~_a = -2 p_tv / rho_a sum_b V_b grad W_ab
+    is the background pressure p_tv acting on the advection only (their Eq. 13, in the form
+    of Eq. 8a: on a uniform lattice the sum is zero), and the momentum equation gains the
+    divergence of the extra stress A = rho u (x) (u~ - u) of that advection (their Eq. 8),
+      f_A = sum_b V_b (A_a + A_b) . grad W_ab   (fluid pairs; antisymmetric like Eq. 8a).
+    Not in the paper: it keeps the lattice regular without the stiff repulsion that a
+    background pressure in Eq. 8a puts on the momentum (docs/numerics.md, air at 60 m/s)."""
+
+    stages: ClassVar[tuple[str, ...]] = ("forces", "update")
+    background_pressure: float = 0.0
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return (
+            FieldSpec("tax", state=True, doc="transport acceleration x [m/s^2] (Adami 2013)"),
+            FieldSpec("tay", state=True, doc="transport acceleration y [m/s^2]"),
+            FieldSpec("tu", doc="transport velocity minus velocity, x [m/s], of the drift"),
+            FieldSpec("tv", doc="transport velocity minus velocity, y [m/s]"),
+        )
+
+
+@dataclass(frozen=True)
 class SurfaceTensionCSF(Model):
     """Continuum surface force f = -sigma kappa grad C (paper Eq. 8c) after Adami, Hu &
     Adams (2010): density-weighted colour gradient (their Eq. 14-15), normal, curvature by

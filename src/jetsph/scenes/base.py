@@ -27,6 +27,7 @@ from ..models import (
     SliceCurvature,
     SurfaceTensionCSF,
     TaitEOS,
+    TransportVelocity,
     VelocityDamping,
 )
 from ..particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
@@ -116,6 +117,9 @@ def common_models(
     shifting = physics["shifting"]
     if shifting["enabled"]:
         models.append(ParticleShifting(shifting["coefficient"], shifting["max_shift"]))
+    transport = physics["transport_velocity"]
+    if transport["enabled"]:
+        models.append(TransportVelocity(transport_pressure(config)))
     if physics["artificial_viscosity"] > 0:
         models.append(ArtificialViscosity(physics["artificial_viscosity"]))
     relaxation = physics["relaxation"]
@@ -126,6 +130,17 @@ def common_models(
         models.append(SurfaceTensionCSF())
     models.extend(slice_models(physics["slice_corrections"], interface))
     return models
+
+
+def transport_pressure(config: Mapping) -> float:
+    """Background pressure of the transport velocity: physics.transport_velocity's
+    background_pressure when given, else the largest Tait stiffness rho0 c^2 / gamma of the
+    phases (Adami, Hu & Adams 2013 take p_b = p_0, the stiffness of their equation of
+    state; with one stiffness for all phases it is the same for each)."""
+    given = config["physics"]["transport_velocity"].get("background_pressure")
+    if given is not None:
+        return float(given)
+    return max(ph["density"] * ph["sound_speed"] ** 2 / ph["gamma"] for ph in config["phases"])
 
 
 def slice_models(block: Mapping, interface: bool) -> list[Model]:
