@@ -10,7 +10,6 @@ import pytest
 from jetsph.config import ConfigError, validate_config
 from jetsph.scenes import scene_schemas, simulation
 from jetsph.scenes.base import transport_pressure
-
 from test_conservation import momentum_imbalance, perturb
 
 ON = {"enabled": True}
@@ -106,4 +105,6 @@ def test_extra_stress_conserves_momentum(tmp_path):
 @pytest.mark.parametrize("value", [0.0, -1.0])
 def test_background_pressure_must_be_positive(make_config, value):
     with pytest.raises(ConfigError, match="physics.transport_velocity.background_pressure"):
-        make_config("poiseuille", physics={"transport_velocity": {**ON, "background_pressure": value}})
+        make_config(
+            "poiseuille", physics={"transport_velocity": {**ON, "background_pressure": value}}
+        )
