@@ -108,3 +108,16 @@ def test_background_pressure_must_be_positive(make_config, value):
         make_config(
             "poiseuille", physics={"transport_velocity": {**ON, "background_pressure": value}}
         )
+
+
+def test_balsara_switch_is_off_in_shear_and_on_in_compression():
+    """f = |div u| / (|div u| + |curl u| + 1e-4 c / h) (Balsara 1995): 0 for a shear flow,
+    close to 1 for a compression, the same whichever the sign."""
+    from jetsph.kernels.forces import balsara_factor
+
+    c, inv_h = 580.0, 1e4
+    assert balsara_factor(0.0, 2e5, 0.0, 0.0, c, inv_h) == 0.0
+    assert balsara_factor(-1e5, 0.0, 0.0, -1e5, c, inv_h) == pytest.approx(1.0, abs=1e-3)
+    assert balsara_factor(1e5, 3e4, 0.0, 1e5, c, inv_h) == balsara_factor(
+        -1e5, -3e4, 0.0, -1e5, c, inv_h
+    )

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from .models import (
     AdamiWalls,
     ArtificialViscosity,
+    BalsaraSwitch,
     CrossViscosity,
     CylindricalViscosity,
     Model,
@@ -41,6 +42,7 @@ class KernelOptions:
     riemann: str = "none"  # pressure dissipation of the acoustic Riemann solver
     riemann_reconstruction: bool = False  # its states linearly reconstructed (all of grad u)
     wall_pressure: str = "extrapolated"  # or 'mirrored'
+    balsara: bool = False  # the artificial viscosity switched off in shear (Balsara 1995)
     transport_velocity: bool = False  # Adami, Hu & Adams 2013: a~ and the extra stress
 
     @classmethod
@@ -64,5 +66,6 @@ class KernelOptions:
             riemann=eos[0].riemann if eos else "none",
             riemann_reconstruction=any(isinstance(m, RiemannReconstruction) for m in models),
             wall_pressure=walls[0].pressure if walls else "extrapolated",
+            balsara=any(isinstance(m, BalsaraSwitch) for m in models),
             transport_velocity=any(isinstance(m, TransportVelocity) for m in models),
         )

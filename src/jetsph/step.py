@@ -183,8 +183,9 @@ class Stepper:
             s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["vol"], ns.nbr,
             ns.nbr_count, self.inv_h, ns.period_x, ns.period_y, ph.is_cross, ph.mu, ph.mu0,
             ph.mu_inf, ph.tau, ph.m, self.options.cross, self.options.cylindrical_viscosity,
-            self.options.riemann_reconstruction, s.get("shear_rate", e), s.get("mu", e),
-            s.get("dudx", e), s.get("dudy", e), s.get("dvdx", e), s.get("dvdy", e),
+            self.options.riemann_reconstruction or self.options.balsara,
+            s.get("shear_rate", e), s.get("mu", e), s.get("dudx", e), s.get("dudy", e),
+            s.get("dvdx", e), s.get("dvdy", e),
         )  # fmt: skip
 
     def _interface(self, t: float) -> None:

@@ -360,6 +360,14 @@ RUN_SCHEMA: dict[str, Any] = {
                     "description": "Monaghan (1992) artificial viscosity alpha, 0 <= alpha <= 1"
                     " (not in the paper; 0: off; see docs/numerics.md)",
                 },
+                "artificial_viscosity_switch": {
+                    "type": "string",
+                    "enum": ["balsara", "none"],
+                    "default": "none",
+                    "description": "switch on the artificial viscosity: 'balsara' multiplies"
+                    " alpha by |div u| / (|div u| + |curl u|) (Balsara 1995: no damping of a"
+                    " shear flow); see docs/numerics.md",
+                },
                 "relaxation": {
                     "type": "object",
                     "additionalProperties": False,

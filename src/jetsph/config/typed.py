@@ -138,6 +138,7 @@ class Physics:
     viscous_operator: str
     surface_tension: tuple[SurfaceTensionPair, ...]
     artificial_viscosity: float
+    artificial_viscosity_switch: str
     relaxation: Relaxation
     slice_corrections: SliceCorrections
     shifting: Shifting

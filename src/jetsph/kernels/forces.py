@@ -103,6 +103,14 @@ def artificial_viscosity(alpha, ca, cb, inv_h, du_dot_dr, r2, eps2, rhoa, rhob, 
 
 
 @njit(inline="always", cache=True)
+def balsara_factor(dudx, dudy, dvdx, dvdy, c, inv_h):
+    """Balsara's (1995) switch f = |div u| / (|div u| + |curl u| + 1e-4 c / h): 0 in a
+    shear flow, 1 in compression."""
+    div = abs(dudx + dvdy)
+    return div / (div + abs(dvdx - dudy) + 1e-4 * c * inv_h)
+
+
+@njit(inline="always", cache=True)
 def riemann_pressure_jump(du_dot_r, r, rho0_a, c_a, rho0_b, c_b, limited):
     """Dissipative pressure of the linearised (acoustic) Riemann problem between a and b
     along e = (r_a - r_b)/r (Zhang, Hu & Adams 2017, JCP 335, Eq. 20-21):
@@ -222,6 +230,7 @@ def make_force_pass(options: KernelOptions):
     reconstruction = options.riemann_reconstruction
     mirrored = options.wall_pressure == "mirrored"
     transport = options.transport_velocity
+    balsara = options.balsara
 
     @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
     def force_pass(
@@ -257,6 +266,8 @@ def make_force_pass(options: KernelOptions):
             uxy = 0.0
             uyx = 0.0
             uyy = 0.0
+            if artificial and balsara:
+                fa = balsara_factor(dudx[i], dudy[i], dvdx[i], dvdy[i], ca, inv_h)
             # the transport velocity's sum_b V_b grad W_ab
             tgx = 0.0
             tgy = 0.0
@@ -303,8 +314,15 @@ def make_force_pass(options: KernelOptions):
                         rho0[phase[k]], sound_speed[phase[k]], limited,
                     )  # fmt: skip
                 if artificial:
+                    alpha_ab = alpha
+                    if balsara and has_fluid_state(kind[k]):
+                        alpha_ab *= 0.5 * (fa + balsara_factor(
+                            dudx[k], dudy[k], dvdx[k], dvdy[k], sound_speed[phase[k]], inv_h
+                        ))  # fmt: skip
+                    elif balsara:
+                        alpha_ab *= fa
                     s += artificial_viscosity(
-                        alpha, ca, sound_speed[phase[k]], inv_h,
+                        alpha_ab, ca, sound_speed[phase[k]], inv_h,
                         (u[i] - u[k]) * dx + (v[i] - v[k]) * dy, r2, eps2, rhoa, rhob,
                         inv_rho_sum, vb, F,
                     )  # fmt: skip

@@ -205,6 +205,19 @@ class ArtificialViscosity(Model):
     alpha: float = 0.0
 
 
+@dataclass(frozen=True)
+class BalsaraSwitch(Model):
+    """Balsara's (1995) switch on the artificial viscosity: alpha is multiplied by the mean
+    over the pair of f = |div u| / (|div u| + |curl u| + 1e-4 c / h), from the corrected
+    velocity gradient of the velocity-gradient stage (Eq. 13), so that a shear flow
+    (div u = 0, curl u = -du/dy) is not damped and particle noise (compressive) is."""
+
+    stages: ClassVar[tuple[str, ...]] = ("velocity_gradient",)
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return RiemannReconstruction().fields()
+
+
 # Cross constants of liquid L2 (CMC, Table 1). The paper's text gives "tau and m ... 0.630
 # and 6.02e-3"; in that order the viscosity is nearly constant (0.21-0.22 Pa s over 1-1e6
 # 1/s), against its Fig. 2. tau = 6.02e-3 s and m = 0.630 give Fig. 2 (see SPEC.md and

@@ -16,6 +16,7 @@ from ..kernels.quintic import SUPPORT_RADIUS, w_value
 from ..models import (
     AdamiWalls,
     ArtificialViscosity,
+    BalsaraSwitch,
     BodyForce,
     CrossViscosity,
     CylindricalViscosity,
@@ -122,6 +123,8 @@ def common_models(
         models.append(TransportVelocity(transport_pressure(config)))
     if physics["artificial_viscosity"] > 0:
         models.append(ArtificialViscosity(physics["artificial_viscosity"]))
+        if physics["artificial_viscosity_switch"] == "balsara":
+            models.append(BalsaraSwitch())
     relaxation = physics["relaxation"]
     if relaxation["duration"] > 0:
         models.append(VelocityDamping(relaxation["duration"], relaxation["timescale"]))
