@@ -117,7 +117,11 @@ def test_balsara_switch_is_off_in_shear_and_on_in_compression():
 
     c, inv_h = 580.0, 1e4
     assert balsara_factor(0.0, 2e5, 0.0, 0.0, c, inv_h) == 0.0
-    assert balsara_factor(-1e5, 0.0, 0.0, -1e5, c, inv_h) == pytest.approx(1.0, abs=1e-3)
+    # pure compression: 1 but for the floor 1e-4 c / h (0.3 % of this div u)
+    div = 2e5
+    expected = div / (div + 1e-4 * c * inv_h)
+    assert balsara_factor(-1e5, 0.0, 0.0, -1e5, c, inv_h) == pytest.approx(expected, rel=1e-12)
+    assert expected > 0.99
     assert balsara_factor(1e5, 3e4, 0.0, 1e5, c, inv_h) == balsara_factor(
         -1e5, -3e4, 0.0, -1e5, c, inv_h
     )
