@@ -98,9 +98,11 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "riemann_reconstruction": False,
         "wall_pressure": "extrapolated",
         "artificial_viscosity": 0.0,
+        "artificial_viscosity_switch": "none",
         "surface_tension": [],
         "relaxation": {"duration": 0.0, "timescale": 0.01},
         "shifting": {"enabled": False, "coefficient": 0.5, "max_shift": 0.1},
+        "transport_velocity": {"enabled": False},
         "slice_corrections": {
             "curvature": {"enabled": False},
             "cylindrical_viscosity": {"enabled": False},
