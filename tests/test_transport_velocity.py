@@ -1,6 +1,8 @@
 """The transport-velocity formulation (Adami, Hu & Adams 2013; models.TransportVelocity):
 its transport acceleration a~ = -2 p_tv / rho_a sum_b V_b grad W_ab, the drift with
-u + dt/2 a~, the extra stress term and the option's validation."""
+u + dt/2 a~, the extra stress term and the option's validation; and Balsara's switch on the
+artificial viscosity (models.BalsaraSwitch). Both are options tried for air at 60 m/s
+(docs/numerics.md)."""
 
 from __future__ import annotations
 
@@ -125,3 +127,9 @@ def test_balsara_switch_is_off_in_shear_and_on_in_compression():
     assert balsara_factor(1e5, 3e4, 0.0, 1e5, c, inv_h) == balsara_factor(
         -1e5, -3e4, 0.0, -1e5, c, inv_h
     )
+
+
+def test_switch_without_artificial_viscosity_is_a_config_error(make_config):
+    config = make_config("poiseuille", physics={"artificial_viscosity_switch": "balsara"})
+    with pytest.raises(ConfigError, match="physics.artificial_viscosity_switch"):
+        simulation(config)

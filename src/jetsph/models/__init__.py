@@ -147,7 +147,8 @@ class TransportVelocity(Model):
     divergence of the extra stress A = rho u (x) (u~ - u) of that advection (their Eq. 8),
       f_A = sum_b V_b (A_a + A_b) . grad W_ab   (fluid pairs; antisymmetric like Eq. 8a).
     Not in the paper: it keeps the lattice regular without the stiff repulsion that a
-    background pressure in Eq. 8a puts on the momentum (docs/numerics.md, air at 60 m/s)."""
+    background pressure in Eq. 8a puts on the momentum; measured in the air channels it is
+    no cure for their velocity noise (docs/numerics.md, air at atomizer speeds)."""
 
     stages: ClassVar[tuple[str, ...]] = ("forces", "update")
     background_pressure: float = 0.0

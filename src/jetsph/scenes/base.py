@@ -121,6 +121,11 @@ def common_models(
     transport = physics["transport_velocity"]
     if transport["enabled"]:
         models.append(TransportVelocity(transport_pressure(config)))
+    if physics["artificial_viscosity_switch"] != "none" and physics["artificial_viscosity"] == 0:
+        raise ConfigError(
+            "physics.artificial_viscosity_switch: switches the artificial viscosity, which is"
+            " off; set physics.artificial_viscosity > 0 or the switch to: none"
+        )
     if physics["artificial_viscosity"] > 0:
         models.append(ArtificialViscosity(physics["artificial_viscosity"]))
         if physics["artificial_viscosity_switch"] == "balsara":
