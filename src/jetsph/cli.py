@@ -207,9 +207,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--threads", default="1,2", help="comma-separated numba thread counts")
     p.add_argument("--steps", type=positive_int, default=200, help="timed steps per measurement")
     p.add_argument(
-        "--scene", action="append", choices=("taylor_green", "square_droplet"),
+        "--scene", action="append", choices=("taylor_green", "square_droplet", "atomizer"),
         help="benchmark only this scene (repeatable; default: taylor_green at --particles and"
-        " square_droplet at 6400 and 40000 particles)",
+        " square_droplet at 6400 and 40000 particles; atomizer: case D at the demo scale)",
     )  # fmt: skip
     p.add_argument(
         "--ranks", help="comma-separated MPI rank counts: time the decomposition instead (halo"

@@ -91,6 +91,27 @@ class _Event:
         return self.interval is not None and t >= self.time
 
 
+# The driver's own work per step, beside the stages of the step (Simulation.profile).
+LOOP_WORK = ("time_step", "health", "probes", "output")
+
+
+class _LapTimer:
+    """Wall seconds per kind of the loop's work: lap(name) adds the time since the last lap
+    (or start) to name."""
+
+    def __init__(self, names: tuple[str, ...]):
+        self.seconds = dict.fromkeys(names, 0.0)
+        self._t = time.perf_counter()
+
+    def start(self) -> None:
+        self._t = time.perf_counter()
+
+    def lap(self, name: str) -> None:
+        now = time.perf_counter()
+        self.seconds[name] += now - self._t
+        self._t = now
+
+
 def format_duration(seconds: float) -> str:
     """A wall-clock duration for the progress line: '42 s', '12 min 05 s', '6 h 12 min',
     '3 d 06 h'; '?' when unknown (not finite), '> 100 years' beyond that."""
@@ -175,6 +196,7 @@ class Simulation:
         self.u_max = 0.0
         self._ready = False
         self._snapshot_step = -1
+        self._loop = _LapTimer(LOOP_WORK)
         numba.set_num_threads(threads_per_rank(run.threads, numba.config.NUMBA_NUM_THREADS))
 
     # -- state ----------------------------------------------------------------------------
@@ -347,7 +369,9 @@ class Simulation:
         cross = self.options.cross
         wall0 = last = time.perf_counter()
         step0, t0 = self.step, self.t
+        loop = self._loop
         while self.t < t_stop and (max_steps is None or self.step - step0 < max_steps):
+            loop.start()
             # Cross phases: the viscous limit follows the current viscosity (Eq. 1).
             nu = max_kinematic_viscosity(s["kind"], s["mu"], s["rho"]) if cross else 0.0
             self.u_max, a_max, nu = self.sync.max(
@@ -360,14 +384,18 @@ class Simulation:
             land = self.t + dt >= target
             if land:
                 dt = target - self.t
-            self.stepper.advance(self.t, dt, self.u_max)
+            loop.lap("time_step")
+            self.stepper.advance(self.t, dt, self.u_max)  # its own profile (Stepper.profile)
             self.t = target if land else self.t + dt
             self.step += 1
+            loop.start()
             if land or self.step % self.check_interval == 0:
                 self.checked_or_fail()
+            loop.lap("health")
             if self.probe_event.due(self.t):
                 self.probe_event.k += 1
                 self.probes.sample(self.t)
+            loop.lap("probes")
             if self.snapshot_event.due(self.t):
                 self.snapshot_event.k += 1
                 self.write_snapshot()
@@ -378,6 +406,13 @@ class Simulation:
             if self.progress_interval and now - last >= self.progress_interval:
                 last = now
                 self._progress(now - wall0, self.step - step0, t0, t_stop, dt)
+            loop.lap("output")
+
+    def profile(self) -> dict[str, float]:
+        """Wall seconds since the start per stage of the step (Stepper.profile) and per kind
+        of the loop's own work (LOOP_WORK: the time step's reductions, health checks with
+        the mass balance, probe samples, snapshots, checkpoints and progress lines)."""
+        return {**self.stepper.profile(), **self._loop.seconds}
 
     def checked_or_fail(self) -> None:
         """check_health; on a failure also write failure.txt and the failing state."""
@@ -496,7 +531,7 @@ class Simulation:
             "ranks": self.sync.size, "steps": steps, "wall_s": wall,
             "fluid_particles": self.n_fluid, "particles": self.n_total,
             "particle_steps_per_s": rate,
-            "stages_s": self.stepper.profile(), "parallel": ranks,
+            "stages_s": self.profile(), "parallel": ranks,
         }  # fmt: skip
         if self.mass_balance is not None:
             profile["mass_balance"] = self.mass_balance.summary()
