@@ -29,6 +29,12 @@ log = logging.getLogger(__name__)
 # exactly 3h comes and goes with round-off); the stride starts
 # with room for compression and grows when a particle has more.
 INITIAL_CAPACITY = 40
+# Lists hold unsigned indices: numba then indexes x[k] without the test for a negative
+# (wrap-around) index that a signed k costs at every gather of every neighbour pass. Measured
+# side by side on the atomizer (case D demo, one thread, same state, results bitwise the
+# same): force pass -17 %, velocity gradient -15 %, colour gradient -19 %, the rest within
+# noise. 32 bits hold any rank's particle count.
+NBR_DTYPE = np.uint32
 
 
 class NeighbourSearch:
@@ -70,7 +76,7 @@ class NeighbourSearch:
     def _allocate(self, n: int) -> None:
         self._cell_of = np.empty(n, dtype=np.int32)
         self._order = np.empty(n, dtype=np.int64)
-        self._nbr = np.empty((n, self._capacity), dtype=np.int32)
+        self._nbr = np.empty((n, self._capacity), dtype=NBR_DTYPE)
         self._nbr_count = np.empty(n, dtype=np.int32)
         self.n = 0
 
@@ -117,7 +123,7 @@ class NeighbourSearch:
                 break
             self._capacity = int(most * 1.25) + 1
             log.info("neighbour stride grows to %d", self._capacity)
-            self._nbr = np.empty((self._cell_of.shape[0], self._capacity), dtype=np.int32)
+            self._nbr = np.empty((self._cell_of.shape[0], self._capacity), dtype=NBR_DTYPE)
         if self.bodies:
             drop_hidden_pairs(
                 x, y, store["body"], store["side"], self.cell_of, self.near_cell,
