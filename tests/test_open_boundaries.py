@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from jetsph.config import ConfigError
+from jetsph.kernels.open_boundaries import life_cycle_candidates
 from jetsph.models import BUFFER_FIELD, InflowBuffer, OutflowBuffer
 from jetsph.open_boundaries import (
     BUFFER_KIND,
@@ -18,7 +19,7 @@ from jetsph.open_boundaries import (
     row_speeds,
 )
 from jetsph.parallel import SerialSync
-from jetsph.particles import CORE_FIELDS, FLUID, GlobalIds, ParticleStore
+from jetsph.particles import CORE_FIELDS, FLUID, WALL_NO_SLIP, GlobalIds, ParticleStore
 from jetsph.scenes import simulation
 
 
@@ -114,6 +115,22 @@ def test_the_boundaries_stage_converts_creates_and_removes():
     before = {k: store[k].copy() for k in store.state_fields}
     ob.update(0.1)
     assert all(np.array_equal(before[k], store[k]) for k in before)
+
+
+def test_the_life_cycle_runs_on_buffers_and_the_fluid_near_a_line_only():
+    inlet, outlet = inflow_outflow()  # outlet: x = 2 for 0 <= y <= 1, outside x > 2
+    ob = OpenBoundaries([inlet, outlet], make_store(1), SerialSync(), GlobalIds(1))
+    x = np.array([1.99, 1.0, 2.1, 2.1, 2.1, 5.0, -0.1])
+    y = np.array([0.5, 0.5, 1.5, 1.2, 0.5, 5.0, 0.5])
+    kind = np.array([FLUID, FLUID, FLUID, FLUID, WALL_NO_SLIP, BUFFER_KIND, FLUID], np.int8)
+    got = life_cycle_candidates(
+        kind, x, y, ob.line_x, ob.line_y, ob.normal_x, ob.normal_y, ob.tangent_x,
+        ob.tangent_y, ob.width, ob.depth,
+    )  # fmt: skip
+    # inside but within a depth of the outlet; outside the outlet, 0.2 beyond its end (within
+    # a depth of it); a buffer particle anywhere; fluid that flowed back out of the inlet.
+    # Not: fluid far from both lines, 0.5 beyond the outlet's end, a wall.
+    assert got.tolist() == [0, 3, 5, 6]
 
 
 def test_open_channel_conserves_mass_and_writes_the_balance(make_config):

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from .io import atomic_write_text
-from .kernels.open_boundaries import INFLOW, OUTFLOW, buffer_pass
+from .kernels.open_boundaries import INFLOW, OUTFLOW, buffer_pass, life_cycle_candidates
 from .models import InflowBuffer, Model, OpenBoundary
 from .particles import (
     BUFFER,
@@ -180,6 +180,10 @@ class OpenBoundaries:
         self.line_y = np.array([m.origin[1] for m in bounds])
         self.normal_x = np.array([m.normal[0] for m in bounds])
         self.normal_y = np.array([m.normal[1] for m in bounds])
+        self.tangent_x = np.array([m.tangent[0] for m in bounds])
+        self.tangent_y = np.array([m.tangent[1] for m in bounds])
+        self.width = np.array([m.width for m in bounds], dtype=float)
+        self.depth = np.array([m.depth for m in bounds], dtype=float)
         self.mode = np.array(
             [INFLOW if isinstance(m, InflowBuffer) else OUTFLOW for m in bounds], dtype=np.int64
         )
@@ -200,12 +204,20 @@ class OpenBoundaries:
     def update(self, t: float) -> None:
         """The `boundaries` stage: conversions, removals and creations (module doc)."""
         s = self.store
+        # The rules run on the candidates alone (a superset of the particles they change, in
+        # store order, so every sum below adds the same masses in the same order as over all
+        # particles): numpy over the buffers, not over the whole store, every step.
+        idx = life_cycle_candidates(
+            s["kind"], s["x"], s["y"], self.line_x, self.line_y, self.normal_x, self.normal_y,
+            self.tangent_x, self.tangent_y, self.width, self.depth,
+        )  # fmt: skip
         own = np.zeros(s.n, dtype=bool)
         own[self.sync.owned(s)] = True
-        kind, x, y, buf, m = s["kind"], s["x"], s["y"], s["buffer"], s["m"]
+        own = own[idx]
+        kind, x, y, buf, m = (s[f][idx] for f in ("kind", "x", "y", "buffer", "m"))
         free = free_fluid_mask(kind) & own
         buffered = buffer_mask(kind) & own
-        drop = np.zeros(s.n, dtype=bool)
+        drop = np.zeros(idx.size, dtype=bool)
         local = np.zeros(2 + len(self.boundaries))  # removed count, mass, crossed per line
         for b, model in enumerate(self.boundaries):
             (ox, oy), (nx, ny), (tx, ty) = model.origin, model.normal, model.tangent
@@ -229,9 +241,14 @@ class OpenBoundaries:
                 kind[ret] = FLUID
                 buf[ret] = -1
                 drop |= mine & (inward < -model.depth)
+        s["kind"][idx] = kind
+        s["buffer"][idx] = buf
         local[0] = np.count_nonzero(drop)
         local[1] = m[drop].sum()
-        s.remove(drop)
+        if local[0]:
+            removed = np.zeros(s.n, dtype=bool)
+            removed[idx[drop]] = True
+            s.remove(removed)
         self.sync.sum_array(local)
         self.ledger["removed"] += float(local[0])
         self.ledger["mass_removed"] += float(local[1])

@@ -16,9 +16,10 @@ exact for a linear field (the pressure of a Poiseuille flow). Where the fit is s
 Then rho_b from the inverse of Eq. 9 and V_b = m_b / rho_b, as for walls.
 """
 
+import numpy as np
 from numba import njit, prange
 
-from .capabilities import has_fluid_state, is_buffer
+from .capabilities import accelerates, has_fluid_state, is_buffer
 from .cells import CELL_REACH, wrap_delta
 from .eos import tait_density
 from .quintic import w_value
@@ -136,3 +137,34 @@ def buffer_pass(
             p[i] = pb
         rho[i] = tait_density(p[i], rho0[ph], sound_speed[ph], gamma[ph], p_back)
         vol[i] = m[i] / rho[i]
+
+
+@njit(cache=True)
+def life_cycle_candidates(
+    kind, x, y, line_x, line_y, normal_x, normal_y, tangent_x, tangent_y, width, depth
+):  # fmt: skip
+    """Indices, increasing, of the particles whose kind the life cycle of the open
+    boundaries (open_boundaries.OpenBoundaries.update) may change: buffer particles, and
+    free fluid particles (fluid state, accelerated, not in a buffer) closer than a buffer
+    depth to the outside of a boundary line b, i.e. inward distance below depth[b] and
+    lateral position within width[b] widened by depth[b] at both ends. A superset of those
+    the rules convert or remove (which are outside the line, within the width), so that
+    the rules, run on these alone, do what they would do on every particle."""
+    out = np.empty(x.shape[0], dtype=np.int64)
+    count = 0
+    for i in range(x.shape[0]):
+        kd = kind[i]
+        candidate = is_buffer(kd)
+        if not candidate and has_fluid_state(kd) and accelerates(kd):
+            for b in range(line_x.shape[0]):
+                rx = x[i] - line_x[b]
+                ry = y[i] - line_y[b]
+                inward = rx * normal_x[b] + ry * normal_y[b]
+                lateral = rx * tangent_x[b] + ry * tangent_y[b]
+                if inward < depth[b] and -depth[b] <= lateral <= width[b] + depth[b]:
+                    candidate = True
+                    break
+        if candidate:
+            out[count] = i
+            count += 1
+    return out[:count]
