@@ -63,15 +63,21 @@ def velocity_gradient_pass(
         gxy = 0.0
         gyx = 0.0
         gyy = 0.0
+        # a's fields in locals: loaded once, not at every neighbour (measured: 4-7 % of the
+        # pass; numba cannot tell that the loop's stores leave them unchanged)
+        xa = x[i]
+        ya = y[i]
+        ua = u[i]
+        va = v[i]
         for j in range(nbr_count[i]):
             k = nbr[i, j]
             if not exerts_shear(kind[k]):
                 continue
-            dx = wrap_delta(x[i] - x[k], period_x)
-            dy = wrap_delta(y[i] - y[k], period_y)
+            dx = wrap_delta(xa - x[k], period_x)
+            dy = wrap_delta(ya - y[k], period_y)
             w = vol[k] * f_value((dx * dx + dy * dy) ** 0.5, inv_h)
-            du = u[k] - u[i]
-            dv = v[k] - v[i]
+            du = u[k] - ua
+            dv = v[k] - va
             # grad W_ab = F r_ab with r_ab = r_a - r_b = (dx, dy)
             gxx += w * du * dx
             gxy += w * du * dy
