@@ -91,7 +91,8 @@ def buffer_pass(
                 elif jx < 0 or jx >= ncx:
                     continue
                 cell = jy * ncx + jx
-                for k in range(cell_start[cell], cell_start[cell + 1]):
+                # unsigned bounds: x[k] needs no negative-index test (as in cells.py)
+                for k in range(np.uint32(cell_start[cell]), np.uint32(cell_start[cell + 1])):
                     if not has_fluid_state(kind[k]) or is_buffer(kind[k]):
                         continue
                     dx = wrap_delta(x[k] - gx, period_x)
