@@ -24,9 +24,12 @@ gas:
 sound_speed_factor: 10.0
 background_factor: 1.0
 
-# Particle-steps per second on one thread used for the cost estimate of `jetsph info`:
-# the droplet's (README, 40 000 particles), until the atomizer's own is measured.
-speed: 1.46e+6
+# Particle-steps per second on one thread used for the cost estimate of `jetsph info`, per
+# particle of the layout (walls and buffers included, as the cost counts them): the
+# atomizer's 1.2 M fluid particle-steps/s (`jetsph bench --scene atomizer`, case D demo;
+# estimated from its CPU time against the droplet's, whose quiet speed is 1.46 M:
+# docs/performance.md, "The atomizer") x 32 782 / 29 882 particles per fluid particle.
+speed: 1.3e+6
 
 # Table 2. liquid_velocity: the paper gives M, not U_l; U_l = U_g sqrt(rho_g / (rho_l M))
 # (4 digits) is 0.85-0.88 m/s (one liquid flow rate, about 2.7 ml/s), and M, L_c and
@@ -91,8 +94,8 @@ scales:
     end: 1.0e-5
     probe_interval: 1.0e-6
     snapshot_interval: 5.0e-6
-  demo:                        # the campaign on this 2-core machine: about 22 min a case at
-    spacing_factor: 2.5        # 1.46 M particle-steps/s (jetsph info), 50 um as the smoke,
+  demo:                        # the campaign on this 2-core machine: about 25 min a case at
+    spacing_factor: 2.5        # 1.3 M particle-steps/s (jetsph info), 50 um as the smoke,
     coarsest_only: true        # 1 ms; E's finer spacing would cost 8 times that
     scene: {gas_duct_length: 3.0e-3, liquid_duct_length: 2.0e-3, nozzle_wall: 5.0e-4,
             nozzle_protrusion: 1.0e-3, cavity_length: 6.0e-3, cavity_height: 4.5e-3,
