@@ -102,6 +102,12 @@ class Shifting:
 
 
 @dataclass(frozen=True)
+class TransportVelocitySettings:
+    enabled: bool
+    background_pressure: float | None = None
+
+
+@dataclass(frozen=True)
 class Switch:
     enabled: bool
 
@@ -132,9 +138,11 @@ class Physics:
     viscous_operator: str
     surface_tension: tuple[SurfaceTensionPair, ...]
     artificial_viscosity: float
+    artificial_viscosity_switch: str
     relaxation: Relaxation
     slice_corrections: SliceCorrections
     shifting: Shifting
+    transport_velocity: TransportVelocitySettings
 
 
 @dataclass(frozen=True)
