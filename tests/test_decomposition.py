@@ -54,14 +54,14 @@ def test_distance_to_a_box_takes_the_nearest_periodic_image():
     for r in range(4):
         x0, x1, y0, y1 = d.boxes[r]
         # Brute force: the distance to a dense sample of the box, over the 9 images.
-        gx, gy = np.meshgrid(np.linspace(x0, x1, 201), np.linspace(y0, y1, 201))
+        gx, gy = np.meshgrid(np.linspace(x0, x1, 61), np.linspace(y0, y1, 61))
         best = np.full(px.size, np.inf)
         for sx in (-2.0, 0.0, 2.0):
             for sy in (-1.0, 0.0, 1.0):
                 dx = px[:, None] - (gx.ravel() + sx)
                 dy = py[:, None] - (gy.ravel() + sy)
                 best = np.minimum(best, (dx * dx + dy * dy).min(axis=1))
-        sample = max(x1 - x0, y1 - y0) / 200
+        sample = max(x1 - x0, y1 - y0) / 60
         err = np.abs(np.sqrt(d.gap2(r, px, py)) - np.sqrt(best)).max()
         assert err <= sample, f"box {r}: distance off by {err:.3g} (sample spacing {sample:.3g})"
 

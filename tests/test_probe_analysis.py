@@ -12,21 +12,27 @@ import pytest
 from jetsph.cli import main
 from jetsph.scenes import simulation
 from jetsph.verify.cases import case_config
-from jetsph.verify.probe_advection import advection_config, probe_advection
+from jetsph.verify.probe_advection import advection_config, advection_error
 
 
-def test_probes_of_an_advected_pattern_give_its_frequency_and_velocity(tmp_path):
-    """16 particles per wavelength (the verification suite runs 32 and 64)."""
-    row = probe_advection(case_config)(16, tmp_path / "run")
+@pytest.fixture(scope="module")
+def advected(tmp_path_factory) -> dict:
+    """One run of the advected pattern at 16 particles per wavelength (the verification
+    suite runs 32 and 64), read by both tests."""
+    config = advection_config(case_config, 16, tmp_path_factory.mktemp("advection") / "run")
+    config["output"]["snapshot_interval"] = 3.0
+    simulation(config).run()
+    return config
+
+
+def test_probes_of_an_advected_pattern_give_its_frequency_and_velocity(advected):
+    row = advection_error(advected)
     print(f"\nadvected pattern, 16 per wavelength: {row}")
     assert row["error"] < 0.02
 
 
-def test_the_analyse_commands_chain_on_a_run(tmp_path):
-    config = advection_config(case_config, 16, tmp_path / "run")
-    config["output"]["snapshot_interval"] = 3.0
-    simulation(config).run()
-    run = Path(config["output"]["directory"])
+def test_the_analyse_commands_chain_on_a_run(advected, tmp_path):
+    run = Path(advected["output"]["directory"])
     probes, out = run / "probes.h5", tmp_path / "analysis"
     assert main(["-q", "analyse", "spectra", str(probes), "--pairs", "P0:P4", "--pad", "4",
                  "--out", str(out)]) == 0  # fmt: skip

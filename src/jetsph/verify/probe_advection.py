@@ -34,6 +34,27 @@ def advection_config(case_config, resolution: int, directory: Path) -> dict:
     return config
 
 
+def advection_error(config: dict) -> dict:
+    """The error of a finished advection run (its probes.h5): the larger of the frequency's
+    and the convective velocity's relative errors, with both measures."""
+    probes = load_probes(Path(config["output"]["directory"]) / "probes.h5")
+    s0, s1 = (probes.signal(name) for name in PAIR)
+    freqs, csd = csd_raw(s0, s1, probes.sample_interval, pad=PAD)
+    peak = find_fundamental(freqs, csd, probes.duration)
+    delay = time_delay(s0, s1, probes.sample_interval)
+    (x0, _), (x1, _) = (probes.position[probes.index(name)] for name in PAIR)
+    f_exact = SPEED / config["scene"]["wavelength"]
+    if not (peak.found and delay.found):
+        raise RuntimeError(f"probe analysis failed: {peak.reason or delay.reason}")
+    velocity = convective_velocity(x1 - x0, delay.delay)
+    return {
+        "error": max(abs(peak.f0 / f_exact - 1.0), abs(velocity / SPEED - 1.0)),
+        "frequency_hz": peak.f0, "frequency_exact_hz": f_exact,
+        "convective_velocity_m_s": velocity, "delay_s": delay.delay,
+        "correlation": delay.correlation,
+    }  # fmt: skip
+
+
 def probe_advection(case_config):
     """Error: the larger of |f0 / (U/L) - 1| (raw CSD of the pair) and |u_c / U - 1|, with
     u_c = spacing / delay from the cross-correlation of the binary presence signals."""
@@ -44,22 +65,7 @@ def probe_advection(case_config):
         t0 = time.perf_counter()
         sim.run()
         wall = time.perf_counter() - t0
-        probes = load_probes(Path(config["output"]["directory"]) / "probes.h5")
-        s0, s1 = (probes.signal(name) for name in PAIR)
-        freqs, csd = csd_raw(s0, s1, probes.sample_interval, pad=PAD)
-        peak = find_fundamental(freqs, csd, probes.duration)
-        delay = time_delay(s0, s1, probes.sample_interval)
-        (x0, _), (x1, _) = (probes.position[probes.index(name)] for name in PAIR)
-        f_exact = SPEED / config["scene"]["wavelength"]
-        if not (peak.found and delay.found):
-            raise RuntimeError(f"probe analysis failed: {peak.reason or delay.reason}")
-        velocity = convective_velocity(x1 - x0, delay.delay)
-        return {
-            "particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall,
-            "error": max(abs(peak.f0 / f_exact - 1.0), abs(velocity / SPEED - 1.0)),
-            "frequency_hz": peak.f0, "frequency_exact_hz": f_exact,
-            "convective_velocity_m_s": velocity, "delay_s": delay.delay,
-            "correlation": delay.correlation,
-        }  # fmt: skip
+        row = {"particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall}
+        return row | advection_error(config)
 
     return run
