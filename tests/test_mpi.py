@@ -38,6 +38,11 @@ STEPS = 500
 # particles from step 44 on, the rebalance at step 50 re-cuts the boxes.
 STEPS_OF = {"atomizer": 60}
 OPEN = ("open_channel", "atomizer")  # scenes with open boundaries
+# Probes added to the vortex (the atomizer has its own P0..P29 on both interfaces).
+PROBES = {"taylor_green": {"interval": 0.001, "phase": "fluid",
+                           "points": [[0.25, 0.25], [0.5, 0.7]],
+                           "lines": [{"start": [0.05, 0.5], "step": [0.1, 0.0], "count": 10}],
+                           "fields": ["u", "v", "p"]}}  # fmt: skip
 TIMEOUT = 300
 
 
@@ -63,6 +68,11 @@ def write_config(directory: Path, name: str, across: int | None, steps: int, **b
     path = directory / "config.yaml"
     path.write_text(yaml.safe_dump(config))
     return path
+
+
+def probes_of(scene: str) -> dict:
+    """The probes block a scene's runs add (none where PROBES has no entry)."""
+    return {"probes": PROBES[scene]} if scene in PROBES else {}
 
 
 def launch(ranks: int, *args: str) -> list[str]:
@@ -103,7 +113,7 @@ def runs(request, tmp_path_factory):
     for ranks in (1, 2, 3):
         directory = tmp_path_factory.mktemp(f"{scene}-{ranks}")
         steps = STEPS_OF.get(scene, STEPS)
-        run(ranks, "run", str(write_config(directory, scene, across, steps)))
+        run(ranks, "run", str(write_config(directory, scene, across, steps, **probes_of(scene))))
         out[ranks] = directory / "out"
     return scene, across, out
 
@@ -155,7 +165,8 @@ def test_particle_count_and_mass_are_conserved_across_migrations(runs):
 
 def test_a_restart_on_another_rank_count_continues_bitwise(runs, tmp_path):
     scene, across, out = runs
-    config = write_config(tmp_path, scene, across, STEPS_OF.get(scene, STEPS) // 2)
+    steps = STEPS_OF.get(scene, STEPS) // 2  # the probes as in the runs: the same sample times
+    config = write_config(tmp_path, scene, across, steps, **probes_of(scene))
     run(2, "run", str(config))
     run(3, "run", str(config), "--restart")
     assert_bitwise(last_snapshot(out[1]), last_snapshot(tmp_path / "out"), f"{scene} 2 -> 3")
@@ -201,25 +212,24 @@ def test_a_thin_wall_with_sides_agrees_bitwise_on_three_ranks(tmp_path):
     assert_bitwise(out[1], out[3], "separated layers, 3 ranks")
 
 
-def test_probes_h5_is_the_same_to_the_bit_on_one_two_and_three_ranks(tmp_path):
+def test_probes_h5_is_the_same_to_the_bit_on_one_two_and_three_ranks(runs):
     """The root adds every rank's probe terms in one canonical order (kernels/probe_sums.py).
     Before: the ranks' partial sums were added, and 27 of 48 pressure samples differed in
     the last bit on 2 ranks (already at t = 0)."""
     import h5py
 
-    probes = {"interval": 0.001, "phase": "fluid", "points": [[0.25, 0.25], [0.5, 0.7]],
-              "lines": [{"start": [0.05, 0.5], "step": [0.1, 0.0], "count": 10}],
-              "fields": ["u", "v", "p"]}  # fmt: skip
+    scene, _, out = runs
+    if not (out[1] / "probes.h5").exists():
+        pytest.skip(f"{scene} has no probes")
     data = {}
     for ranks in (1, 2, 3):
-        directory = tmp_path / str(ranks)
-        directory.mkdir()
-        run(ranks, "run", str(write_config(directory, "taylor_green", 24, 200, probes=probes)))
-        with h5py.File(directory / "out" / "probes.h5") as f:
+        with h5py.File(out[ranks] / "probes.h5") as f:
             data[ranks] = {name: f[name][...] for name in _datasets(f)}
-    assert "probes/fields/p" in data[1] and data[1]["probes/time"].size > 10
+    print(f"{scene}: {data[1]['probes/time'].size} probe samples")
+    if scene in PROBES:  # the atomizer's 60 steps are about one sample interval
+        assert "probes/fields/p" in data[1] and data[1]["probes/time"].size > 10
     for ranks in (2, 3):
-        assert_bitwise(data[1], data[ranks], f"probes.h5 {ranks} ranks")
+        assert_bitwise(data[1], data[ranks], f"{scene} probes.h5 {ranks} ranks")
 
 
 def _datasets(f) -> list[str]:

@@ -27,6 +27,7 @@ log = logging.getLogger(__name__)
 
 WARMUP_STEPS = 5  # compiles the kernels and fills the buffers before timing
 SMALL_SIDE = 20  # the small run of the memory slope
+MEMORY_SLOPE_RATIO = 10  # the slope needs sizes this far apart (see _scene_rows)
 BENCH_SCENES = ("taylor_green", "square_droplet")
 DROPLET_SIZES = (6400, 40000)  # the square droplet sizes of the multiphase benchmark
 # The atomizer case of the benchmark: Cross liquid L2 (Eq. 1) with surface tension, the
@@ -133,8 +134,13 @@ def _scene_rows(
     rows = []
     for n_threads in threads:
         r = child_measurement(scene, sizes[1], steps, n_threads)
-        r["bytes_per_particle"] = (r["peak_rss_bytes"] - small["peak_rss_bytes"]) / (
-            r["particles"] - small["particles"]
+        # The slope is only read where the sizes differ tenfold: below that, the peak's
+        # compiler and import share (hundreds of MB, varying from run to run) swamps it
+        # (the atomizer's smoke and demo, 13 000 and 30 000 particles, gave -4 700 B).
+        r["bytes_per_particle"] = (
+            (r["peak_rss_bytes"] - small["peak_rss_bytes"]) / (r["particles"] - small["particles"])
+            if r["particles"] >= MEMORY_SLOPE_RATIO * small["particles"]
+            else None
         )
         rows.append(r)
         per_step = 1e9 / (r["particles"] * r["steps"])  # seconds -> ns per particle-step
@@ -144,9 +150,10 @@ def _scene_rows(
         )
         log.info(
             "%s %d particles, %d thread(s): %.3f M particle-steps/s "
-            "(%.2f us per particle-step), peak memory %.0f B/particle (arrays %.0f B); %s",
+            "(%.2f us per particle-step), peak memory %s B/particle (arrays %.0f B); %s",
             scene, r["particles"], n_threads, r["particle_steps_per_s"] / 1e6,
-            1e6 / r["particle_steps_per_s"], r["bytes_per_particle"],
+            1e6 / r["particle_steps_per_s"],
+            "n/a" if r["bytes_per_particle"] is None else f"{r['bytes_per_particle']:.0f}",
             r["field_bytes_per_particle"], shares,
         )  # fmt: skip
     if len(rows) > 1:
