@@ -100,3 +100,27 @@ def plane_poiseuille(y, width: float, mean_velocity: float) -> np.ndarray:
     u = 6 U (y/H) (1 - y/H), driven by -dp/dx = 12 mu U / H^2."""
     eta = np.asarray(y, dtype=float) / width
     return 6.0 * mean_velocity * eta * (1.0 - eta)
+
+
+def two_layer_channel(
+    y, interface: float, height: float, mu: tuple[float, float], rho: tuple[float, float],
+    force: float, lid_velocity: float,
+) -> np.ndarray:  # fmt: skip
+    """Steady plane flow of two immiscible layers between no-slip walls: phase 0 in
+    0 < y < h (the interface), phase 1 in h < y < H; the lower wall at rest, the upper one
+    moving at U, both layers driven by the body force F per unit mass (a gravity-like
+    acceleration along x, so a layer of density rho feels rho F per volume). In each layer
+    mu_i u'' = -rho_i F; u(0) = 0, u(H) = U, u and the shear stress mu u' continuous at h:
+      u_0 = -rho_0 F y^2 / (2 mu_0) + A y,
+      u_1 = u_i - rho_1 F (y - h)^2 / (2 mu_1) + B (y - h),  u_i = -rho_0 F h^2/(2 mu_0) + A h,
+    with mu_0 A - rho_0 F h = mu_1 B (stress) and u_1(H) = U fixing A and B."""
+    y = np.asarray(y, dtype=float)
+    (mu0, mu1), (rho0, rho1), h = mu, rho, interface
+    g = height - h
+    # unknowns A, B: [mu0, -mu1] . (A, B) = rho0 F h;  [h, g] . (A, B) = U + terms
+    rhs_lid = lid_velocity + rho0 * force * h * h / (2.0 * mu0) + rho1 * force * g * g / (2.0 * mu1)
+    a, b = np.linalg.solve([[mu0, -mu1], [h, g]], [rho0 * force * h, rhs_lid])
+    u_i = -rho0 * force * h * h / (2.0 * mu0) + a * h
+    lower = -rho0 * force * y * y / (2.0 * mu0) + a * y
+    upper = u_i - rho1 * force * (y - h) ** 2 / (2.0 * mu1) + b * (y - h)
+    return np.where(y < h, lower, upper)

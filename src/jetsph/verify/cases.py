@@ -20,6 +20,7 @@ from ..exact_solutions import relative_l2
 from ..kernels.interpolation import interpolate_at_particles
 from ..scenes import builtin_config, scene_schemas, simulation
 from . import air
+from . import gas_liquid as gl
 from . import multiphase as mp
 from . import slice as sl
 from .open_channel import open_channel
@@ -206,6 +207,20 @@ CASES = {
         Case("air_couette", "max relative L2 error of u(y) at t = 0.5, 1, 1.5, 2 ms of an air"
              " Couette start-up (lid 58 m/s, 1e5 steps at 32); |nu_fit/nu_air - 1| <= 0.1",
              0.03, 32, (16, 32), (), air.air_channel("couette"), (("nu_ratio_error", 0.10),)),
+        # Liquid L1 in air at 58 m/s (issue 14), under the default of physics. The droplet:
+        # resolution = particles across the box, R = resolution / 8 dx; the liquid's sound
+        # speed by one Tait stiffness (the default rule) or from its own speed range.
+        Case("droplet_in_stream", "largest |rho/rho0 - 1| of the fastest tenth of an L1"
+             " droplet in air at 58 m/s over 3000 steps, one Tait stiffness (c_l 18 m/s)",
+             gl.DENSITY_TOLERANCE, 96, (96,), (), gl.droplet_in_stream("one_stiffness")),
+        Case("droplet_in_stream_own_range", "same with the liquid's sound speed 10 x 58 m/s",
+             gl.DENSITY_TOLERANCE, 96, (96,), (), gl.droplet_in_stream("own_range")),
+        # Two-layer channel, lid at 58 m/s: resolution = particles across both layers; 1e5
+        # steps at 40 across (the claim), 4000 below (the screen).
+        Case("gas_over_liquid", "max relative L2 error of u(y) in either layer against the"
+             " steady two-layer profile; interface crossing <= 1 dx beside",
+             0.03, gl.CLAIMED_ACROSS, (16, gl.CLAIMED_ACROSS), (), gl.gas_over_liquid(),
+             (("crossing_dx", 1.0),)),
         # Open boundaries: a plane channel with a parabolic inflow and an outflow at fixed
         # pressure; the four errors of verify/open_channel.py over their tolerances.
         Case("open_channel", "largest of profile L2 / 2 %, pressure drop / 3 %, inflow rate"
