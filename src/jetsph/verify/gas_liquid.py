@@ -8,8 +8,8 @@
   sqrt(rho_g/rho_l), the default rule) or a liquid sound speed from its own speed range.
 - gas_over_liquid: a plane two-layer channel, L1 below and air above, between no-slip
   walls, the upper wall moving at 58 m/s, started from the exact steady two-layer profile
-  (`exact_solutions.two_layer_channel`): the relative L2 error of u(y) in each layer after
-  the run, and the largest crossing of the interface in dx.
+  (`exact_solutions.two_layer_channel`): the relative L2 error of u(y) in each layer, worst
+  over the run, and the largest crossing of the interface in dx.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from .air import AIR, GAP, LID, _merge
 
 L1 = {"name": "L1", "density": 1233.0, "viscosity": 0.2}
 SIGMA = 0.0636  # N/m, L1 against air
-STREAM = 58.0  # m/s: the gas velocity of cases A-C
+STREAM = LID  # m/s: the gas velocity of cases A-C, as in the air channels
 # One Tait stiffness for all phases (docs/numerics.md): c_l = c_g sqrt(rho_g / rho_l).
 ONE_STIFFNESS = AIR["sound_speed"] * math.sqrt(AIR["density"] / L1["density"])
 # The liquid's own speed range: up to the stream speed, at Mach 0.1.
