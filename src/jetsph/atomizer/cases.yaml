@@ -26,10 +26,12 @@ background_factor: 1.0
 
 # Particle-steps per second on one thread used for the cost estimate of `jetsph info`, per
 # particle of the layout (walls and buffers included, as the cost counts them): the
-# atomizer's 1.2 M fluid particle-steps/s (`jetsph bench --scene atomizer`, case D demo;
-# estimated from its CPU time against the droplet's, whose quiet speed is 1.46 M:
-# docs/performance.md, "The atomizer") x 32 782 / 29 882 particles per fluid particle.
-speed: 1.3e+6
+# atomizer's 0.47-0.49 M fluid particle-steps/s on one thread, measured on this machine
+# (`jetsph bench --scene atomizer`, case D demo: 0.474 M; `jetsph run` of case A demo over
+# 300 steps: 0.488 M; load about 1 on 2 vCPUs), x 32 782 / 29 882 particles per fluid
+# particle. The square droplet at 40 000 gave 0.60-0.64 M in the same minutes, on main and
+# on the tree of stop 11 alike (not the 1.46 M of docs/performance.md's older timing).
+speed: 5.3e+5
 
 # Table 2. liquid_velocity: the paper gives M, not U_l; U_l = U_g sqrt(rho_g / (rho_l M))
 # (4 digits) is 0.85-0.88 m/s (one liquid flow rate, about 2.7 ml/s), and M, L_c and
@@ -94,8 +96,8 @@ scales:
     end: 1.0e-5                # the co-flow advances 2 spacings, the gas 11.7 (tests/test_atomizer.py)
     probe_interval: 1.0e-6
     snapshot_interval: 5.0e-6
-  demo:                        # the campaign on this 2-core machine: about 25 min a case at
-    spacing_factor: 2.5        # 1.3 M particle-steps/s (jetsph info), 50 um as the smoke,
+  demo:                        # the campaign on this 2-core machine: about 60 min a case at
+    spacing_factor: 2.5        # 0.53 M particle-steps/s (jetsph info), 50 um as the smoke,
     coarsest_only: true        # 1 ms; E's finer spacing would cost 8 times that
     scene: {gas_duct_length: 3.0e-3, liquid_duct_length: 2.0e-3, nozzle_wall: 5.0e-4,
             nozzle_protrusion: 1.0e-3, cavity_length: 6.0e-3, cavity_height: 4.5e-3,

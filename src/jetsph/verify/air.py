@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from ..config import overlay
 from ..exact_solutions import couette_startup, poiseuille_startup, relative_l2
 from ..health import SimulationError
 from ..scenes import simulation
@@ -63,19 +64,9 @@ def air_config(
     phase = {**config["phases"][0], **AIR}
     config["phases"] = [phase]
     config["physics"]["body_force"] = [FORCE if scene == "poiseuille" else 0.0, 0.0]
-    _merge(config["physics"], physics or {})
+    config["physics"] = overlay(config["physics"], physics or {})
     config["time"]["end"] = end
     return config
-
-
-def _merge(block: dict, overrides: Mapping) -> None:
-    """Overrides into a validated config block, nested blocks key by key (so that the
-    schema defaults of the keys not given stay)."""
-    for key, value in overrides.items():
-        if isinstance(value, Mapping) and isinstance(block.get(key), dict):
-            _merge(block[key], value)
-        else:
-            block[key] = copy.deepcopy(value)
 
 
 def channel_profile(scene: str, t: float, y: np.ndarray) -> Callable[[float], np.ndarray]:

@@ -21,11 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ..config import overlay
 from ..exact_solutions import relative_l2, two_layer_channel
 from ..health import SimulationError
 from ..particles import fluid_mask
 from ..scenes import SCENES, simulation
-from .air import AIR, GAP, LID, _merge
+from .air import AIR, GAP, LID
 
 L1 = {"name": "L1", "density": 1233.0, "viscosity": 0.2}
 SIGMA = 0.0636  # N/m, L1 against air
@@ -76,7 +77,7 @@ def droplet_config(
     config["physics"]["surface_tension"] = [{"phases": ["L1", "air"], "coefficient": SIGMA}]
     config["physics"]["background_pressure"] = BACKGROUND_PRESSURE
     config["physics"]["artificial_viscosity"] = 0.0
-    _merge(config["physics"], physics or {})
+    config["physics"] = overlay(config["physics"], physics or {})
     # bounded by its step count, not by a time (the run budget needs one of them)
     config["time"]["end"] = 1.0e9
     return config
@@ -180,7 +181,7 @@ def gas_over_liquid_config(
         body_force=[0.0, 0.0], background_pressure=0.0, artificial_viscosity=0.0,
         surface_tension=[{"phases": ["L1", "air"], "coefficient": SIGMA}],
     )  # fmt: skip
-    _merge(config["physics"], physics or {})
+    config["physics"] = overlay(config["physics"], physics or {})
     # bounded by its step count, not by a time (the run budget needs one of them)
     config["time"]["end"] = 1.0e9
     return config
