@@ -40,6 +40,18 @@ def test_nan_is_diagnosed(make_config):
         sim.advance_to(1.0, max_steps=1)
 
 
+@pytest.mark.parametrize(("mass_factor", "cause"), [(1.5, "Compression"), (0.5, "Rarefaction")])
+def test_density_runaway_names_compression_or_rarefaction(make_config, mass_factor, cause):
+    """rho = m / V (Eq. 6): a particle of half or 1.5 times its mass is 50 % off rho0 after
+    one step, and the diagnosis names which of the two it is."""
+    sim = simulation(make_config("couette", scene={"particles_across": 10}, time={"end": 1.0}))
+    sim.initialise()
+    sim.store["m"][np.flatnonzero(sim.fluid)[40]] *= mass_factor
+    with pytest.raises(SimulationError, match=f"{cause} beyond the weakly-compressible") as info:
+        sim.advance_to(1.0, max_steps=1)
+    print(f"\n{info.value}")
+
+
 def test_particle_through_a_wall_is_diagnosed(make_config):
     # A fixed time step: the adaptive one would shorten to keep the particle within 0.25 h.
     cfg = make_config("couette", scene={"particles_across": 10}, time={"end": 1.0, "dt": 1e-3})

@@ -70,11 +70,21 @@ def check(
         )  # fmt: skip
     if code == DENSITY_RUNAWAY:
         ratio = s["rho"][i] / phases.rho0[ph]
+        # The two signs have different causes: a compression outruns the sound speed, a
+        # rarefaction is a tension (an expansion wave, e.g. an impulsive inflow's rho c U,
+        # deeper than the background pressure) that opens gaps between particles.
+        cause = (
+            "Compression beyond the weakly-compressible range: raise the sound speed or lower"
+            " the time step"
+            if ratio > 1.0
+            else "Rarefaction beyond the weakly-compressible range (the particles pulled apart):"
+            " raise physics.background_pressure above the expansion (rho c du of a sudden"
+            " change of speed du) or start the flow more gently"
+        )
         raise SimulationError(
             f"{where}: density {s['rho'][i]:.6g} kg/m^3 is {100 * (ratio - 1):+.1f}% off"
             f" rho0 = {phases.rho0[ph]:.6g} (limit run.max_density_deviation ="
-            f" {100 * max_density_deviation:.0f}%). Compression beyond the weakly-compressible"
-            f" range: raise the sound speed or lower the time step; {mach}.",
+            f" {100 * max_density_deviation:.0f}%). {cause}; {mach}.",
             step, t, kind,
         )  # fmt: skip
     if code == LEFT_DOMAIN:
