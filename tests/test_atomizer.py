@@ -16,6 +16,7 @@ from jetsph.atomizer import cases as C  # noqa: N812 (the case table)
 from jetsph.atomizer import geometry as geo
 from jetsph.cli import EXIT_INPUT, main
 from jetsph.config import ConfigError, load_config, validate_config
+from jetsph.models import ramp_integral
 from jetsph.open_boundaries import profile_shape
 from jetsph.particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
 from jetsph.scenes import base, builtin_config, scene_schemas
@@ -125,6 +126,9 @@ def test_particles_kinds_phases_and_primed_ducts():
         u[duct], 0.8574 * profile_shape("parabolic", (y[duct] + gl.r_l) / (2 * gl.r_l))
     )
     annulus = (kind == FLUID) & (x < 0) & (np.abs(y) > gl.r_i) & (np.abs(y) < gl.r_g)
+    assert config["scene"]["inflow_ramp"] > 0 and np.all(u[annulus] == 0.0)  # ramped: at rest
+    config["scene"]["inflow_ramp"] = 0.0  # an impulsive start: the annulus primed
+    u = particles(config, lay, liquid, gas)["u"]
     eta = (np.abs(y[annulus]) - gl.r_i) / gl.gas_height
     np.testing.assert_allclose(u[annulus], 58.3 * profile_shape("power_law", eta, 7.0))
     assert np.all(u[(kind == FLUID) & (x > 0)] == 0.0)  # the cavity at rest
@@ -244,13 +248,14 @@ def test_typed_potential_core_is_refused():
 def test_smoke_atomizer_runs_with_its_inflows_and_outflow(tmp_path):
     """The smoke scale (case A, 50 um, a nozzle of D_l = 1 mm, every feature on) to its end:
     mass balance, the mass through the gas and co-flow inlets against the prescribed rates,
-    the bulk velocity at the gas exit against the inlet's, the probe signals. The start
-    (primed duct, cavity at rest) is a water hammer of rho c U = 46 kPa that rings in the gas
-    duct (quarter-wave period 4 L_g / c = 6 us) and the exit's three columns are noisy
-    (+-15 % from one 25-step sample to the next), so the exit bulk is the mean of the
-    snapshots of the second half (its profile's L2 error printed: the no-slip walls reshape
-    the power law in a duct of 1 mm). (In 10 us the liquid moves 9 um, less than the half
-    spacing it takes to cross its inlet: its rate is the open channel's test.)"""
+    the bulk velocity at the gas exit against the inlet's, the probe signals. The gas
+    inflows are ramped over a quarter of an acoustic crossing (1.7 us, the smoke scene),
+    a fast start that rings in the gas duct (quarter-wave period 4 L_g / c = 6 us), and the
+    exit's three columns are noisy (+-15 % from one 25-step sample to the next), so the
+    exit bulk is the mean of the snapshots of the second half (its profile's L2 error
+    printed: the no-slip walls reshape the power law in a duct of 1 mm). (In 10 us the
+    liquid moves 9 um, less than the half spacing it takes to cross its inlet: its rate is
+    the open channel's test.)"""
     import h5py
 
     from jetsph.io import read_snapshot
@@ -269,9 +274,15 @@ def test_smoke_atomizer_runs_with_its_inflows_and_outflow(tmp_path):
     for model, crossed in zip(sim.open.boundaries, sim.open.crossed, strict=True):
         rate = getattr(model, "mass_rate", None)
         if rate and model.phase == 1:
-            error = crossed / (rate * t) - 1.0
-            print(f"inlet {model.index} ({model.profile}): mass {crossed:.6g} kg/m, {error:+.2%}")
-            assert abs(error) < 0.02
+            assert model.ramp > 0.0
+            expected = rate * ramp_integral(t, model.ramp)
+            error = crossed / expected - 1.0
+            # Mass crosses a layer of rows at a time: the co-flow, 1.3 layers in 10 us, is
+            # judged to half a layer, the gas inlets (10.6 layers) to 2 %.
+            layer = model.mass * round(model.width / model.spacing) / expected
+            print(f"inlet {model.index} ({model.profile}): mass {crossed:.6g} kg/m, {error:+.2%}"
+                  f" (a layer is {layer:.1%})")  # fmt: skip
+            assert abs(error) < max(0.02, 0.5 * layer)
     g = sim.setup.info["geometry"]
     dx = sim.setup.dx
     bulks, l2s = [], []
@@ -372,3 +383,18 @@ def test_domain_figure_is_written(tmp_path):
     bad = tmp_path / "c.yaml"
     bad.write_text(builtin_config("couette").read_text())
     assert main(["-q", "analyse", "domain", str(bad), "--out", str(tmp_path)]) == EXIT_INPUT
+
+
+def test_the_slice_corrections_and_the_reconstructed_dissipation_share_the_gradient():
+    """The cylindrical viscosity (Eq. 15), the Riemann reconstruction and the Balsara switch
+    all read the velocity gradient of Eq. 13: the store holds each component once (it
+    refused the combination before: 'field dudy declared twice')."""
+    from jetsph.scenes import simulation
+
+    config = copy.deepcopy(C.default_scene_config())
+    config["physics"].update(
+        riemann_dissipation="limited", riemann_reconstruction=True,
+        artificial_viscosity=0.1, artificial_viscosity_switch="balsara",
+    )  # fmt: skip
+    sim = simulation(validate_config(config, scene_schemas()))
+    assert {"dudx", "dudy", "dvdx", "dvdy"} <= set(sim.store.specs)

@@ -34,9 +34,11 @@ if not MPIEXEC.exists():
     )
 
 STEPS = 500
-# The smoke atomizer (13 000 particles) in 60 steps: its fastest gas inflow rows create
-# particles from step 44 on, the rebalance at step 50 re-cuts the boxes.
+# The smoke atomizer (13 000 particles) in 60 steps, its gas inflows ramped over 0.05 of
+# an acoustic crossing (21 steps): their fastest rows create particles from step 51 on,
+# the rebalance at step 50 re-cuts the boxes.
 STEPS_OF = {"atomizer": 60}
+SCENE_OF = {"atomizer": {"inflow_ramp": 0.05}}
 OPEN = ("open_channel", "atomizer")  # scenes with open boundaries
 # Probes added to the vortex (the atomizer has its own P0..P29 on both interfaces).
 PROBES = {"taylor_green": {"interval": 0.001, "phase": "fluid",
@@ -70,9 +72,11 @@ def write_config(directory: Path, name: str, across: int | None, steps: int, **b
     return path
 
 
-def probes_of(scene: str) -> dict:
-    """The probes block a scene's runs add (none where PROBES has no entry)."""
-    return {"probes": PROBES[scene]} if scene in PROBES else {}
+def blocks_of(scene: str) -> dict:
+    """The blocks a scene's runs add: its probes (none where PROBES has no entry) and its
+    scene block's changes (SCENE_OF)."""
+    blocks = {"probes": PROBES[scene]} if scene in PROBES else {}
+    return {**blocks, "scene": SCENE_OF[scene]} if scene in SCENE_OF else blocks
 
 
 def launch(ranks: int, *args: str) -> list[str]:
@@ -113,7 +117,7 @@ def runs(request, tmp_path_factory):
     for ranks in (1, 2, 3):
         directory = tmp_path_factory.mktemp(f"{scene}-{ranks}")
         steps = STEPS_OF.get(scene, STEPS)
-        run(ranks, "run", str(write_config(directory, scene, across, steps, **probes_of(scene))))
+        run(ranks, "run", str(write_config(directory, scene, across, steps, **blocks_of(scene))))
         out[ranks] = directory / "out"
     return scene, across, out
 
@@ -146,7 +150,10 @@ def test_particle_count_and_mass_are_conserved_across_migrations(runs):
             assert balance["mass_created"] > 0
             # the atomizer's cavity starts at rest: nothing reaches its outlet in 60 steps
             assert balance["mass_removed"] > 0 or scene == "atomizer"
-            assert abs(balance["imbalance"]) < 1e-12
+            # relative to the mass created: exact but for the rounding of the domain's mass
+            # sum (a lost or doubled particle is its mass over the created, 1e-2 or more)
+            rounding = 1e3 * np.finfo(float).eps * balance["mass_domain"]
+            assert abs(balance["imbalance"]) < rounding / balance["mass_created"]
     # Each global id once (a closed scene: its ids of the start, 0..N-1), with its mass
     # unchanged to the bit (the run checks the count at every health check too).
     from jetsph.io import load_checkpoint
@@ -166,7 +173,7 @@ def test_particle_count_and_mass_are_conserved_across_migrations(runs):
 def test_a_restart_on_another_rank_count_continues_bitwise(runs, tmp_path):
     scene, across, out = runs
     steps = STEPS_OF.get(scene, STEPS) // 2  # the probes as in the runs: the same sample times
-    config = write_config(tmp_path, scene, across, steps, **probes_of(scene))
+    config = write_config(tmp_path, scene, across, steps, **blocks_of(scene))
     run(2, "run", str(config))
     run(3, "run", str(config), "--restart")
     assert_bitwise(last_snapshot(out[1]), last_snapshot(tmp_path / "out"), f"{scene} 2 -> 3")

@@ -3,13 +3,14 @@
 
 import csv
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from jetsph.config import ConfigError
 from jetsph.kernels.open_boundaries import life_cycle_candidates
-from jetsph.models import BUFFER_FIELD, InflowBuffer, OutflowBuffer
+from jetsph.models import BUFFER_FIELD, InflowBuffer, OutflowBuffer, ramp_factor, ramp_integral
 from jetsph.open_boundaries import (
     BUFFER_KIND,
     MASS_BALANCE_FILE,
@@ -115,6 +116,88 @@ def test_the_boundaries_stage_converts_creates_and_removes():
     before = {k: store[k].copy() for k in store.state_fields}
     ob.update(0.1)
     assert all(np.array_equal(before[k], store[k]) for k in before)
+
+
+def test_a_ramped_inflow_starts_at_rest_and_delivers_the_integral_of_its_ramp():
+    """Over a ramp T the rows move at U ramp_factor(t): the mass through the line is
+    mass_rate (t - T/2) once t > T (ramp_integral), the rows' recorded last positions stay
+    those of their particles (so creation stays on the lattice), and a restart at t gives
+    the rows their velocity at t."""
+    inlet, _ = inflow_outflow()
+    inlet = replace(inlet, ramp=0.5)
+    parts = initial_buffer(inlet)
+    assert not parts["u"].any(), "at rest at t = 0"
+    store = ParticleStore(len(parts["x"]), [*CORE_FIELDS, BUFFER_FIELD])
+    store.load({**parts, "gid": np.arange(len(parts["x"]))})
+    ob = OpenBoundaries([inlet], store, SerialSync(), GlobalIds(store.n))
+    dt, t = 0.01, 0.0
+    ob.update(t)
+    for _ in range(100):
+        store["x"][:] += dt * store["u"]
+        ob.drift(dt)
+        t += dt
+        ob.update(t)
+        fluid = store["kind"] == FLUID
+        store.remove(fluid & (store["x"] > 0.6))  # keep the store small: fluid only counts
+    buf = store["kind"] == BUFFER_KIND
+    np.testing.assert_allclose(store["u"][buf], ramp_factor(t, 0.5) * 1.0, rtol=1e-14)
+    expected = inlet.mass_rate * ramp_integral(t, 0.5)
+    error = ob.crossed[0] / expected - 1.0
+    print(
+        f"mass through the line after the ramp: {ob.crossed[0]:.6g} against {expected:.6g},"
+        f" {error:+.3%} (one layer of particles is {inlet.mass * 10 / expected:.2%})"
+    )
+    assert abs(ob.crossed[0] - expected) <= 10 * inlet.mass  # within the layer in transit
+    upstream = np.argsort(store["x"][buf])[:10]  # the deepest layer: each row's last one
+    np.testing.assert_array_equal(np.sort(store["y"][buf][upstream]), np.sort(ob.inflows[0].last_y))
+    np.testing.assert_array_equal(store["x"][buf][upstream], ob.inflows[0].last_x)
+    again = OpenBoundaries([inlet], store, SerialSync(), GlobalIds(store.n))
+    scalars, arrays = ob.state()
+    again.restore(scalars, arrays, 0.25)
+    np.testing.assert_allclose(again.inflows[0].u, ramp_factor(0.25, 0.5), rtol=1e-14)
+    assert ramp_factor(0.25, 0.5) == pytest.approx(0.5)
+
+
+def test_an_outflow_with_the_flow_coming_in_refills_its_buffer_from_its_end():
+    """Gas drawn in through an outlet (its buffer particles moving inward at 1 m/s): they
+    become fluid at the line, and the buffer, refilled at its outer end, keeps its layers a
+    spacing apart in every bin of a spacing; created mass = the mass that came in plus the
+    buffer's change. An
+    outflow without a refill mass (mass 0) empties instead."""
+    _, outlet = inflow_outflow()  # x = 2 for 0 <= y <= 1, the buffer 2 < x < 2.3
+    dx = outlet.spacing
+    for mass in (dx * dx, 0.0):
+        model = replace(outlet, mass=mass, index=0)
+        parts = initial_buffer(model)
+        n = len(parts["x"])
+        parts["x"] = 2.0 + (np.arange(n) // 10 + 0.5) * dx  # the buffer_lattice's layers
+        parts.update(m=np.full(n, dx * dx), u=np.full(n, -1.0))
+        store = ParticleStore(n, [*CORE_FIELDS, BUFFER_FIELD])
+        store.load({**parts, "gid": np.arange(n)})
+        ob = OpenBoundaries([model], store, SerialSync(), GlobalIds(n))
+        dt = 0.013
+        for step in range(40):  # 0.52: five layers in
+            store["x"][:] += dt * store["u"]
+            store["u"][store["kind"] == BUFFER_KIND] = -1.0  # the buffer pass's inflow
+            ob.update(dt * (step + 1))
+        buf = store["kind"] == BUFFER_KIND
+        bins = np.bincount(np.floor(store["y"][buf] / dx).astype(int), minlength=10)
+        came_in = -ob.crossed[0]
+        print(f"refill mass {mass:g}: {int(ob.ledger['created'])} created, {came_in:.4g} kg/m"
+              f" came in, buffer particles per bin {bins.tolist()}")  # fmt: skip
+        if not mass:
+            assert buf.sum() == 0
+            continue
+        # a spacing apart from the end inward: 3 per bin, or 2 while the next is due
+        assert set(bins.tolist()) <= {2, 3}
+        deepest = np.full(10, -np.inf)
+        np.maximum.at(deepest, np.floor(store["y"][buf] / dx).astype(int), store["x"][buf] - 2.0)
+        assert np.all(deepest >= 3 * dx - 1.25 * dx - 1e-12)
+        if mass:
+            held = (buf.sum() - n) * mass  # change of the buffer's own mass
+            assert ob.ledger["mass_created"] - came_in == pytest.approx(held, abs=1e-12)
+            assert came_in == pytest.approx(5 * 10 * mass, rel=1e-12)
+            assert store["x"][buf].max() < 2.0 + 3 * dx  # created inside the buffer
 
 
 def test_the_life_cycle_runs_on_buffers_and_the_fluid_near_a_line_only():

@@ -26,9 +26,9 @@ CASES = {
     # a lip of half a spacing between liquid and gas (walls with sides: body and side are
     # checkpointed, the pairs the lip hides are dropped again after the restart)
     # the smoke atomizer (inflow and outflow buffers, no-slip and slip walls, surface
-    # tension, the slice corrections, probes) for 1 us, 59 steps: its gas inflows create
-    # particles from 0.75 us, after the restart
-    "atomizer": {"time": {"end": 1.0e-6}},
+    # tension, the slice corrections, probes) for 1 us, 59 steps, its gas inflows ramped
+    # over 0.34 us (0.05 crossings): they create particles after the restart
+    "atomizer": {"time": {"end": 1.0e-6}, "scene": {"inflow_ramp": 0.05}},
     "separated_layers": {
         "scene": {"particles_across": 16, "separator_thickness": 0.5 / 16},
         "time": {"end": 0.004},

@@ -245,7 +245,7 @@ class Simulation:
         self.t, self.step = ck.time, ck.step
         self.ids.next_id = int(ck.scalars.get("next_gid", self.ids.next_id))
         if self.open:
-            self.open.restore(ck.scalars, ck.arrays)
+            self.open.restore(ck.scalars, ck.arrays, ck.time)
         if self.mass_balance is not None:
             self.mass_balance.resume(self.directory, ck.scalars, self.step)
         self.snapshot_event.k = int(ck.scalars["next_snapshot"])

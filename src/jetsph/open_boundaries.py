@@ -7,10 +7,11 @@ models.OutflowBuffer). Two stages:
 - `boundaries`, before the neighbour stage (so that a particle created or removed here
   migrates in the step it is made): inflow particles that crossed their line become fluid,
   fluid that flowed back into an inflow is removed; fluid that crossed an outflow line
-  becomes an outflow particle (and back), outflow particles past the buffer's end are
-  removed; then each inflow row whose last particle has moved a spacing on gets a new one
-  at the upstream end. Idempotent: run twice at one time it changes nothing, so the
-  evaluation of a restart leaves the state as it was.
+  (or its extension by a depth beyond its ends) becomes an outflow particle (and back),
+  outflow particles past the buffer's end are removed; then each inflow row whose last
+  particle has moved a spacing on gets a new one at the upstream end. Idempotent: run
+  twice at one time it changes nothing, so the evaluation of a restart leaves the state
+  as it was.
 - `buffers`, after the density stage: the buffer particles' pressure and velocity from the
   fluid at their ghost points (kernels/open_boundaries.py).
 
@@ -31,7 +32,7 @@ import numpy as np
 
 from .io import atomic_write_text
 from .kernels.open_boundaries import INFLOW, OUTFLOW, buffer_pass, life_cycle_candidates
-from .models import InflowBuffer, Model, OpenBoundary
+from .models import InflowBuffer, Model, OpenBoundary, ramp_factor
 from .particles import (
     BUFFER,
     FLUID,
@@ -96,11 +97,11 @@ def buffer_lattice(model: OpenBoundary) -> tuple[np.ndarray, np.ndarray, np.ndar
 
 
 def initial_buffer(model: OpenBoundary, velocity: np.ndarray | None = None) -> dict:
-    """The particles of a full buffer for a scene: an inflow's at its row speeds, an
-    outflow's at `velocity` (an (N, 2) array; default at rest)."""
+    """The particles of a full buffer for a scene: an inflow's at its row speeds at t = 0
+    (at rest when it is ramped), an outflow's at `velocity` (an (N, 2) array; default at rest)."""
     x, y, row = buffer_lattice(model)
     if isinstance(model, InflowBuffer):
-        speed = row_speeds(model)[row]
+        speed = ramp_factor(0.0, model.ramp) * row_speeds(model)[row]
         u, v = speed * model.normal[0], speed * model.normal[1]
         mass = model.mass
     else:
@@ -122,16 +123,32 @@ class _Inflow:
 
     def __init__(self, model: InflowBuffer):
         self.model = model
-        speed = row_speeds(model)
-        self.u = speed * model.normal[0]
-        self.v = speed * model.normal[1]
+        self.speed = row_speeds(model)
         x, y, _ = buffer_lattice(model)
         # The deepest layer (the last in buffer_lattice's order) is the upstream-most.
-        self.last_x = x[-self.u.size :].copy()
-        self.last_y = y[-self.u.size :].copy()
+        self.last_x = x[-self.speed.size :].copy()
+        self.last_y = y[-self.speed.size :].copy()
         (ox, oy), (nx, ny) = model.origin, model.normal
         self.start_x = ox - model.depth * nx  # the upstream end of the buffer
         self.start_y = oy - model.depth * ny
+        self.u, self.v = self.velocity(0.0)
+
+    def velocity(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(u, v) of each row at time t: the row speeds times the ramp's factor."""
+        speed = ramp_factor(t, self.model.ramp) * self.speed
+        return speed * self.model.normal[0], speed * self.model.normal[1]
+
+    def set_time(self, t: float) -> None:
+        """The rows' velocity at t, which the particles of the rows are given and which the
+        next drift advances the rows with."""
+        self.u, self.v = self.velocity(t)
+
+    def row_of(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Row index of buffer particles at (x, y) (their lateral position (j + 1/2) dx)."""
+        (ox, oy), (tx, ty) = self.model.origin, self.model.tangent
+        lateral = (x - ox) * tx + (y - oy) * ty
+        j = np.floor(lateral / self.model.spacing).astype(np.int64)
+        return np.clip(j, 0, self.speed.size - 1)
 
     def drift(self, dt: float) -> None:
         self.last_x = self.last_x + dt * self.u
@@ -219,6 +236,8 @@ class OpenBoundaries:
         buffered = buffer_mask(kind) & own
         drop = np.zeros(idx.size, dtype=bool)
         local = np.zeros(2 + len(self.boundaries))  # removed count, mass, crossed per line
+        inflows = iter(self.inflows)
+        refills = []
         for b, model in enumerate(self.boundaries):
             (ox, oy), (nx, ny), (tx, ty) = model.origin, model.normal, model.tangent
             inward = (x - ox) * nx + (y - oy) * ny  # < 0 outside the line
@@ -232,8 +251,18 @@ class OpenBoundaries:
                 kind[enter] = FLUID
                 buf[enter] = -1
                 drop |= back
+                inflow = next(inflows)
+                if model.ramp > 0.0:  # the rows' velocity at t (constant without a ramp)
+                    inflow.set_time(t)
+                    stay = mine & ~enter
+                    row = inflow.row_of(x[stay], y[stay])
+                    s["u"][idx[stay]] = inflow.u[row]
+                    s["v"][idx[stay]] = inflow.v[row]
             else:
-                leave = free & band & (inward < 0.0)
+                # Past the line is out, also beside the segment's ends (within a depth): a
+                # particle pressed into the corner of a side wall and the outlet leaves.
+                wide = (lateral >= -model.depth) & (lateral <= model.width + model.depth)
+                leave = free & wide & (inward < 0.0) & (inward >= -model.depth)
                 ret = mine & (inward >= 0.0)
                 local[2 + b] += m[leave].sum() - m[ret].sum()
                 kind[leave] = BUFFER_KIND
@@ -241,6 +270,9 @@ class OpenBoundaries:
                 kind[ret] = FLUID
                 buf[ret] = -1
                 drop |= mine & (inward < -model.depth)
+                if model.mass > 0.0:
+                    stay = mine & ~ret & (inward >= -model.depth)
+                    refills.append((model, self._refill(model, x[stay], y[stay])))
         s["kind"][idx] = kind
         s["buffer"][idx] = buf
         local[0] = np.count_nonzero(drop)
@@ -253,28 +285,54 @@ class OpenBoundaries:
         self.ledger["removed"] += float(local[0])
         self.ledger["mass_removed"] += float(local[1])
         self.crossed += local[2:]
-        self._create()
-
-    def _create(self) -> None:
         for inflow in self.inflows:
             x, y, row = inflow.create()
-            if not x.size:
-                continue
-            model = inflow.model
-            gid = self.ids.allocate(x.size)  # the same on every rank
-            self.ledger["created"] += x.size
-            self.ledger["mass_created"] += model.mass * x.size
-            mine = self.sync.mine(x, y)
-            k = int(np.count_nonzero(mine))
-            new = {
-                "x": x[mine], "y": y[mine], "u": inflow.u[row[mine]], "v": inflow.v[row[mine]],
-                "m": np.full(k, model.mass), "kind": np.full(k, BUFFER_KIND, dtype=np.int8),
-                "phase": np.full(k, model.phase, dtype=np.int8), "gid": gid[mine],
-                "buffer": np.full(k, model.index, dtype=np.int8),
-            }  # fmt: skip
-            if "owner" in self.store:
-                new["owner"] = np.full(k, self.sync.rank, dtype=np.int32)
-            self.store.insert(new)
+            self._insert(inflow.model, x, y, inflow.u[row], inflow.v[row])
+        for model, (x, y) in refills:
+            self._insert(model, x, y, np.zeros(x.size), np.zeros(x.size))
+
+    def _refill(self, model: OpenBoundary, x: np.ndarray, y: np.ndarray) -> tuple:
+        """Positions of the particles that refill an outflow's buffer, given its particles
+        (x, y) on this rank: in each bin of a spacing across, while the deepest particle
+        (over the ranks) is more than 1.25 spacings inside the buffer's end, one a spacing
+        beyond it, at the bin's centre (an empty bin is filled from the line out). Their
+        velocity and pressure are the buffer pass's, as every buffer particle's."""
+        (ox, oy), (nx, ny), (tx, ty) = model.origin, model.normal, model.tangent
+        dx = model.spacing
+        centres = rows(model)
+        outside = -((x - ox) * nx + (y - oy) * ny)
+        j = np.clip(np.floor(((x - ox) * tx + (y - oy) * ty) / dx), 0, centres.size - 1)
+        deepest = np.full(centres.size, -0.5 * dx)
+        np.maximum.at(deepest, j.astype(np.int64), outside)
+        deepest = np.array(self.sync.max(*deepest))
+        xs, ys = [], []
+        while (due := np.flatnonzero(deepest < model.depth - 1.25 * dx)).size:
+            deepest[due] += dx
+            xs.append(ox + centres[due] * tx - deepest[due] * nx)
+            ys.append(oy + centres[due] * ty - deepest[due] * ny)
+        if not xs:
+            return np.zeros(0), np.zeros(0)
+        return np.concatenate(xs), np.concatenate(ys)
+
+    def _insert(self, model: OpenBoundary, x, y, u, v) -> None:
+        """New buffer particles of `model` at (x, y) with velocity (u, v): ids from the
+        run's counter, the same on every rank, each kept by the rank whose box holds it."""
+        if not x.size:
+            return
+        gid = self.ids.allocate(x.size)  # the same on every rank
+        self.ledger["created"] += x.size
+        self.ledger["mass_created"] += model.mass * x.size
+        mine = self.sync.mine(x, y)
+        k = int(np.count_nonzero(mine))
+        new = {
+            "x": x[mine], "y": y[mine], "u": u[mine], "v": v[mine],
+            "m": np.full(k, model.mass), "kind": np.full(k, BUFFER_KIND, dtype=np.int8),
+            "phase": np.full(k, model.phase, dtype=np.int8), "gid": gid[mine],
+            "buffer": np.full(k, model.index, dtype=np.int8),
+        }  # fmt: skip
+        if "owner" in self.store:
+            new["owner"] = np.full(k, self.sync.rank, dtype=np.int32)
+        self.store.insert(new)
 
     def buffers(self, search, phases, p_back: float) -> None:
         """The `buffers` stage: fields of the buffer particles from their ghost points."""
@@ -298,13 +356,15 @@ class OpenBoundaries:
             arrays[f"open_inflow{i}_last_y"] = inflow.last_y.copy()
         return scalars, arrays
 
-    def restore(self, scalars: Mapping, arrays: Mapping[str, np.ndarray]) -> None:
+    def restore(self, scalars: Mapping, arrays: Mapping[str, np.ndarray], t: float) -> None:
+        """The state of `state` at time t (the rows' velocity follows from t)."""
         for k in self.ledger:
             self.ledger[k] = float(scalars[f"open_{k}"])
         self.crossed = np.array(arrays["open_crossed"], dtype=float)
         for i, inflow in enumerate(self.inflows):
             inflow.last_x = np.array(arrays[f"open_inflow{i}_last_x"], dtype=float)
             inflow.last_y = np.array(arrays[f"open_inflow{i}_last_y"], dtype=float)
+            inflow.set_time(t)
 
 
 MASS_BALANCE_FILE = "mass_balance.csv"

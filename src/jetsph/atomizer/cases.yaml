@@ -92,7 +92,8 @@ scales:
     coarsest_only: true        # paper's liquid diameter in a cavity that holds the probes
     scene: {liquid_diameter: 1.0e-3, gas_height: 1.2e-3, liquid_duct_length: 5.0e-4,
             gas_duct_length: 1.0e-3, nozzle_wall: 4.0e-4, nozzle_protrusion: 5.0e-4,
-            cavity_length: 4.0e-3, cavity_height: 2.8e-3, coflow_height: 4.0e-4}
+            cavity_length: 4.0e-3, cavity_height: 2.8e-3, coflow_height: 4.0e-4,
+            inflow_ramp: 0.25}         # 1.7 us: the ramp in the smoke too
     end: 1.0e-5                # the co-flow advances 2 spacings, the gas 11.7 (tests/test_atomizer.py)
     probe_interval: 1.0e-6
     snapshot_interval: 5.0e-6

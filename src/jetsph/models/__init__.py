@@ -58,6 +58,22 @@ class NewtonianViscosity(Model):
     operator: str = "morris"
 
 
+def ramp_factor(t: float, ramp: float) -> float:
+    """(sin((t/ramp - 1/2) pi) + 1) / 2 while t < ramp, then 1 (Adami et al. 2012): from 0
+    to 1 with zero slope at both ends."""
+    if t >= ramp:
+        return 1.0
+    return 0.5 * (math.sin((t / ramp - 0.5) * math.pi) + 1.0)
+
+
+def ramp_integral(t: float, ramp: float) -> float:
+    """The integral of ramp_factor from 0 to t: t/2 - ramp sin(pi t/ramp) / (2 pi) while
+    t < ramp, then t - ramp/2."""
+    if t >= ramp:
+        return t - 0.5 * ramp
+    return 0.5 * t - ramp * math.sin(math.pi * t / ramp) / (2.0 * math.pi)
+
+
 @dataclass(frozen=True)
 class BodyForce(Model):
     """Uniform body force g [m/s^2], ramped as in Adami et al. (2012) over `ramp` seconds."""
@@ -67,10 +83,10 @@ class BodyForce(Model):
     ramp: float = 0.0
 
     def at(self, t: float) -> tuple[float, float]:
-        """g(t) = g * (sin((t/ramp - 1/2) pi) + 1) / 2 while t < ramp, then g."""
+        """g(t) = g ramp_factor(t, ramp)."""
         if t >= self.ramp:
             return self.g
-        f = 0.5 * (math.sin((t / self.ramp - 0.5) * math.pi) + 1.0)
+        f = ramp_factor(t, self.ramp)
         return (f * self.g[0], f * self.g[1])
 
 
@@ -206,6 +222,14 @@ class ArtificialViscosity(Model):
     alpha: float = 0.0
 
 
+# The corrected velocity gradient (Eq. 13) of the velocity-gradient stage, one spec per
+# component shared by every model that reads it (the store holds each field once).
+VELOCITY_GRADIENT = {
+    name: FieldSpec(name, doc=f"{name[:2]}/{name[2:]} [1/s] (Eq. 13)")
+    for name in ("dudx", "dudy", "dvdx", "dvdy")
+}
+
+
 @dataclass(frozen=True)
 class BalsaraSwitch(Model):
     """Balsara's (1995) switch on the artificial viscosity: alpha is multiplied by the mean
@@ -216,7 +240,7 @@ class BalsaraSwitch(Model):
     stages: ClassVar[tuple[str, ...]] = ("velocity_gradient",)
 
     def fields(self) -> tuple[FieldSpec, ...]:
-        return RiemannReconstruction().fields()
+        return tuple(VELOCITY_GRADIENT.values())
 
 
 # Cross constants of liquid L2 (CMC, Table 1). The paper's text gives "tau and m ... 0.630
@@ -254,10 +278,7 @@ class CylindricalViscosity(Model):
     stages: ClassVar[tuple[str, ...]] = ("velocity_gradient",)
 
     def fields(self) -> tuple[FieldSpec, ...]:
-        return (
-            FieldSpec("dudy", doc="du/dy [1/s] for Eq. 15"),
-            FieldSpec("dvdy", doc="dv/dy [1/s] for Eq. 15"),
-        )
+        return (VELOCITY_GRADIENT["dudy"], VELOCITY_GRADIENT["dvdy"])
 
 
 @dataclass(frozen=True)
@@ -271,12 +292,7 @@ class RiemannReconstruction(Model):
     stages: ClassVar[tuple[str, ...]] = ("velocity_gradient",)
 
     def fields(self) -> tuple[FieldSpec, ...]:
-        return (
-            FieldSpec("dudx", doc="du/dx [1/s]"),
-            FieldSpec("dudy", doc="du/dy [1/s]"),
-            FieldSpec("dvdx", doc="dv/dx [1/s]"),
-            FieldSpec("dvdy", doc="dv/dy [1/s]"),
-        )
+        return tuple(VELOCITY_GRADIENT.values())
 
 
 @dataclass(frozen=True)
@@ -342,12 +358,14 @@ class InflowBuffer(OpenBoundary):
       power_law  u = U (n+1)/n (1 - |2 eta - 1|)^(1/n)      (turbulent mean, n = 7: 1/7 law)
       uniform    u = U
     sampled at the rows and scaled so that the created mass rate is exactly `mass_rate`
-    [kg/(m s)] with particles of mass `mass`."""
+    [kg/(m s)] with particles of mass `mass`; the speed is ramped up from 0 over `ramp`
+    seconds (ramp_factor), 0 being an impulsive start."""
 
     profile: str = "uniform"
     exponent: float = 7.0
     mass_rate: float = 0.0
     mass: float = 0.0
+    ramp: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -355,6 +373,10 @@ class OutflowBuffer(OpenBoundary):
     """Outflow: fluid particles that cross the boundary become buffer particles; their
     velocity is extrapolated from the fluid at the mirrored point, their pressure is
     `pressure` at the boundary extended with the fluid's normal gradient; they are removed
-    past the buffer's end (and become fluid again if they come back)."""
+    past the buffer's end (and become fluid again if they come back). Where the flow enters
+    through it (the entrainment of a jet draws gas in at an outlet's sides), the buffer
+    particles move inward and particles of mass `mass` refill the buffer's outer end, so
+    that the boundary is open both ways (open_boundaries.py; `mass` 0: no refill)."""
 
     pressure: float = 0.0
+    mass: float = 0.0

@@ -6,9 +6,16 @@ atomizer/cases.yaml (`jetsph info CASE`).
 Inlets and outlet are inflow and outflow buffers (open_boundaries.py): the liquid laminar,
 the gas the power-law turbulent mean profile, the co-flow uniform, each at its flow rate; the
 outlet at the background pressure (+ outlet_pressure). Start: the cavity full of gas at
-rest, the ducts primed with their inflow profiles. Physics: the liquid (Newtonian or Cross,
-Eq. 1) with surface tension, the 2D-slice corrections of Eq. 14-16 with L_c = 6 D_l/sqrt(M)
-from the scene's velocities and the phases' densities, the core's default formulation.
+rest, the liquid duct primed with its inflow profile; by default the gas annulus at rest too
+and the gas inflows ramped up from rest over 10 acoustic crossings (scene.inflow_ramp: an
+impulsive start sends a compression of rho c U into the cavity that the pressure outlet
+reflects as a rarefaction of the same size, ten times the background pressure), or with
+inflow_ramp 0 the annulus primed with its inflow profile. The liquid is not ramped: its
+column meets only the light gas at the exit, and a ramp over the gas's acoustic time would
+be about one of the liquid's own (c_l = c_g sqrt(rho_g/rho_l)). Physics: the
+liquid (Newtonian or Cross, Eq. 1) with surface tension, the 2D-slice corrections of
+Eq. 14-16 with L_c = 6 D_l/sqrt(M) from the scene's velocities and the phases' densities,
+the core's default formulation.
 """
 
 from __future__ import annotations
@@ -96,6 +103,14 @@ SCHEMA = {
             "type": "number", "default": 0.0,
             "description": "outlet pressure above the background pressure [Pa] (the ambient"
             " pressure of a case enters through the gas density)",
+        },
+        "inflow_ramp": {
+            "type": "number", "minimum": 0, "default": 10.0,
+            "description": "start of the gas inflows (annulus and co-flow) from rest, ramped"
+            " (models.ramp_factor) over this many acoustic crossings of the gas from its"
+            " inlet to the outlet, (gas_duct_length + x_out) / c_gas; 0: an impulsive start"
+            " with the annulus primed (the liquid duct is primed either way)"
+            " (see docs/numerics.md, 'The atomizer')",
         },
         "separator": {
             "type": "string", "enum": ["rows", "sided"], "default": "rows",
@@ -199,12 +214,20 @@ def potential_core(config: Mapping, liquid: int, gas: int) -> tuple[float, float
     return m, potential_core_length(sc["liquid_diameter"], m)
 
 
+def inflow_ramp(config: Mapping, g: geo.Geometry, gas: int) -> float:
+    """The gas inflows' ramp [s]: scene.inflow_ramp acoustic crossings of the gas from its
+    inlet to the outlet."""
+    length = g.gas_duct_length + g.x_out
+    return float(config["scene"]["inflow_ramp"]) * length / config["phases"][gas]["sound_speed"]
+
+
 def particles(
     config: Mapping, lay: geo.Layout, liquid: int, gas: int, rows: bool = True
 ) -> dict[str, np.ndarray]:
     """SPH particles of a layout without its buffers: fluid, no-slip walls (ducts, nozzle,
-    and the separator's rows unless `rows` is false), slip walls (cavity); the ducts primed
-    with the inflow profiles."""
+    and the separator's rows unless `rows` is false), slip walls (cavity); the liquid duct
+    primed with its inflow profile, the gas annulus too unless the gas inflows are ramped
+    (then at rest)."""
     sc = config["scene"]
     g = lay.geometry
     keep = ~np.isin(lay.region, geo.BUFFER_REGIONS if rows else (*geo.BUFFER_REGIONS, geo.LIP))
@@ -220,7 +243,7 @@ def particles(
     u = np.zeros(n)
     duct = region == geo.LIQUID
     u[duct] = sc["liquid_velocity"] * profile_shape("parabolic", (y[duct] + g.r_l) / (2 * g.r_l))
-    annulus = (region == geo.GAS) & (x < 0.0) & (np.abs(y) < g.r_g)
+    annulus = (region == geo.GAS) & (x < 0.0) & (np.abs(y) < g.r_g) & (sc["inflow_ramp"] == 0)
     u[annulus] = sc["gas_velocity"] * profile_shape(
         "power_law", (np.abs(y[annulus]) - g.r_i) / g.gas_height, sc["gas_profile_exponent"]
     )
@@ -271,9 +294,10 @@ def open_boundary_models(
     """The buffers of the inlets (in the order of geometry.boundaries) and the outlet: the
     liquid's laminar profile, the gas' power-law turbulent mean profile (n =
     gas_profile_exponent), the co-flow uniform, each at the flow rate rho0 U width of its
-    bulk velocity; the outlet at background + outlet_pressure. Inflow particles have the
-    lattice mass of their phase at rest (rho0)."""
+    bulk velocity, the gas's ramped up over inflow_ramp; the outlet at background + outlet_pressure.
+    Inflow particles have the lattice mass of their phase at rest (rho0)."""
     sc, ph = config["scene"], config["phases"]
+    ramp = inflow_ramp(config, lay.geometry, gas)
     p_out = float(config["physics"]["background_pressure"]) + float(sc["outlet_pressure"])
     volume = lattice_volume(lay.dx)
     speed = {"liquid_inlet": sc["liquid_velocity"], "gas_inlet_upper": sc["gas_velocity"],
@@ -286,14 +310,16 @@ def open_boundary_models(
         phase = liquid if b.fluid == "liquid" else gas
         common = {"index": len(models), "origin": b.origin, "normal": b.normal, "width": b.width,
                   "depth": WALL_LAYERS * lay.dx, "spacing": lay.dx, "phase": phase}  # fmt: skip
-        if b.profile == "outflow":
-            models.append(OutflowBuffer(pressure=p_out, **common))
+        if b.profile == "outflow":  # refilled with gas where the entrainment draws gas in
+            models.append(OutflowBuffer(pressure=p_out, mass=ph[gas]["density"] * volume, **common))
             continue
         rho0 = ph[phase]["density"]
         models.append(
             InflowBuffer(
                 profile=b.profile, exponent=float(sc["gas_profile_exponent"]),
-                mass_rate=rho0 * speed[b.name] * b.width, mass=rho0 * volume, **common,
+                mass_rate=rho0 * speed[b.name] * b.width, mass=rho0 * volume,
+                ramp=ramp if phase == gas else 0.0,
+                **common,
             )
         )  # fmt: skip
     return models

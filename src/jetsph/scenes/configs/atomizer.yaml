@@ -7,7 +7,8 @@
 name: atomizer
 scene: {type: atomizer, spacing: 5.0e-05, liquid_diameter: 0.001, gas_height: 0.0012, liquid_duct_length: 0.0005,
   gas_duct_length: 0.001, nozzle_wall: 0.0004, nozzle_protrusion: 0.0005, cavity_length: 0.004, cavity_height: 0.0028,
-  coflow_height: 0.0004, liquid_velocity: 0.8574, gas_velocity: 58.3, coflow_velocity: 10.0, gas_profile_exponent: 7.0}
+  coflow_height: 0.0004, inflow_ramp: 0.25, liquid_velocity: 0.8574, gas_velocity: 58.3, coflow_velocity: 10.0,
+  gas_profile_exponent: 7.0}
 phases:
 - {name: liquid, density: 1233.0, viscosity: 0.2, sound_speed: 20.786}
 - {name: gas, density: 1.2, viscosity: 1.8e-05, sound_speed: 666.286}
