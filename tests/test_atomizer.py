@@ -364,7 +364,8 @@ def test_info_writes_a_valid_run_config(tmp_path):
     config = load_config(path, scene_schemas())
     assert config["phases"][0]["viscosity_model"] == "cross"
     assert {"shear_rate", "viscosity"} <= set(config["output"]["fields"])
-    assert config["scene"]["spacing"] == pytest.approx(5e-5)  # 2.5 x 20 um
+    assert config["scene"]["spacing"] == pytest.approx(1e-4)  # 5 x 20 um
+    assert config["scene"]["separator"] == "sided"  # one spacing thick at demo scale
 
 
 def test_info_does_not_import_numba():

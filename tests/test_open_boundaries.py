@@ -291,3 +291,54 @@ def test_the_health_scan_does_not_fail_a_buffer_particle_outside_the_fluid_regio
 
     assert scan(BUFFER_KIND) == (HEALTHY, -1)
     assert scan(FLUID) == (LEFT_DOMAIN, 0)
+
+
+def _outlet_beside_lattice(slope: float, shepard: bool):
+    """Fluid on a lattice (dx 0.1) over 0 < x < 2, 0 < y < 1 with p = 100 + 10 x and
+    u = 1 + 0.5 y; an outflow at x = 2 (normal -x, p_out 50) with one buffer particle at
+    depth 0.15 by the lower edge (y = 0.05) and one mid-height. Returns their (p, u)."""
+    from jetsph.domain import Domain
+    from jetsph.neighbours import NeighbourSearch
+    from jetsph.phases import PhaseTable
+
+    dx = 0.1
+    gx, gy = np.meshgrid((np.arange(20) + 0.5) * dx, (np.arange(10) + 0.5) * dx)
+    x = np.concatenate([gx.ravel(), [2.15, 2.15]])
+    y = np.concatenate([gy.ravel(), [0.05, 0.55]])
+    n = x.size
+    outlet = OutflowBuffer(index=0, origin=(2.0, 1.0), normal=(-1.0, 0.0), width=1.0,
+                           depth=3 * dx, spacing=dx, pressure=50.0, pressure_slope=slope,
+                           shepard_velocity=shepard)  # fmt: skip
+    store = ParticleStore(n, [*CORE_FIELDS, BUFFER_FIELD])
+    kind = np.full(n, FLUID, dtype=np.int8)
+    kind[-2:] = BUFFER_KIND
+    buffer = np.full(n, -1, dtype=np.int8)
+    buffer[-2:] = 0
+    store.load({"x": x, "y": y, "u": 1.0 + 0.5 * y, "m": np.full(n, dx**2), "kind": kind,
+                "buffer": buffer, "gid": np.arange(n)})  # fmt: skip
+    search = NeighbourSearch(Domain((0.0, 0.0), (2.3, 1.0), (False, False), margin=0.3), dx, n)
+    search.update(store)  # sorts the state by cell; the derived fields follow
+    store["p"][:] = 100.0 + 10.0 * store["x"]
+    store["vol"][:] = dx**2
+    phases = PhaseTable.from_config(
+        [{"name": "gas", "density": 1.0, "sound_speed": 10.0, "gamma": 1.0, "viscosity": 0.0}]
+    )
+    ob = OpenBoundaries([outlet], store, SerialSync(), GlobalIds(n))
+    ob.buffers(search, phases, 0.0)
+    buf = store["kind"] == BUFFER_KIND
+    order = np.argsort(store["y"][buf])
+    return store["p"][buf][order], store["u"][buf][order]
+
+
+def test_the_outflow_pressure_slope_and_the_shepard_velocity():
+    """p_b = p_out - slope d n.grad p (here n.grad p = -10, d = 0.15): 51.5 with slope 1,
+    50 with slope 0. The linear fit's velocity is exact for the linear u (1.775 at the
+    ghost point's y, mirrored about x = 2: the same y); beside the lower edge the Shepard
+    mean, over fluid above only, is biased upward but stays within the fluid's range."""
+    p, u = _outlet_beside_lattice(1.0, False)
+    np.testing.assert_allclose(p, 51.5, rtol=1e-9)
+    np.testing.assert_allclose(u, [1.025, 1.275], rtol=1e-9)
+    p, u = _outlet_beside_lattice(0.0, True)
+    np.testing.assert_allclose(p, 50.0, rtol=1e-12)
+    print(f"Shepard velocity by the edge {u[0]:.4f} (linear fit 1.025), mid-height {u[1]:.4f}")
+    assert 1.025 < u[0] < 1.0 + 0.5 * 0.35 and u[1] == pytest.approx(1.275, rel=1e-6)

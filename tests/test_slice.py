@@ -112,3 +112,20 @@ def test_radial_flux_is_not_restored_without_eq16(tmp_path):
     with_eq16 = radial_flux(True)(4, tmp_path)
     assert with_eq16["error"] < 2e-3
     assert np.isfinite(with_eq16["path_error"]) and with_eq16["path_error"] < 1e-3
+
+
+def test_the_radial_velocity_correction_acts_on_the_phases_named(make_config):
+    """Eq. 16 on the phases listed (the atomizer: the liquid only), a factor of 0 or 1 per
+    phase in the force pass; all phases without a list; an unknown name is refused."""
+    from jetsph.models import RadialVelocityCorrection
+
+    assert RadialVelocityCorrection().weights(2).tolist() == [1.0, 1.0]
+    assert RadialVelocityCorrection((0,)).weights(2).tolist() == [1.0, 0.0]
+    config = make_config("liquid_sheet")
+    radial = {"enabled": True, "phases": [config["phases"][0]["name"]]}
+    config["physics"]["slice_corrections"] = {"radial_velocity": radial}
+    sim = simulation(validate_config(config, scene_schemas()))
+    assert sim.stepper.radial_weight.tolist() == [1.0, 0.0]
+    radial["phases"] = ["nope"]
+    with pytest.raises(ConfigError, match="radial_velocity.phases: unknown phase"):
+        simulation(validate_config(config, scene_schemas()))

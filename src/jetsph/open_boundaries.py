@@ -205,6 +205,8 @@ class OpenBoundaries:
             [INFLOW if isinstance(m, InflowBuffer) else OUTFLOW for m in bounds], dtype=np.int64
         )
         self.pressure = np.array([getattr(m, "pressure", 0.0) for m in bounds])
+        self.slope = np.array([getattr(m, "pressure_slope", 0.0) for m in bounds])
+        self.shepard = np.array([getattr(m, "shepard_velocity", False) for m in bounds])
         self.ledger = dict.fromkeys(LEDGER, 0.0)
         # Mass that crossed each line into the fluid (inflows) or out of it (outflows, net).
         self.crossed = np.zeros(len(bounds))
@@ -340,8 +342,8 @@ class OpenBoundaries:
         buffer_pass(
             s["kind"], s["m"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"], s["vol"],
             s["phase"], s["buffer"], self.line_x, self.line_y, self.normal_x, self.normal_y,
-            self.mode, self.pressure, search.cell_start, g.origin[0], g.origin[1],
-            1.0 / g.cell[0], 1.0 / g.cell[1], g.shape[0], g.shape[1], search.period_x,
+            self.mode, self.pressure, self.slope, self.shepard, search.cell_start, g.origin[0],
+            g.origin[1], 1.0 / g.cell[0], 1.0 / g.cell[1], g.shape[0], g.shape[1], search.period_x,
             search.period_y, 1.0 / search.h, search.support, phases.rho0, phases.sound_speed,
             phases.gamma, p_back,
         )  # fmt: skip

@@ -35,6 +35,7 @@ from .models import (
     BodyForce,
     Model,
     ParticleShifting,
+    RadialVelocityCorrection,
     SidedWalls,
     SliceCurvature,
     TransportVelocity,
@@ -127,6 +128,8 @@ class Stepper:
         self._force_pass = make_force_pass(options)
         curvature = _first(models, SliceCurvature)
         self.inv_lc = 1.0 / curvature.potential_core_length if curvature else 0.0
+        radial = _first(models, RadialVelocityCorrection) or RadialVelocityCorrection()
+        self.radial_weight = radial.weights(len(phases.names))
         self.alpha = (_first(models, ArtificialViscosity) or ArtificialViscosity()).alpha
         self._empty = np.zeros(0)  # the force pass has one signature: absent fields are empty
         self.open_boundaries = open_boundaries
@@ -221,7 +224,7 @@ class Stepper:
             mu_p=s.get("mu", e), dudy=s.get("dudy", e), dvdy=s.get("dvdy", e),
             inv_lc=self.inv_lc, rho0=ph.rho0, p_back=self.p_back, dudx=s.get("dudx", e),
             dvdx=s.get("dvdx", e), p_tv=self.p_tv, tu=s.get("tu", e), tv=s.get("tv", e),
-            tax=s.get("tax", e), tay=s.get("tay", e),
+            tax=s.get("tax", e), tay=s.get("tay", e), radial_weight=self.radial_weight,
         )  # fmt: skip
 
     # -- the step -------------------------------------------------------------------------

@@ -131,9 +131,12 @@ class Case:
                 "surface_tension": [
                     {"phases": [LIQUID, GAS], "coefficient": self.liquid["surface_tension"]}
                 ],
+                # Eq. 16 on the liquid only: on the gas it focused the gas converging
+                # behind the liquid's tip onto the axis (docs/numerics.md, "The atomizer")
                 "slice_corrections": {"curvature": {"enabled": True},
                                       "cylindrical_viscosity": {"enabled": True},
-                                      "radial_velocity": {"enabled": True}},
+                                      "radial_velocity": {"enabled": True,
+                                                          "phases": [LIQUID]}},
             },  # fmt: skip
             "time": {"end": scale["end"]},
             "output": {"directory": directory or f"results/atomizer/{name}",

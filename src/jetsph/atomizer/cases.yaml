@@ -97,12 +97,12 @@ scales:
     end: 1.0e-5                # the co-flow advances 2 spacings, the gas 11.7 (tests/test_atomizer.py)
     probe_interval: 1.0e-6
     snapshot_interval: 5.0e-6
-  demo:                        # the campaign on this 2-core machine: about 60 min a case at
-    spacing_factor: 2.5        # 0.53 M particle-steps/s (jetsph info), 50 um as the smoke,
-    coarsest_only: true        # 1 ms; E's finer spacing would cost 8 times that
+  demo:                        # the campaign on this 2-core machine: 100 um (the separator
+    spacing_factor: 5.0        # one spacing: walls with sides), about 8 min of one core a
+    coarsest_only: true        # case for 1 ms at 0.53 M particle-steps/s (jetsph info)
     scene: {gas_duct_length: 3.0e-3, liquid_duct_length: 2.0e-3, nozzle_wall: 5.0e-4,
             nozzle_protrusion: 1.0e-3, cavity_length: 6.0e-3, cavity_height: 4.5e-3,
-            coflow_height: 1.0e-3}
+            coflow_height: 1.0e-3, separator: sided}
     end: 1.0e-3
     probe_interval: 2.0e-6
     snapshot_interval: 1.0e-4

@@ -120,7 +120,15 @@ _SLICE_CORRECTIONS: dict[str, Any] = {
             "additionalProperties": False,
             "default": {},
             "description": "radial-velocity correction of the mass flux (Eq. 16)",
-            "properties": {"enabled": _SWITCH},
+            "properties": {
+                "enabled": _SWITCH,
+                "phases": {
+                    "type": "array",
+                    "items": {"type": "string"},
+                    "uniqueItems": True,
+                    "description": "names of the phases it acts on (absent: all phases)",
+                },
+            },
         },
     },
 }

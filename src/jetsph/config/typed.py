@@ -120,10 +120,16 @@ class Curvature:
 
 
 @dataclass(frozen=True)
+class RadialVelocity:
+    enabled: bool
+    phases: tuple[str, ...] | None = None
+
+
+@dataclass(frozen=True)
 class SliceCorrections:
     curvature: Curvature
     cylindrical_viscosity: Switch
-    radial_velocity: Switch
+    radial_velocity: RadialVelocity
 
 
 @dataclass(frozen=True)

@@ -237,12 +237,13 @@ def make_force_pass(options: KernelOptions):
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
         gx, gy, mu, ax, ay, gc, partner, sigma, colour_gx, colour_gy, nx, ny, kappa, alpha,
         sound_speed, mu_p, dudy, dvdy, inv_lc, rho0, p_back, dudx, dvdx, p_tv, tu, tv, tax,
-        tay,
+        tay, radial_weight,
     ):  # fmt: skip
         """Acceleration of every fluid particle; mu is the dynamic viscosity per phase (mu_p
         per particle with `cross`), partner and sigma the surface-tension partner phase and
         coefficient per phase, colour_gx, colour_gy the colour gradient grad C of the
-        interface stage; inv_lc = 1 / L_c of Eq. 14 (0: eps_x = 1). With the transport
+        interface stage; inv_lc = 1 / L_c of Eq. 14 (0: eps_x = 1); radial_weight the
+        factor per phase of Eq. 16's correction. With the transport
         velocity, p_tv is its background pressure, tu, tv the u~ - u of the drift, and the
         pass writes the transport acceleration into tax, tay (TransportVelocity)."""
         eta2 = (ETA_OVER_H / inv_h) ** 2
@@ -389,7 +390,7 @@ def make_force_pass(options: KernelOptions):
             ax[i] = fx / rhoa + gx
             ay[i] = fy / rhoa + gy
             if radial:
-                ay[i] -= radial_velocity(y[i], v[i], inv_h)
+                ay[i] -= radial_weight[phase[i]] * radial_velocity(y[i], v[i], inv_h)
             if transport:
                 tax[i] = -2.0 * p_tv * tgx / rhoa
                 tay[i] = -2.0 * p_tv * tgy / rhoa

@@ -24,7 +24,14 @@ only the outflow pressure uses the gradient, over the depth d. Where the fit is 
   and multiplies the particle-scale noise of grad u_g by up to 5 (d / h up to 2.5, twice):
   in the nearly inviscid gas of the atomizer it pumped the buffer at the outlet's corner
   with a side wall to Mach 0.3 in 1000 steps. The pressure is the prescribed one on the
-  line, extended with the fluid's normal gradient, p_b = p_out - d n . grad p_g.
+  line, extended with the fluid's normal gradient times slope[b], p_b = p_out - slope d
+  n . grad p_g: slope 1 continues a viscous channel's linear pressure without a kink,
+  slope 0 holds p_out through the buffer (models.OutflowBuffer.pressure_slope). Where the
+  flow comes in through an outflow, the linear fit at a ghost point beside a side wall (the
+  fluid on one side only) overshoots the fluid's velocity, the buffer particles, which do
+  not accelerate, push the fluid faster still, and the loop ran away (the atomizer at demo
+  scale: a corner buffer at -208 m/s within 230 steps); the Shepard mean (shepard[b]) stays
+  within the fluid's velocities (models.OutflowBuffer.shepard_velocity).
 Then rho_b from the inverse of Eq. 9 and V_b = m_b / rho_b, as for walls.
 """
 
@@ -66,14 +73,16 @@ def _solve3(s00, s01, s02, s11, s12, s22, b0, b1, b2):
 @njit(parallel=True, cache=True)
 def buffer_pass(
     kind, m, x, y, u, v, rho, p, vol, phase, buffer, line_x, line_y, normal_x, normal_y,
-    mode, pressure, cell_start, origin_x, origin_y, inv_cell_x, inv_cell_y, ncx, ncy,
-    period_x, period_y, inv_h, support, rho0, sound_speed, gamma, p_back,
+    mode, pressure, slope, shepard, cell_start, origin_x, origin_y, inv_cell_x, inv_cell_y,
+    ncx, ncy, period_x, period_y, inv_h, support, rho0, sound_speed, gamma, p_back,
 ):  # fmt: skip
     """Set p, rho, vol (and, in outflows, u, v) of every buffer particle (module doc).
 
     The store must be sorted by cell (cell_start of the last neighbour search). Boundary
     b is the line through (line_x[b], line_y[b]) with inward normal (normal_x[b],
-    normal_y[b]), of mode INFLOW or OUTFLOW, with the outflow pressure pressure[b].
+    normal_y[b]), of mode INFLOW or OUTFLOW, with the outflow pressure pressure[b] and its
+    normal gradient's weight slope[b]; shepard[b] takes an outflow's velocity from the
+    Shepard mean instead of the linear fit.
     """
     inv_h2 = inv_h * inv_h
     support2 = support * support
@@ -138,9 +147,13 @@ def buffer_pass(
             pb = pressure[b]
             if s00 > 0.0:
                 fp, apx, apy = _solve3(s00, s01, s02, s11, s12, s22, p0, p1, p2)
-                pb -= depth * inv_h * (apx * nx + apy * ny)
-                fu, _, _ = _solve3(s00, s01, s02, s11, s12, s22, u0, u1, u2)
-                fv, _, _ = _solve3(s00, s01, s02, s11, s12, s22, v0, v1, v2)
+                pb -= slope[b] * depth * inv_h * (apx * nx + apy * ny)
+                if shepard[b]:  # the weighted mean: within the fluid's range
+                    fu = u0 / s00
+                    fv = v0 / s00
+                else:
+                    fu, _, _ = _solve3(s00, s01, s02, s11, s12, s22, u0, u1, u2)
+                    fv, _, _ = _solve3(s00, s01, s02, s11, s12, s22, v0, v1, v2)
                 un = fu * nx + fv * ny
                 u[i] = un * nx
                 v[i] = un * ny

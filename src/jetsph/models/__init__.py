@@ -11,6 +11,8 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
+import numpy as np
+
 from ..particles import FieldSpec
 
 
@@ -311,9 +313,17 @@ class SliceCurvature(Model):
 class RadialVelocityCorrection(Model):
     """Radial-velocity correction of Eq. 16, U_r(y + dy) = U_y(y + dy) (1 - dy/y): along a
     particle path dv/dt = -eps_y v^2 / y, which keeps y v (the radial mass flux of an
-    axisymmetric source flow) constant; eps_y of Eq. 14 guards the axis."""
+    axisymmetric source flow) constant; eps_y of Eq. 14 guards the axis. `phases`: the
+    phase indices it acts on (None: all)."""
 
     stages: ClassVar[tuple[str, ...]] = ("forces",)
+    phases: tuple[int, ...] | None = None
+
+    def weights(self, n_phases: int) -> np.ndarray:
+        """1 for each phase it acts on, else 0 (the force pass's factor per phase)."""
+        if self.phases is None:
+            return np.ones(n_phases)
+        return np.isin(np.arange(n_phases), self.phases).astype(np.float64)
 
 
 BUFFER_FIELD = FieldSpec(
@@ -376,7 +386,13 @@ class OutflowBuffer(OpenBoundary):
     past the buffer's end (and become fluid again if they come back). Where the flow enters
     through it (the entrainment of a jet draws gas in at an outlet's sides), the buffer
     particles move inward and particles of mass `mass` refill the buffer's outer end, so
-    that the boundary is open both ways (open_boundaries.py; `mass` 0: no refill)."""
+    that the boundary is open both ways (open_boundaries.py; `mass` 0: no refill).
+    `pressure_slope` weighs the fluid's normal pressure gradient in the buffer's pressure
+    (1: continued, as a viscous channel's linear pressure; 0: p_out throughout);
+    `shepard_velocity` takes the velocity from the Shepard mean of the fluid at the ghost
+    point instead of the linear fit (kernels/open_boundaries.py: a backflow beside a wall)."""
 
     pressure: float = 0.0
     mass: float = 0.0
+    pressure_slope: float = 1.0
+    shepard_velocity: bool = False

@@ -310,8 +310,15 @@ def open_boundary_models(
         phase = liquid if b.fluid == "liquid" else gas
         common = {"index": len(models), "origin": b.origin, "normal": b.normal, "width": b.width,
                   "depth": WALL_LAYERS * lay.dx, "spacing": lay.dx, "phase": phase}  # fmt: skip
-        if b.profile == "outflow":  # refilled with gas where the entrainment draws gas in
-            models.append(OutflowBuffer(pressure=p_out, mass=ph[gas]["density"] * volume, **common))
+        if b.profile == "outflow":
+            # Refilled with gas where the entrainment draws gas in; p_out through the buffer
+            # (the gas' viscous gradient over it is about 1 Pa, 12 mu U / H^2 over 3 dx) and
+            # the Shepard velocity: beside the side walls' corners the fit's gradient and
+            # its overshoot fed back on themselves (docs/numerics.md, "The atomizer").
+            models.append(
+                OutflowBuffer(pressure=p_out, mass=ph[gas]["density"] * volume,
+                              pressure_slope=0.0, shepard_velocity=True, **common)
+            )  # fmt: skip
             continue
         rho0 = ph[phase]["density"]
         models.append(

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -136,7 +136,8 @@ def common_models(
     interface = bool(phases_present) and has_interface(config, phases_present)
     if interface:
         models.append(SurfaceTensionCSF())
-    models.extend(slice_models(physics["slice_corrections"], interface))
+    names = [ph["name"] for ph in config["phases"]]
+    models.extend(slice_models(physics["slice_corrections"], interface, names))
     return models
 
 
@@ -151,7 +152,7 @@ def transport_pressure(config: Mapping) -> float:
     return max(ph["density"] * ph["sound_speed"] ** 2 / ph["gamma"] for ph in config["phases"])
 
 
-def slice_models(block: Mapping, interface: bool) -> list[Model]:
+def slice_models(block: Mapping, interface: bool, names: Sequence[str]) -> list[Model]:
     """The corrections of a 2D slice of a round jet (Eq. 14, 15, 16) that `block` enables;
     L_c = 6 D_l / sqrt(M) when both are given (Lasheras et al. 1998, the paper's ref. 24)."""
     models: list[Model] = []
@@ -163,8 +164,18 @@ def slice_models(block: Mapping, interface: bool) -> list[Model]:
         models.append(SliceCurvature(length))
     if block["cylindrical_viscosity"]["enabled"]:
         models.append(CylindricalViscosity())
-    if block["radial_velocity"]["enabled"]:
-        models.append(RadialVelocityCorrection())
+    radial = block["radial_velocity"]
+    if radial["enabled"]:
+        if "phases" not in radial:
+            models.append(RadialVelocityCorrection())
+        else:
+            unknown = sorted(set(radial["phases"]) - set(names))
+            if unknown:
+                raise ConfigError(
+                    f"physics.slice_corrections.radial_velocity.phases: unknown phase(s)"
+                    f" {unknown}; allowed: {list(names)}"
+                )
+            models.append(RadialVelocityCorrection(tuple(names.index(n) for n in radial["phases"])))
     return models
 
 

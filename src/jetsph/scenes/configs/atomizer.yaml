@@ -20,7 +20,7 @@ physics:
   slice_corrections:
     curvature: {enabled: true}
     cylindrical_viscosity: {enabled: true}
-    radial_velocity: {enabled: true}
+    radial_velocity: {enabled: true, phases: [liquid]}
 time: {end: 1.0e-05}
 output:
   directory: results/scenes/atomizer
