@@ -127,6 +127,7 @@ class Case:
             "scene": scene,
             "phases": self.phases(),
             "physics": {
+                **self.table.get("physics", {}),
                 "background_pressure": round(p_back, 3),
                 "surface_tension": [
                     {"phases": [LIQUID, GAS], "coefficient": self.liquid["surface_tension"]}

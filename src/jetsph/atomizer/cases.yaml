@@ -24,6 +24,14 @@ gas:
 sound_speed_factor: 10.0
 background_factor: 1.0
 
+# Physics settings of every case beyond the scene's own (merged into its physics block).
+# The core's default formulation (no artificial viscosity) does not carry the atomizer's
+# gas: at demo scale its particle-scale noise in the cavity (+-30 m/s, +-30 kPa against a
+# dynamic pressure of 2 kPa) rarefied the co-flow's entry by 25 % at 217 us of case A.
+# Until issue 14's formulation lands, the gas gets Monaghan's artificial viscosity with
+# Balsara's switch (docs/numerics.md, "The atomizer").
+physics: {artificial_viscosity: 0.2, artificial_viscosity_switch: balsara}
+
 # Particle-steps per second on one thread used for the cost estimate of `jetsph info`, per
 # particle of the layout (walls and buffers included, as the cost counts them): the
 # atomizer's 0.47-0.49 M fluid particle-steps/s on one thread, measured on this machine

@@ -13,6 +13,8 @@ phases:
 - {name: liquid, density: 1233.0, viscosity: 0.2, sound_speed: 20.786}
 - {name: gas, density: 1.2, viscosity: 1.8e-05, sound_speed: 666.286}
 physics:
+  artificial_viscosity: 0.2
+  artificial_viscosity_switch: balsara
   background_pressure: 5327.24
   surface_tension:
   - phases: [liquid, gas]
