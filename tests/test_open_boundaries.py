@@ -192,7 +192,9 @@ def test_an_outflow_with_the_flow_coming_in_refills_its_buffer_from_its_end():
         assert set(bins.tolist()) <= {2, 3}
         deepest = np.full(10, -np.inf)
         np.maximum.at(deepest, np.floor(store["y"][buf] / dx).astype(int), store["x"][buf] - 2.0)
-        assert np.all(deepest >= 3 * dx - 1.25 * dx - 1e-12)
+        # a site of the outer layer (depth - dx/2) is refilled once no particle is within a
+        # spacing of it: the deepest of a bin is never more than 1.5 spacings (+ a step) in
+        assert np.all(deepest >= 3 * dx - 1.5 * dx - dt)
         if mass:
             held = (buf.sum() - n) * mass  # change of the buffer's own mass
             assert ob.ledger["mass_created"] - came_in == pytest.approx(held, abs=1e-12)

@@ -295,26 +295,23 @@ class OpenBoundaries:
 
     def _refill(self, model: OpenBoundary, x: np.ndarray, y: np.ndarray) -> tuple:
         """Positions of the particles that refill an outflow's buffer, given its particles
-        (x, y) on this rank: in each bin of a spacing across, while the deepest particle
-        (over the ranks) is more than 1.25 spacings inside the buffer's end, one a spacing
-        beyond it, at the bin's centre (an empty bin is filled from the line out). Their
-        velocity and pressure are the buffer pass's, as every buffer particle's."""
+        (x, y) on this rank: the sites of its outermost layer, half a spacing inside the
+        buffer's end at the rows' lateral positions, that no buffer particle of any rank
+        is within a spacing of (the particles there moved inward). Their velocity and
+        pressure are the buffer pass's, as every buffer particle's."""
         (ox, oy), (nx, ny), (tx, ty) = model.origin, model.normal, model.tangent
         dx = model.spacing
         centres = rows(model)
-        outside = -((x - ox) * nx + (y - oy) * ny)
-        j = np.clip(np.floor(((x - ox) * tx + (y - oy) * ty) / dx), 0, centres.size - 1)
-        deepest = np.full(centres.size, -0.5 * dx)
-        np.maximum.at(deepest, j.astype(np.int64), outside)
-        deepest = np.array(self.sync.max(*deepest))
-        xs, ys = [], []
-        while (due := np.flatnonzero(deepest < model.depth - 1.25 * dx)).size:
-            deepest[due] += dx
-            xs.append(ox + centres[due] * tx - deepest[due] * nx)
-            ys.append(oy + centres[due] * ty - deepest[due] * ny)
-        if not xs:
-            return np.zeros(0), np.zeros(0)
-        return np.concatenate(xs), np.concatenate(ys)
+        sx = ox + centres * tx - (model.depth - 0.5 * dx) * nx
+        sy = oy + centres * ty - (model.depth - 0.5 * dx) * ny
+        near_end = -((x - ox) * nx + (y - oy) * ny) > model.depth - 2.0 * dx
+        px, py = x[near_end], y[near_end]
+        d2 = np.full(centres.size, np.inf)
+        if px.size:
+            d2 = ((sx[:, None] - px[None, :]) ** 2 + (sy[:, None] - py[None, :]) ** 2).min(axis=1)
+        nearest = -np.array(self.sync.max(*(-d2)))  # the minimum over the ranks
+        due = nearest > dx * dx
+        return sx[due], sy[due]
 
     def _insert(self, model: OpenBoundary, x, y, u, v) -> None:
         """New buffer particles of `model` at (x, y) with velocity (u, v): ids from the
