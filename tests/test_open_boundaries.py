@@ -295,10 +295,11 @@ def test_the_health_scan_does_not_fail_a_buffer_particle_outside_the_fluid_regio
     assert scan(FLUID) == (LEFT_DOMAIN, 0)
 
 
-def _outlet_beside_lattice(slope: float, shepard: bool):
+def _outlet_beside_lattice(slope: float, shepard: bool, backflow: bool = True, sign: float = 1.0):
     """Fluid on a lattice (dx 0.1) over 0 < x < 2, 0 < y < 1 with p = 100 + 10 x and
-    u = 1 + 0.5 y; an outflow at x = 2 (normal -x, p_out 50) with one buffer particle at
-    depth 0.15 by the lower edge (y = 0.05) and one mid-height. Returns their (p, u)."""
+    u = sign (1 + 0.5 y) (sign -1: flowing in through the outlet); an outflow at x = 2
+    (normal -x, p_out 50) with one buffer particle at depth 0.15 by the lower edge
+    (y = 0.05) and one mid-height. Returns their (p, u)."""
     from jetsph.domain import Domain
     from jetsph.neighbours import NeighbourSearch
     from jetsph.phases import PhaseTable
@@ -310,13 +311,13 @@ def _outlet_beside_lattice(slope: float, shepard: bool):
     n = x.size
     outlet = OutflowBuffer(index=0, origin=(2.0, 1.0), normal=(-1.0, 0.0), width=1.0,
                            depth=3 * dx, spacing=dx, pressure=50.0, pressure_slope=slope,
-                           shepard_velocity=shepard)  # fmt: skip
+                           shepard_velocity=shepard, backflow=backflow)  # fmt: skip
     store = ParticleStore(n, [*CORE_FIELDS, BUFFER_FIELD])
     kind = np.full(n, FLUID, dtype=np.int8)
     kind[-2:] = BUFFER_KIND
     buffer = np.full(n, -1, dtype=np.int8)
     buffer[-2:] = 0
-    store.load({"x": x, "y": y, "u": 1.0 + 0.5 * y, "m": np.full(n, dx**2), "kind": kind,
+    store.load({"x": x, "y": y, "u": sign * (1.0 + 0.5 * y), "m": np.full(n, dx**2), "kind": kind,
                 "buffer": buffer, "gid": np.arange(n)})  # fmt: skip
     search = NeighbourSearch(Domain((0.0, 0.0), (2.3, 1.0), (False, False), margin=0.3), dx, n)
     search.update(store)  # sorts the state by cell; the derived fields follow
@@ -344,3 +345,15 @@ def test_the_outflow_pressure_slope_and_the_shepard_velocity():
     np.testing.assert_allclose(p, 50.0, rtol=1e-12)
     print(f"Shepard velocity by the edge {u[0]:.4f} (linear fit 1.025), mid-height {u[1]:.4f}")
     assert 1.025 < u[0] < 1.0 + 0.5 * 0.35 and u[1] == pytest.approx(1.275, rel=1e-6)
+
+
+def test_an_outflow_without_backflow_holds_its_buffer_where_the_fluid_flows_in():
+    """Fluid flowing in through the outlet (u = -(1 + 0.5 y), against its outward -n): an
+    outflow open both ways moves its buffer inward with it (the linear fit, -1.025 and
+    -1.275), one without backflow holds it at rest; flowing out, both follow the fluid."""
+    _, u = _outlet_beside_lattice(1.0, False, backflow=True, sign=-1.0)
+    np.testing.assert_allclose(u, [-1.025, -1.275], rtol=1e-9)
+    _, u = _outlet_beside_lattice(1.0, False, backflow=False, sign=-1.0)
+    assert np.all(u == 0.0)
+    _, u = _outlet_beside_lattice(1.0, False, backflow=False)
+    np.testing.assert_allclose(u, [1.025, 1.275], rtol=1e-9)

@@ -31,7 +31,13 @@ from pathlib import Path
 import numpy as np
 
 from .io import atomic_write_text
-from .kernels.open_boundaries import INFLOW, OUTFLOW, buffer_pass, life_cycle_candidates
+from .kernels.open_boundaries import (
+    INFLOW,
+    OUTFLOW,
+    OUTFLOW_ONLY,
+    buffer_pass,
+    life_cycle_candidates,
+)
 from .models import InflowBuffer, Model, OpenBoundary, ramp_factor
 from .particles import (
     BUFFER,
@@ -202,7 +208,15 @@ class OpenBoundaries:
         self.width = np.array([m.width for m in bounds], dtype=float)
         self.depth = np.array([m.depth for m in bounds], dtype=float)
         self.mode = np.array(
-            [INFLOW if isinstance(m, InflowBuffer) else OUTFLOW for m in bounds], dtype=np.int64
+            [
+                INFLOW
+                if isinstance(m, InflowBuffer)
+                else OUTFLOW
+                if getattr(m, "backflow", True)
+                else OUTFLOW_ONLY
+                for m in bounds
+            ],
+            dtype=np.int64,
         )
         self.pressure = np.array([getattr(m, "pressure", 0.0) for m in bounds])
         self.slope = np.array([getattr(m, "pressure_slope", 0.0) for m in bounds])

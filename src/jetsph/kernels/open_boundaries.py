@@ -45,6 +45,7 @@ from .quintic import w_value
 
 INFLOW = 0
 OUTFLOW = 1
+OUTFLOW_ONLY = 2  # an outflow whose buffer never moves inward (no backflow)
 # det(M) / M_00^3 below this: the least-squares fit is singular, use the Shepard average.
 # With offsets in units of h a full support gives about 0.5 and a half support about 0.05.
 SINGULAR = 1e-4
@@ -80,7 +81,8 @@ def buffer_pass(
 
     The store must be sorted by cell (cell_start of the last neighbour search). Boundary
     b is the line through (line_x[b], line_y[b]) with inward normal (normal_x[b],
-    normal_y[b]), of mode INFLOW or OUTFLOW, with the outflow pressure pressure[b] and its
+    normal_y[b]), of mode INFLOW, OUTFLOW or OUTFLOW_ONLY (its buffer held where the fluid
+    flows in), with the outflow pressure pressure[b] and its
     normal gradient's weight slope[b]; shepard[b] takes an outflow's velocity from the
     Shepard mean instead of the linear fit.
     """
@@ -155,6 +157,8 @@ def buffer_pass(
                     fu, _, _ = _solve3(s00, s01, s02, s11, s12, s22, u0, u1, u2)
                     fv, _, _ = _solve3(s00, s01, s02, s11, s12, s22, v0, v1, v2)
                 un = fu * nx + fv * ny
+                if mode[b] == OUTFLOW_ONLY and un > 0.0:  # n points inward: no backflow
+                    un = 0.0
                 u[i] = un * nx
                 v[i] = un * ny
             p[i] = pb

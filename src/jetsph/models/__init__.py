@@ -390,9 +390,12 @@ class OutflowBuffer(OpenBoundary):
     `pressure_slope` weighs the fluid's normal pressure gradient in the buffer's pressure
     (1: continued, as a viscous channel's linear pressure; 0: p_out throughout);
     `shepard_velocity` takes the velocity from the Shepard mean of the fluid at the ghost
-    point instead of the linear fit (kernels/open_boundaries.py: a backflow beside a wall)."""
+    point instead of the linear fit (kernels/open_boundaries.py: a backflow beside a wall);
+    without `backflow` the buffer's velocity along n is clipped to outflow (a fluid that
+    would flow in meets a buffer at rest at p_out)."""
 
     pressure: float = 0.0
     mass: float = 0.0
     pressure_slope: float = 1.0
     shepard_velocity: bool = False
+    backflow: bool = True

@@ -112,6 +112,12 @@ SCHEMA = {
             " with the annulus primed (the liquid duct is primed either way)"
             " (see docs/numerics.md, 'The atomizer')",
         },
+        "outlet_backflow": {
+            "type": "boolean", "default": False,
+            "description": "let gas flow in through the outlet where the jet's entrainment"
+            " draws it (the buffer refilled at its end); false: the outlet's buffer is held"
+            " where the fluid would flow in (see docs/numerics.md, 'The atomizer')",
+        },
         "separator": {
             "type": "string", "enum": ["rows", "sided"], "default": "rows",
             "description": "separator walls: 'rows' fill its thickness (phases apart where it"
@@ -317,7 +323,8 @@ def open_boundary_models(
             # its overshoot fed back on themselves (docs/numerics.md, "The atomizer").
             models.append(
                 OutflowBuffer(pressure=p_out, mass=ph[gas]["density"] * volume,
-                              pressure_slope=0.0, shepard_velocity=True, **common)
+                              pressure_slope=0.0, shepard_velocity=True,
+                              backflow=bool(sc["outlet_backflow"]), **common)
             )  # fmt: skip
             continue
         rho0 = ph[phase]["density"]
