@@ -13,9 +13,38 @@ launcher:
   mpi: auto
 
 campaigns:
+  # The paper (the default; `make demo`): every case of the atomizer's case table
+  # (src/jetsph/atomizer/cases.yaml: A-E, Table 2) at the scale (smoke, demo; full = the
+  # table's `paper` scale, 20 and 10 um, 45 ms), each at its coarsest spacing and, where
+  # `spacings` says all, at its second too (E: the paper's 20 and 10 um pair, scaled). Per
+  # run: probes on both interfaces, spectra and f0/f1, delays and convective velocities, the
+  # viscosity profile of a Cross liquid, snapshots; then Table 2, Table 3, the velocities,
+  # case D's mean viscosity, E's convergence, figures named after the paper's (fig06_...).
+  # A run reruns only when its own config changes, and continues from its checkpoint when
+  # killed. Add a case: an entry under atomizer_cases (the keys of a cases.yaml entry).
+  paper:
+    type: paper
+    enabled: true
+    ranks: 1       # MPI ranks per run
+    threads: 1     # numba threads per rank
+    spacings: {smoke: coarsest, demo: all, full: all}
+    skip: []       # cases of the table left out, e.g. [B, C]
+    atomizer_cases: {}
+    #   F:         # e.g. case C's gas at 80 m/s (the keys of a cases.yaml entry)
+    #     pressure: 11.0e+5
+    #     gas_density: 13.25
+    #     gas_velocity: 80.0
+    #     liquid: L1
+    #     liquid_velocity: 0.8634
+    #     coflow_velocity: 10.0
+    #     spacings: [2.0e-5]
+    set: {}        # config blocks merged over every run, e.g. {time: {end: 5.0e-6}}
+
+  # The verification ladder: its own target, `make verify-campaign` (config/verification.yaml
+  # switches it on and the paper off); `make verify` runs the same cases without Snakemake.
   verification:
     type: verification
-    enabled: true
+    enabled: false
     ranks: 1       # MPI ranks per run (a case may override)
     threads: 1     # numba threads per rank (a case may override)
     # Each case of jetsph.verify.cases.CASES with its resolution ladder per scale
@@ -71,8 +100,8 @@ campaigns:
   # The stability map (docs/stability.md): each point is one small liquid/gas scene with
   # knobs set, run for at most `steps` steps / `end` s and classified stable, or by its
   # failure and the detector that caught it. One heat map per map, one CSV of all points.
-  # Off by default, so that the default campaign stays at about 8 min (the demo map alone
-  # took 10.4 min here, the smoke map 1.5 min); on, with the others off, for one command:
+  # Off by default (the demo map alone took 10.4 min here, the smoke map 1.5 min); on, with
+  # the others off, for one command:
   #   make stability [SCALE=smoke]
   #   snakemake --cores 2 --configfile config/config.yaml config/stability.yaml
   # (--config cannot switch it: Snakemake passes nested values as strings).

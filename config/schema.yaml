@@ -29,19 +29,50 @@ properties:
       type: object
       additionalProperties: false
       required: [type]
-      # verification and scenes campaigns list cases; a stability campaign bases, knobs, maps
+      # verification and scenes campaigns list cases; a stability campaign bases, knobs, maps;
+      # a paper campaign needs nothing (its cases are the atomizer's case table)
       if: {properties: {type: {const: stability}}}
       then: {required: [bases, knobs, maps]}
-      else: {required: [cases]}
+      else:
+        if: {properties: {type: {const: paper}}}
+        then: {}
+        else: {required: [cases]}
       properties:
         type:
           description: >-
             what a run of this campaign is - verification (a case of jetsph verify),
             scenes (jetsph run of a scene config; restarts from its checkpoints) or
             stability (one bounded run per point of a map of knobs, classified stable or
-            by the failure and its detector; docs/stability.md)
+            by the failure and its detector; docs/stability.md) or paper (the atomizer's
+            case table A-E at the scale, analysed into the paper's tables and figures)
           type: string
-          enum: [verification, scenes, stability]
+          enum: [verification, scenes, stability, paper]
+        atomizer_cases:
+          description: >-
+            (paper) case name -> an entry of the atomizer case table
+            (src/jetsph/atomizer/cases.yaml, same keys): a new name adds a case, a name of
+            the table is merged over that case key by key
+          type: object
+          propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+          additionalProperties: {type: object}
+          default: {}
+        skip:
+          description: (paper) cases of the table left out of the campaign
+          type: array
+          uniqueItems: true
+          items: {type: string}
+          default: []
+        spacings:
+          description: >-
+            (paper) per scale, which spacings of each case run - coarsest (one run per
+            case) or all (also the second spacing of a case with two, E's 20 and 10 um)
+          type: object
+          additionalProperties: false
+          properties:
+            smoke: {$ref: "#/$defs/spacings"}
+            demo: {$ref: "#/$defs/spacings"}
+            full: {$ref: "#/$defs/spacings"}
+          default: {}
         enabled: {type: boolean, default: true}
         ranks: {description: MPI ranks per run, type: integer, minimum: 1, default: 1}
         threads: {description: numba threads per rank, type: integer, minimum: 1, default: 1}
@@ -89,6 +120,11 @@ properties:
               base: {type: string}
               knobs: {type: array, minItems: 2, maxItems: 2, items: {type: string}}
               fixed: {type: object}
+        set:
+          description: (paper) config blocks merged over every run's config
+          type: object
+          additionalProperties: {type: object}
+          default: {}
         cases:
           description: case name -> its resolution ladder per scale
           type: object
@@ -117,6 +153,10 @@ properties:
               ranks: {description: overrides the campaign's ranks, type: integer, minimum: 1}
               threads: {description: overrides the campaign's threads, type: integer, minimum: 1}
 $defs:
+  spacings:
+    description: which spacings of a case run at this scale
+    type: string
+    enum: [coarsest, all]
   values:
     description: knob values of one scale, numbers or names, no repeats (may be empty)
     type: array

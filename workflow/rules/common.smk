@@ -67,6 +67,8 @@ def _check_cases(name, block):
         except ConfigError as exc:
             raise WorkflowError(f"config: {exc}") from None
         return
+    if block["type"] == "paper":  # the case table and its runs are checked in paper.smk
+        return
     if block["type"] == "scenes":
         missing = sorted(c for c, b in block["cases"].items() if "scene" not in b)
         if missing:
@@ -105,6 +107,8 @@ def run_block(wildcards):
     """Everything that defines one run: the resolve rule's params, so a run reruns exactly
     when its own block changes (not when another case, the scale or the launcher does)."""
     block = CAMPAIGNS[wildcards.campaign]
+    if block["type"] == "paper":
+        return paper_run_block(wildcards)
     case = block["cases"][wildcards.case]
     run = {
         "campaign": wildcards.campaign,
@@ -202,6 +206,9 @@ def campaign_targets():
             maps = sorted({p.map for p in stability_points(name)})
             targets += expand(PATHS["map_figure"], campaign=name, map=maps)
             targets.append(PATHS["stability_table"].format(campaign=name))
+            continue
+        if block["type"] == "paper":  # the runs, their analyses, tables and figures
+            targets += paper_targets(name)
             continue
         cases = campaign_cases(name)
         if block["type"] == "scenes":  # their analysis comes with the atomizer campaign

@@ -2,7 +2,8 @@
 
 verification: the run's config block, what the package says about its case and the command.
 scenes: the scene's own config with the campaign's blocks merged over it, the resolution
-set, output in the run's directory, validated by the package: the file `jetsph run` reads."""
+set, output in the run's directory, validated by the package: the file `jetsph run` reads.
+paper: the atomizer case's run config (jetsph.atomizer.campaign.run_config), validated."""
 
 import copy
 
@@ -28,6 +29,8 @@ if run["type"] == "verification":
         f" --threads {run['threads']}"
     )
     resolved = run
+elif run["type"] == "paper":  # jetsph.atomizer.campaign.run_config, validated here
+    resolved = validate_config(run["config"], scene_schemas())
 else:
     block, key = run["resolution_key"].split(".")
     resolved = overlay(

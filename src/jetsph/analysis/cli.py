@@ -1,5 +1,5 @@
 """``jetsph analyse ...``: spectra, delays, table3, profile, convergence, cross-curve,
-snapshot and domain.
+snapshot, series and domain.
 
 Every subcommand returns an exit code: 0 on success, 2 on bad input (a missing or invalid
 file, an unknown probe or field, a malformed argument), with a one-line error naming it.
@@ -211,17 +211,22 @@ def cmd_convergence(args: argparse.Namespace) -> int:
         a, b = (pd.read_csv(d / "spectra.csv").set_index("pair") for d in (ref, other))
         for pair in a.index.intersection(b.index):
             f_ref, f_other = a.loc[pair, "f0"], b.loc[pair, "f0"]
-            if pd.notna(f_ref) and pd.notna(f_other):
-                diff = compare_frequencies(float(f_ref), float(f_other))
-                rows.append({"quantity": f"f0 {pair}", "reference": f_ref, "other": f_other,
-                             "relative_difference": diff})  # fmt: skip
+            found = pd.notna(f_ref) and pd.notna(f_other)
+            diff = compare_frequencies(float(f_ref), float(f_other)) if found else None
+            missing = [name for name, f in (("reference", f_ref), ("other", f_other)) if pd.isna(f)]
+            note = f"no clear peak at the {' and '.join(missing)} resolution" if missing else ""
+            rows.append({"quantity": f"f0 {pair}", "reference": f_ref, "other": f_other,
+                         "relative_difference": diff, "note": note})  # fmt: skip
     for path in sorted(ref.glob("profile_*.csv")):
         twin = other / path.name
         if twin.is_file():
             a, b = pd.read_csv(path), pd.read_csv(twin)
-            diff = compare_profiles(a["x"], a["mean"], b["x"], b["mean"])
+            try:
+                diff, note = compare_profiles(a["x"], a["mean"], b["x"], b["mean"]), ""
+            except ValueError as exc:  # e.g. no liquid in the band yet: a result, not an error
+                diff, note = None, str(exc)
             rows.append({"quantity": path.stem, "reference": "", "other": "",
-                         "relative_difference": diff})  # fmt: skip
+                         "relative_difference": diff, "note": note})  # fmt: skip
     if not rows:
         raise ValueError(
             f"nothing to compare: no spectra.csv or profile_*.csv in both {ref} and {other}"
@@ -249,7 +254,26 @@ def cmd_snapshot(args: argparse.Namespace) -> int:
     fields, attrs = read_snapshot(existing_files([args.snapshot], "snapshot")[0])
     stem = Path(args.snapshot).stem
     title = f"{stem}, t = {attrs.get('time', float('nan')):.6g} s"
-    snapshot_figure(fields, Path(args.out) / f"{stem}_{args.color}", color=args.color, title=title)
+    snapshot_figure(
+        fields, Path(args.out) / f"{stem}_{args.color}", color=args.color, title=title,
+        window=args.window,
+    )  # fmt: skip
+    return 0
+
+
+def cmd_series(args: argparse.Namespace) -> int:
+    """Snapshots side by side in time order (the paper's Fig. 18) -> series.png."""
+    from ..io import read_snapshot
+    from ..plotting import snapshot_series_figure
+
+    frames = []
+    for path in existing_files(args.snapshots, "snapshot"):
+        fields, attrs = read_snapshot(path)
+        frames.append((float(attrs.get("time", float("nan"))), fields))
+    snapshot_series_figure(
+        sorted(frames, key=lambda frame: frame[0]), Path(args.out) / "series",
+        color=args.color, window=args.window, columns=args.columns,
+    )  # fmt: skip
     return 0
 
 
@@ -350,8 +374,19 @@ def add_parsers(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--out", required=True, help="output directory")
     p.set_defaults(func=_guarded(cmd_domain))
 
+    window = {"type": float, "nargs": 4, "metavar": ("X0", "X1", "Y0", "Y1"),
+              "help": "draw only the particles inside this window [m] (a close-up)"}  # fmt: skip
     p = sub.add_parser("snapshot", help="particles of a snapshot coloured by phase or a field")
     p.add_argument("snapshot", help="snapshot file")
     p.add_argument("--color", default="phase", help="phase or any field")
+    p.add_argument("--window", **window)
     p.add_argument("--out", required=True, help="output directory")
     p.set_defaults(func=_guarded(cmd_snapshot))
+
+    p = sub.add_parser("series", help="snapshots in time order on one page (Fig. 18)")
+    p.add_argument("snapshots", nargs="+", help="snapshot files")
+    p.add_argument("--color", default="phase", help="phase or any field")
+    p.add_argument("--window", **window)
+    p.add_argument("--columns", type=int, default=4, help="frames per row")
+    p.add_argument("--out", required=True, help="output directory")
+    p.set_defaults(func=_guarded(cmd_series))

@@ -36,11 +36,25 @@ INFO_FIELDS = ("U_l", "Re_l", "Re_g", "We", "M", "GLR", "L_c", "U_D")
 
 def load_table(path: str | Path = CASES_FILE) -> dict:
     """The case table, checked: every case names a liquid of the table."""
-    table = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    return check_table(yaml.safe_load(Path(path).read_text(encoding="utf-8")))
+
+
+CASE_KEYS = ("pressure", "gas_density", "gas_velocity", "liquid", "liquid_velocity",
+             "coflow_velocity", "spacings")  # fmt: skip
+
+
+def check_table(table: dict, source: str = "cases") -> dict:
+    """``table``, or ConfigError naming the first case (under ``source``) that lacks a key
+    of CASE_KEYS or names a liquid the table does not have."""
     for name, case in table["cases"].items():
+        missing = [key for key in CASE_KEYS if key not in case]
+        if missing:
+            raise ConfigError(
+                f"{source}.{name}: missing {', '.join(missing)} (a case sets {', '.join(CASE_KEYS)})"
+            )
         if case["liquid"] not in table["liquids"]:
             raise ConfigError(
-                f"cases.{name}.liquid: {case['liquid']!r} is not in the table's liquids;"
+                f"{source}.{name}.liquid: {case['liquid']!r} is not in the table's liquids;"
                 f" allowed: {', '.join(table['liquids'])}"
             )
     return table

@@ -33,9 +33,19 @@ background_factor: 1.0
 # on the tree of stop 11 alike (not the 1.46 M of docs/performance.md's older timing).
 speed: 5.3e+5
 
+# The probe pairs of the spectra and delays (campaign.py): the paper's (P10, P15), (P10, P20),
+# (P10, P25) of Figs. 8-10 (spacings 0.5, 1.0, 1.5 mm), analysed on the upper interface and,
+# as (P10_low, P15_low), ..., on the lower one; a case may set its own `probe_pairs`.
+probe_pairs: [[P10, P15], [P10, P20], [P10, P25]]
+
 # Table 2. liquid_velocity: the paper gives M, not U_l; U_l = U_g sqrt(rho_g / (rho_l M))
 # (4 digits) is 0.85-0.88 m/s (one liquid flow rate, about 2.7 ml/s), and M, L_c and
 # GLR are computed from it. paper: Table 2's numbers and the Dimotakis velocity of the text.
+# results: the paper's own simulated f0 (and f1, and the corrected value where the paper
+# takes the harmonic: B, C), the experiment's f_exp (Table 3), the delays tau_cc [s] and
+# convective velocities [m/s] of the text for the three probe spacings, case D's mean
+# viscosity over 0 < x < 6 mm (simulated, experiment; Fig. 17). figures: the paper figure
+# each of a run's figures answers (campaign.FIGURE_KINDS; series: Fig. 18's time series).
 cases:
   A:
     pressure: 1.0e+5
@@ -46,6 +56,9 @@ cases:
     coflow_velocity: 10.0
     spacings: [2.0e-5]
     paper: {Re_g: 17.0e+3, We: 125, GLR: 0.4, M: 4.5, U_D: 2.59}
+    results: {f0: 251, f_exp: 524, delays: [283.0e-6, 554.0e-6, 821.0e-6],
+              velocities: [1.77, 1.80, 1.83]}
+    figures: {liquid: 6, csd: 8}
   B:
     pressure: 7.0e+5
     gas_density: 8.43
@@ -55,6 +68,9 @@ cases:
     coflow_velocity: 10.0
     spacings: [2.0e-5]
     paper: {Re_g: 119.0e+3, We: 874, GLR: 2.8, M: 31, U_D: 5.24}
+    results: {f0: 755, f1: 1486, corrected: 1486, f_exp: 1479,
+              delays: [131.0e-6, 230.0e-6, 314.0e-6], velocities: [3.82, 4.34, 4.78]}
+    figures: {liquid: 6, csd: 9}
   C:
     pressure: 11.0e+5
     gas_density: 13.25
@@ -64,6 +80,9 @@ cases:
     coflow_velocity: 10.0
     spacings: [2.0e-5]
     paper: {Re_g: 187.0e+3, We: 1375, GLR: 4.4, M: 49, U_D: 6.25}
+    results: {f0: 958, f1: 1991, corrected: 1991, f_exp: 2153,
+              delays: [73.0e-6, 127.0e-6, 162.0e-6], velocities: [6.88, 7.87, 9.25]}
+    figures: {liquid: 6, csd: 10}
   D:
     pressure: 1.0e+5
     gas_density: 1.20
@@ -73,6 +92,11 @@ cases:
     coflow_velocity: 10.0
     spacings: [2.0e-5]
     paper: {Re_g: 21.2e+3, We: 181, GLR: 0.6, M: 8.2, U_D: 3.28}
+    probe_pairs: [[P0, P5], [P0, P10], [P0, P15]]   # Fig. 13's pairs
+    results: {f_exp: 768, delays: [290.0e-6, 534.0e-6, 791.0e-6],
+              velocities: [1.72, 1.87, 1.97], mean_viscosity: 0.122,
+              mean_viscosity_exp: 0.151}
+    figures: {liquid: 11, csd: 13, closeup: 12}
   E:
     pressure: 11.0e+5
     gas_density: 13.25
@@ -82,6 +106,10 @@ cases:
     coflow_velocity: 10.0
     spacings: [2.0e-5, 1.0e-5]
     paper: {Re_g: 187.0e+3, We: 1269, GLR: 5.5, M: 62, U_D: 6.8}
+    probe_pairs: [[P8, P13], [P8, P18], [P8, P23]]  # Fig. 15's pairs
+    results: {f0: 1320, corrected: 2640, delays: [31.0e-6, 73.0e-6, 108.0e-6],
+              velocities: [15.9, 13.7, 13.9]}  # f0: 1252 at 10 um, 1307 at 20 um
+    figures: {liquid: 14, csd: 15, series: 18}
 
 # Scales of the same scene: spacing_factor multiplies the case's spacings (smoke: only the
 # coarsest); `scene` overrides the paper geometry of the scene's defaults; probes sampled

@@ -8,6 +8,7 @@ from .figures import (
     profile_figure,
     save_figure,
     snapshot_figure,
+    snapshot_series_figure,
 )
 
 __all__ = [
@@ -18,4 +19,5 @@ __all__ = [
     "profile_figure",
     "save_figure",
     "snapshot_figure",
+    "snapshot_series_figure",
 ]

@@ -29,6 +29,7 @@ __all__ = [
     "profile_figure",
     "save_figure",
     "snapshot_figure",
+    "snapshot_series_figure",
 ]
 
 logger = logging.getLogger(__name__)
@@ -57,34 +58,93 @@ def save_figure(fig: Figure, base: str | os.PathLike[str]) -> tuple[Path, Path]:
     return paths[0], paths[1]
 
 
+def _particles(
+    fields: Mapping[str, np.ndarray], color: str, window: Sequence[float] | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Positions [mm] and colour values of the particles inside ``window`` (x0, x1, y0, y1
+    in m; all without one); the magnitude of a vector field."""
+    if color not in fields:
+        raise ValueError(f"no field {color!r} to colour by (fields: {', '.join(fields)})")
+    position = np.asarray(fields["position"], dtype=np.float64)
+    values = np.asarray(fields[color], dtype=np.float64)
+    if values.ndim == 2:
+        values = np.hypot(values[:, 0], values[:, 1])
+    if window is not None:
+        x0, x1, y0, y1 = window
+        if not (x0 < x1 and y0 < y1):
+            raise ValueError(f"window {list(window)}: expected X0 < X1 and Y0 < Y1")
+        keep = (position[:, 0] >= x0) & (position[:, 0] <= x1)
+        keep &= (position[:, 1] >= y0) & (position[:, 1] <= y1)
+        position, values = position[keep], values[keep]
+    return position * MM, values
+
+
+def _draw_particles(fig: Figure, ax, position: np.ndarray, values: np.ndarray, color: str,
+                    *, legend: bool = True, norm: tuple[float, float] | None = None) -> None:
+    """Scatter the particles on ``ax``: one colour per phase, or a field with its colour bar."""
+    size = float(np.clip(4e4 / max(len(position), 1), 0.05, 10.0))
+    if color == "phase":
+        for phase in np.unique(values):
+            pick = values == phase
+            ax.scatter(*position[pick].T, s=size, lw=0, color=f"C{int(phase) % 10}",
+                       label=f"phase {phase:g}")  # fmt: skip
+        if legend:
+            ax.legend(loc="upper right", markerscale=max(1.0, 4.0 / size))
+    else:
+        vmin, vmax = norm if norm is not None else (None, None)
+        dots = ax.scatter(*position.T, c=values, s=size, lw=0, cmap="viridis", vmin=vmin,
+                          vmax=vmax)  # fmt: skip
+        if legend:
+            fig.colorbar(dots, ax=ax, label=color)
+    ax.set(aspect="equal", xlabel="x [mm]", ylabel="y [mm]")
+
+
 def snapshot_figure(
     fields: Mapping[str, np.ndarray],
     base: str | os.PathLike[str],
     *,
     color: str = "phase",
     title: str | None = None,
+    window: Sequence[float] | None = None,
 ) -> tuple[Path, Path]:
     """Particles at their positions, coloured by phase (one colour per phase, with a legend)
-    or by any field (colour bar; the magnitude of a vector field)."""
-    if color not in fields:
-        raise ValueError(f"no field {color!r} to colour by (fields: {', '.join(fields)})")
-    position = np.asarray(fields["position"]) * MM
-    values = np.asarray(fields[color], dtype=np.float64)
-    if values.ndim == 2:
-        values = np.hypot(values[:, 0], values[:, 1])
-    size = float(np.clip(4e4 / max(len(position), 1), 0.05, 10.0))
+    or by any field (colour bar; the magnitude of a vector field); only those inside
+    ``window`` (x0, x1, y0, y1 in m) where given, as the paper's close-up of Fig. 12."""
+    position, values = _particles(fields, color, window)
     extent = np.ptp(position, axis=0) if len(position) else np.ones(2)
     aspect = extent[1] / extent[0] if extent[0] > 0 else 1.0
     fig, (ax,) = _figure(height=float(np.clip(5.0 * aspect + 1.2, 2.4, 9.0)))
-    if color == "phase":
-        for phase in np.unique(values):
-            pick = values == phase
-            ax.scatter(*position[pick].T, s=size, lw=0, label=f"phase {phase:g}")
-        ax.legend(loc="upper right", markerscale=max(1.0, 4.0 / size))
-    else:
-        dots = ax.scatter(*position.T, c=values, s=size, lw=0, cmap="viridis")
-        fig.colorbar(dots, ax=ax, label=color)
-    ax.set(aspect="equal", xlabel="x [mm]", ylabel="y [mm]", title=title or "")
+    _draw_particles(fig, ax, position, values, color)
+    ax.set(title=title or "")
+    return save_figure(fig, base)
+
+
+def snapshot_series_figure(
+    frames: Sequence[tuple[float, Mapping[str, np.ndarray]]],
+    base: str | os.PathLike[str],
+    *,
+    color: str = "phase",
+    window: Sequence[float] | None = None,
+    columns: int = 4,
+) -> tuple[Path, Path]:
+    """(time, fields) frames left to right, then top to bottom, one panel each, titled with
+    its time (as the paper's Fig. 18, a sequence 100 us apart near the nozzle exit); a field
+    is drawn on the colour range of all frames."""
+    if not frames:
+        raise ValueError("no snapshots to draw")
+    drawn = [(t, *_particles(fields, color, window)) for t, fields in frames]
+    norm = None
+    if color != "phase":
+        every = np.concatenate([v for _, _, v in drawn])
+        norm = (float(every.min()), float(every.max())) if every.size else None
+    columns = max(1, min(columns, len(drawn)))
+    rows = -(-len(drawn) // columns)
+    fig = Figure(figsize=(3.2 * columns, 2.8 * rows), layout="constrained")
+    FigureCanvasAgg(fig)
+    for k, (t, position, values) in enumerate(drawn):
+        ax = fig.add_subplot(rows, columns, k + 1)
+        _draw_particles(fig, ax, position, values, color, legend=False, norm=norm)
+        ax.set_title(f"t = {t * MS:.4g} ms", fontsize=9)
     return save_figure(fig, base)
 
 
