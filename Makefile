@@ -4,7 +4,7 @@ VENV ?= .venv
 SCALE ?= demo
 BIN := $(VENV)/bin
 
-.PHONY: venv demo scenes test lint verify verify-claimed bench bench-peer bench-curve stability clean
+.PHONY: venv demo scenes test lint verify verify-campaign verify-claimed bench bench-peer bench-curve stability clean
 
 $(BIN)/jetsph: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -14,9 +14,9 @@ $(BIN)/jetsph: pyproject.toml
 
 venv: $(BIN)/jetsph
 
-demo: venv            ## the default campaign (snakemake --cores 2) and its HTML report
-	$(BIN)/snakemake --cores 2
-	$(BIN)/snakemake --report results/report.html
+demo: venv            ## the paper campaign (snakemake --cores 2: cases A-E) and its HTML report; SCALE=smoke for the CI one
+	$(BIN)/snakemake --cores 2 --config scale=$(SCALE)
+	$(BIN)/snakemake --config scale=$(SCALE) --report results/report.html
 
 scenes: venv          ## run every built-in scene at its default config into results/scenes
 	for scene in poiseuille couette taylor_green hydrostatic static_droplet square_droplet shear_layer stratified_layer liquid_sheet open_channel separated_layers atomizer; do $(BIN)/jetsph run $$scene || exit 1; done
@@ -28,6 +28,10 @@ test: venv            ## lint and the test suite
 
 verify: venv          ## the verification suite over the full resolution ladders
 	$(BIN)/jetsph verify --csv results/verification.csv
+
+verify-campaign: venv ## the verification ladder as a campaign: charts of accuracy against cost
+	$(BIN)/snakemake --cores 2 --configfile config/config.yaml config/verification.yaml --config scale=$(SCALE)
+	$(BIN)/snakemake --configfile config/config.yaml config/verification.yaml --config scale=$(SCALE) --report results/verification/report.html
 
 verify-claimed: venv  ## the claimed rungs the test suite leaves out (pytest's slow tier)
 	$(BIN)/python -m pytest -q -s -m slow tests/test_verification.py

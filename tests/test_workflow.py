@@ -65,8 +65,17 @@ def job_count(output: str, rule: str) -> int:
     return 0
 
 
-def small_config(cases: dict, scale: str = "smoke") -> dict:
+def verification_config() -> dict:
+    """config.yaml with config/verification.yaml over it: the verification campaign alone
+    (the paper campaign is the default)."""
     config = yaml.safe_load(yaml.safe_dump(CONFIG))
+    config["campaigns"]["verification"]["enabled"] = True
+    config["campaigns"]["paper"]["enabled"] = False
+    return config
+
+
+def small_config(cases: dict, scale: str = "smoke") -> dict:
+    config = verification_config()
     config["scale"] = scale
     config["campaigns"]["verification"]["cases"] = cases
     return config
@@ -116,8 +125,21 @@ def test_lint_clean(tmp_path):
     assert "Congratulations" in proc.stdout + proc.stderr
 
 
+def test_verification_overlay_switches_the_verification_campaign_on_and_the_paper_off():
+    overlay = yaml.safe_load((ROOT / "config" / "verification.yaml").read_text())
+    assert overlay == {
+        "campaigns": {"paper": {"enabled": False}, "verification": {"enabled": True}}
+    }
+    assert (
+        CONFIG["campaigns"]["paper"]["enabled"]
+        and not CONFIG["campaigns"]["verification"]["enabled"]
+    )
+
+
 def test_dry_run_full_scale_has_every_rung(tmp_path):
-    out = snakemake(copy_workflow(tmp_path), "-n", "--config", "scale=full").stdout
+    out = snakemake(
+        copy_workflow(tmp_path, verification_config()), "-n", "--config", "scale=full"
+    ).stdout
     assert job_count(out, "simulate_verification") == sum(len(c["full"]) for c in CASES.values())
     assert job_count(out, "figure_case") == len(CASES)
     for rule in ("resolve_run", "analyse_case", "figure_summary", "tables"):
@@ -143,6 +165,7 @@ def test_slurm_profile_renders_mpi_submissions(tmp_path):
         assert "slurm_account=YOUR_ACCOUNT" in block and "slurm_partition=YOUR_PARTITION" in block
         assert " 4 'auto' > " in block  # run_scene ... RANKS MPI: launched as srun -n 4
     # One rank: no MPI resource (the plugin submits a plain --ntasks=1 job).
+    (wf / "config" / "config.yaml").write_text(yaml.safe_dump(verification_config()))
     out = snakemake(wf, "--profile", "workflow/profiles/slurm", "--dry-run").stdout
     sim = [b for b in out.split("\n\n") if "rule simulate_verification:" in b]
     assert len(sim) == sum(len(c["demo"]) for c in CASES.values())
@@ -187,7 +210,7 @@ def test_launcher_runs_one_rank_directly_and_more_through_mpi(tmp_path):
     ids=["bad-scale", "unknown-case", "bad-resolution", "verification-on-ranks"],
 )
 def test_config_errors_are_clear(tmp_path, edit, message):
-    config = yaml.safe_load(yaml.safe_dump(CONFIG))
+    config = verification_config()
     edit(config)
     proc = snakemake(copy_workflow(tmp_path, config), "-n", check=False)
     assert proc.returncode != 0

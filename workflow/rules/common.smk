@@ -147,6 +147,14 @@ RUN_RESOURCES = {
 }
 
 
+def scene_runtime(wildcards):
+    """Minutes a scene run's cluster job asks for: a paper run's from its estimated cost,
+    another scene run's the profile's default hour."""
+    if CAMPAIGNS[wildcards.campaign]["type"] == "paper":
+        return paper_walltime(wildcards)
+    return 60
+
+
 def stability_points(campaign):
     """The points of a stability campaign at this scale (jetsph.stability.campaign_points)."""
     from jetsph.stability import campaign_points

@@ -69,6 +69,19 @@ def paper_run_block(wildcards):
     }
 
 
+@functools.cache
+def _paper_walltime(campaign, case, resolution):
+    block = CAMPAIGNS[campaign]
+    run = paper_runs(campaign)[(case, resolution)]
+    end = paper_campaign.run_config(run, "x", block.get("set"), 1)["time"]["end"]
+    return paper_campaign.walltime_minutes(run, end, block["ranks"], block["threads"])
+
+
+def paper_walltime(wildcards):
+    """Minutes of a paper run's cluster job, from its estimated cost (campaign.walltime_minutes)."""
+    return _paper_walltime(wildcards.campaign, wildcards.case, wildcards.resolution)
+
+
 def paper_keys(campaign, case=None):
     """(case, resolution) of every run of the campaign (or of one case), coarsest first."""
     keys = [k for k in paper_runs(campaign) if case is None or k[0] == case]
@@ -367,7 +380,7 @@ rule paper_domain:
             labels={"figure": "domain", "paper": "Fig. 5"},
         ),
     params:
-        scratch="results/{campaign}/figures/domain",
+        scratch="results/{campaign}/analysis/domain",
     log:
         log_path("figures", "{campaign}/fig05_domain"),
     shell:
@@ -389,7 +402,7 @@ rule paper_cross_curve:
         ),
     params:
         cross=lambda wc: paper_runs(wc.campaign)[paper_cross_runs(wc.campaign)[0]].liquid["cross"],
-        scratch="results/{campaign}/figures/cross",
+        scratch="results/{campaign}/analysis/cross_curve",
     log:
         log_path("figures", "{campaign}/fig02_cross_curve"),
     shell:

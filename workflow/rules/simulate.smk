@@ -40,6 +40,7 @@ rule simulate_scene:
     threads: run_threads
     resources:
         **RUN_RESOURCES,
+        runtime=scene_runtime,
     shell:
         "workflow/scripts/run_scene {input} {params.directory} {output}"
         " {resources.tasks} '{resources.mpi}' > {log} 2>&1"

@@ -21,8 +21,12 @@ for (case, resolution), path in zip(sm.params.cross_runs, sm.input.profiles, str
     profiles[f"{case}, {resolution} um ({int(p['count'].sum())} samples)"] = (p["x"], p["mean"])
 base = Path(sm.output.viscosity).with_suffix("")
 if profiles:
-    profile_figure(profiles, base, ylabel="viscosity [Pa s]",
-                   title="liquid in |y| < D_l/2, later half of each run (paper: D 0.122 Pa s)")  # fmt: skip
+    profile_figure(
+        profiles,
+        base,
+        ylabel="viscosity [Pa s]",
+        title="liquid in |y| < D_l/2, later half of each run (paper: D 0.122 Pa s)",
+    )
 else:  # no Cross liquid among the runs: an empty chart that says so
     fig = Figure(figsize=(6.4, 3.6))
     FigureCanvasAgg(fig)
@@ -46,14 +50,24 @@ for r, (column, ylabel) in enumerate(observables):
             shown += 1
             ax.semilogx(rows[cost], rows[column], "o-", color=f"C{k}", label=case)
             for _, row in rows.iterrows():
-                ax.annotate(f"{row['spacing_um']} um, {row['wall_s']:.0f} s wall",
-                            (row[cost], row[column]), textcoords="offset points",
-                            xytext=(4, 4), fontsize=7)  # fmt: skip
+                ax.annotate(
+                    f"{row['spacing_um']} um, {row['wall_s']:.0f} s wall",
+                    (row[cost], row[column]),
+                    textcoords="offset points",
+                    xytext=(4, 4),
+                    fontsize=7,
+                )
         if shown:
             ax.legend(fontsize=7)
         else:
-            ax.text(0.5, 0.5, f"no run with a {column} (see the tables)", ha="center",
-                    transform=ax.transAxes, fontsize=8)  # fmt: skip
+            ax.text(
+                0.5,
+                0.5,
+                f"no run with a {column} (see the tables)",
+                ha="center",
+                transform=ax.transAxes,
+                fontsize=8,
+            )
         ax.set(xlabel=xlabel, ylabel=ylabel)
         ax.grid(True, which="both", alpha=0.3)
 fig.suptitle("the paper's observables against the cost of each run", fontsize=10)

@@ -21,8 +21,10 @@ log = log_to(snakemake)  # noqa: F821 (the object Snakemake gives a script)
 sm = snakemake  # noqa: F821
 block, scale = dict(sm.params.block), sm.params.scale
 table = campaign.campaign_table(block)
-runs = {(r.name, str(campaign.resolution(r.spacing))): r
-        for r in campaign.campaign_runs(block, scale, table)}  # fmt: skip
+runs = {
+    (r.name, str(campaign.resolution(r.spacing))): r
+    for r in campaign.campaign_runs(block, scale, table)
+}
 keys = [tuple(k) for k in sm.params.runs]
 analysis = {k: Path(p).parent for k, p in zip(keys, sm.input.spectra, strict=True)}
 done = dict(zip(keys, sm.input.done, strict=True))
@@ -51,10 +53,17 @@ def frequency(key):
     s = spectra(key)
     found = s["f0"].dropna()
     f1 = s["f1"].dropna()
-    verdict = (f"{len(found)} of {len(s)} pairs with a clear peak" if len(found)
-               else f"no clear peak in any of the {len(s)} pairs ({s['reason'].iloc[0]})")  # fmt: skip
-    return (float(found.median()) if len(found) else None,
-            float(f1.median()) if len(f1) else None, verdict)  # fmt: skip
+    verdict = (
+        f"{len(found)} of {len(s)} pairs with a clear peak"
+        if len(found)
+        else f"no clear peak in any of the {len(s)} pairs"
+        f" ({s['reason'].iloc[0].removeprefix('no clear peak: ')})"
+    )
+    return (
+        float(found.median()) if len(found) else None,
+        float(f1.median()) if len(f1) else None,
+        verdict,
+    )
 
 
 def mean_velocity(key):
@@ -68,22 +77,35 @@ def run_cost(key):
     profile = json.loads((directory / "run_profile.json").read_text())
     with h5py.File(latest_checkpoint(directory), "r") as f:
         steps, t_end = int(f.attrs["step"]), float(f.attrs["time"])
-    measured = dict(line.split(" ", 1) for line in Path(done[key]).read_text().splitlines()
-                    if line and not line.startswith("finished"))  # fmt: skip
+    measured = dict(
+        line.split(" ", 1)
+        for line in Path(done[key]).read_text().splitlines()
+        if line and not line.startswith("finished")
+    )
     return {
-        "particles": int(profile["fluid_particles"]), "steps": steps,
-        "particle_steps": int(profile["fluid_particles"]) * steps, "t_end_s": t_end,
-        "wall_s": float(measured.get("wall_s", "nan")), "cpu_s": float(measured.get("cpu_s", "nan")),
+        "particles": int(profile["fluid_particles"]),
+        "steps": steps,
+        "particle_steps": int(profile["fluid_particles"]) * steps,
+        "t_end_s": t_end,
+        "wall_s": float(measured.get("wall_s", "nan")),
+        "cpu_s": float(measured.get("cpu_s", "nan")),
         "continued": measured.get("restarted", "0") != "0",
-    }  # fmt: skip
+    }
 
 
 # Table 2: derived numbers beside the paper's, per case (the inputs do not depend on dx).
 rows = []
 for case in cases:
     for quantity, computed, paper in info_rows(runs[finest[case]]):
-        rows.append({"case": case, "quantity": quantity, "ours": computed, "paper": paper,
-                     "deviation_%": deviation(computed, paper)})  # fmt: skip
+        rows.append(
+            {
+                "case": case,
+                "quantity": quantity,
+                "ours": computed,
+                "paper": paper,
+                "deviation_%": deviation(computed, paper),
+            }
+        )
 tables = {"table2": pd.DataFrame(rows)}
 
 # Table 3: the finest run of each case.
@@ -93,9 +115,17 @@ for case in cases:
     f0, f1, verdict = frequency(key)
     results = runs[key].entry.get("results", {})
     simulated[case], experiment[case] = f0, results.get("f_exp")
-    extra.append({"case": case, "spacing_um": int(key[1]), "f1": f1, "verdict": verdict,
-                  "paper_simulated": results.get("f0"), "paper_corrected": results.get("corrected"),
-                  "deviation_from_paper_simulated_%": deviation(f0, results.get("f0"))})  # fmt: skip
+    extra.append(
+        {
+            "case": case,
+            "spacing_um": int(key[1]),
+            "f1": f1,
+            "verdict": verdict,
+            "paper_simulated": results.get("f0"),
+            "paper_corrected": results.get("corrected"),
+            "deviation_from_paper_simulated_%": deviation(f0, results.get("f0")),
+        }
+    )
 t3 = table3(simulated, experiment).reset_index()
 tables["table3"] = t3.merge(pd.DataFrame(extra), on="case")
 
@@ -109,16 +139,23 @@ for case in cases:
     for k, row in d.iterrows():
         j = k % n_upper if n_upper else 0
         paper_delays, paper_v = results.get("delays") or [], results.get("velocities") or []
-        rows.append({
-            "case": case, "spacing_um": int(key[1]), "pair": row["pair"],
-            "interface": "upper" if k < n_upper else "lower", "probe_spacing_m": row["spacing"],
-            "delay_s": row["delay"], "velocity": row["velocity"],
-            "correlation": row["correlation"], "reason": row["reason"],
-            "dimotakis": row.get("dimotakis_velocity"),
-            "paper_delay_s": paper_delays[j] if j < len(paper_delays) else None,
-            "paper_velocity": paper_v[j] if j < len(paper_v) else None,
-            "paper_dimotakis": runs[key].entry.get("paper", {}).get("U_D"),
-        })  # fmt: skip
+        rows.append(
+            {
+                "case": case,
+                "spacing_um": int(key[1]),
+                "pair": row["pair"],
+                "interface": "upper" if k < n_upper else "lower",
+                "probe_spacing_m": row["spacing"],
+                "delay_s": row["delay"],
+                "velocity": row["velocity"],
+                "correlation": row["correlation"],
+                "reason": row["reason"],
+                "dimotakis": row.get("dimotakis_velocity"),
+                "paper_delay_s": paper_delays[j] if j < len(paper_delays) else None,
+                "paper_velocity": paper_v[j] if j < len(paper_v) else None,
+                "paper_dimotakis": runs[key].entry.get("paper", {}).get("U_D"),
+            }
+        )
 tables["velocities"] = pd.DataFrame(rows)
 
 # Mean viscosity of a Cross liquid over 0 < x < 6 mm (count-weighted over the bins: the
@@ -130,17 +167,35 @@ for path in sm.input.profiles:
     n = int(p["count"].sum())
     mean = float((p["mean"].fillna(0.0) * p["count"]).sum() / n) if n else None
     results = runs[key].entry.get("results", {})
-    rows.append({
-        "case": key[0], "spacing_um": int(key[1]), "mean_viscosity": mean, "samples": n,
-        "note": "" if n else "no liquid in the band over 0 < x < 6 mm (the jet has not got there)",
-        "paper": results.get("mean_viscosity"), "experiment": results.get("mean_viscosity_exp"),
-        "deviation_paper_%": deviation(mean, results.get("mean_viscosity")),
-        "deviation_experiment_%": deviation(mean, results.get("mean_viscosity_exp")),
-    })  # fmt: skip
+    rows.append(
+        {
+            "case": key[0],
+            "spacing_um": int(key[1]),
+            "mean_viscosity": mean,
+            "samples": n,
+            "note": ""
+            if n
+            else "no liquid in the band over 0 < x < 6 mm (the jet has not got there)",
+            "paper": results.get("mean_viscosity"),
+            "experiment": results.get("mean_viscosity_exp"),
+            "deviation_paper_%": deviation(mean, results.get("mean_viscosity")),
+            "deviation_experiment_%": deviation(mean, results.get("mean_viscosity_exp")),
+        }
+    )
 tables["viscosity"] = pd.DataFrame(
-    rows, columns=["case", "spacing_um", "mean_viscosity", "samples", "note", "paper",
-                   "experiment", "deviation_paper_%", "deviation_experiment_%"],
-)  # fmt: skip
+    rows,
+    columns=[
+        "case",
+        "spacing_um",
+        "mean_viscosity",
+        "samples",
+        "note",
+        "paper",
+        "experiment",
+        "deviation_paper_%",
+        "deviation_experiment_%",
+    ],
+)
 
 # Convergence: each case with two spacings, finest against the next coarser.
 frames = []
@@ -159,9 +214,17 @@ for key in keys:
     f0, _, verdict = frequency(key)
     cost = run_cost(key)
     reference = results.get("f0") or (0.5 * results["f_exp"] if results.get("f_exp") else None)
-    rows.append({"case": key[0], "spacing_um": int(key[1]), **cost, "f0": f0,
-                 "mean_velocity": mean_velocity(key), "spectra": verdict,
-                 "paper_periods_recorded": cost["t_end_s"] * reference if reference else None})  # fmt: skip
+    rows.append(
+        {
+            "case": key[0],
+            "spacing_um": int(key[1]),
+            **cost,
+            "f0": f0,
+            "mean_velocity": mean_velocity(key),
+            "spectra": verdict,
+            "paper_periods_recorded": cost["t_end_s"] * reference if reference else None,
+        }
+    )
 tables["runs"] = pd.DataFrame(rows)
 
 CAPTIONS = {
@@ -180,7 +243,10 @@ CAPTIONS = {
 html = [f"<h1>The paper campaign at scale {scale}</h1>"]
 for name, frame in tables.items():
     frame.to_csv(sm.output[name], index=False)
-    html += [f"<h2>{name}</h2>", f"<p>{CAPTIONS[name]}</p>",
-             frame.to_html(index=False, na_rep="-", float_format=lambda v: f"{v:.4g}")]  # fmt: skip
+    html += [
+        f"<h2>{name}</h2>",
+        f"<p>{CAPTIONS[name]}</p>",
+        frame.to_html(index=False, na_rep="-", float_format=lambda v: f"{v:.4g}"),
+    ]
     log.info("%s:\n%s", name, frame.to_string(index=False))
 Path(sm.output.html).write_text("\n".join(html) + "\n", encoding="utf-8")

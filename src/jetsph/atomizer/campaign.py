@@ -45,7 +45,8 @@ def campaign_table(block: Mapping[str, Any], table: Mapping | None = None) -> di
     for name in block.get("skip") or ():
         if name not in table["cases"]:
             raise ConfigError(
-                f"campaigns.paper.skip: {name!r} is not a case; allowed: {', '.join(table['cases'])}"
+                f"campaigns.paper.skip: {name!r} is not a case;"
+                f" allowed: {', '.join(table['cases'])}"
             )
     check_table(table, source="campaigns.paper.atomizer_cases")
     return table
@@ -141,3 +142,20 @@ def viscosity_band(run: Case) -> dict[str, float]:
         "x_lo": VISCOSITY_RANGE[0],
         "x_hi": min(VISCOSITY_RANGE[1], g.x_out),
     }
+
+
+# The walltime a cluster job asks for: the estimated core-hours (Case.estimate, the measured
+# speed of one thread) spread over ranks x threads at PARALLEL_EFFICIENCY, times a margin,
+# plus the start-up (numba compilation, reading the layout). The halo exchange's share is
+# in the efficiency (docs/parallel.md measures it; 0.7 is a round lower bound, not a model).
+PARALLEL_EFFICIENCY = 0.7
+WALLTIME_MARGIN = 1.5
+STARTUP_MINUTES = 10
+
+
+def walltime_minutes(run: Case, end: float, ranks: int, threads: int) -> int:
+    """Minutes of a run's cluster job (see PARALLEL_EFFICIENCY)."""
+    hours = run.estimate(end)[3]
+    cores = ranks * threads
+    efficiency = 1.0 if cores == 1 else PARALLEL_EFFICIENCY
+    return math.ceil(WALLTIME_MARGIN * 60.0 * hours / (cores * efficiency)) + STARTUP_MINUTES

@@ -50,7 +50,8 @@ def check_table(table: dict, source: str = "cases") -> dict:
         missing = [key for key in CASE_KEYS if key not in case]
         if missing:
             raise ConfigError(
-                f"{source}.{name}: missing {', '.join(missing)} (a case sets {', '.join(CASE_KEYS)})"
+                f"{source}.{name}: missing {', '.join(missing)}"
+                f" (a case sets {', '.join(CASE_KEYS)})"
             )
         if case["liquid"] not in table["liquids"]:
             raise ConfigError(
@@ -172,6 +173,13 @@ class Case:
         )  # fmt: skip
         return control.dt(self.gas_peak, 0.0)
 
+    def estimate(self, end: float | None = None) -> tuple[int, float, int, float]:
+        """(particles, first time step, steps, core-hours) of a run to ``end`` (default the
+        scale's) at the table's measured `speed` (particle-steps per second, one thread)."""
+        n, dt = self.particles(), self.time_step()
+        steps = math.ceil((end or self.table["scales"][self.scale]["end"]) / dt)
+        return n, dt, steps, n * steps / self.table["speed"] / 3600.0
+
     def particles(self) -> int:
         """Particles of the layout (fluid, buffers, walls); above COUNT_LIMIT estimated as
         4 x the count at twice the spacing."""
@@ -236,9 +244,7 @@ def info_text(name: str, scale: str = "demo", table: Mapping | None = None) -> s
     lines.append(f"{'spacing':>10s} {'particles':>11s} {'dt':>10s} {'steps':>10s} "
                  f"{'cost':>12s}")  # fmt: skip
     for run in runs:
-        n, dt = run.particles(), run.time_step()
-        steps = math.ceil(table["scales"][scale]["end"] / dt)
-        hours = n * steps / speed / 3600.0
+        n, dt, steps, hours = run.estimate()
         lines.append(f"{run.spacing:10.3g} {n:11d} {dt:10.3g} {steps:10d} {hours:9.3g} h")
     return "\n".join(lines)
 

@@ -79,8 +79,16 @@ def _particles(
     return position * MM, values
 
 
-def _draw_particles(fig: Figure, ax, position: np.ndarray, values: np.ndarray, color: str,
-                    *, legend: bool = True, norm: tuple[float, float] | None = None) -> None:
+def _draw_particles(
+    fig: Figure,
+    ax,
+    position: np.ndarray,
+    values: np.ndarray,
+    color: str,
+    *,
+    legend: bool = True,
+    norm: tuple[float, float] | None = None,
+) -> None:
     """Scatter the particles on ``ax``: one colour per phase, or a field with its colour bar."""
     size = float(np.clip(4e4 / max(len(position), 1), 0.05, 10.0))
     if color == "phase":

@@ -1,0 +1,204 @@
+"""The paper campaign (config campaigns.paper, type paper; jetsph.atomizer.campaign): the runs
+it expands the case table into, its config errors, the dry runs at demo and full scale and on
+the SLURM profile, and the smoke chain end to end (runs, analyses, tables, figures, report)
+with a new case F that reruns nothing else."""
+
+from __future__ import annotations
+
+import time
+
+import pandas as pd
+import pytest
+import yaml
+
+from jetsph.atomizer import campaign
+from jetsph.config import ConfigError
+
+BLOCK = {"spacings": {"smoke": "coarsest", "demo": "all", "full": "all"}}
+F = {"pressure": 1.1e6, "gas_density": 13.25, "gas_velocity": 80.0, "liquid": "L1",
+     "liquid_velocity": 0.8634, "coflow_velocity": 10.0, "spacings": [2.0e-5]}  # fmt: skip
+
+
+def keys(block: dict, scale: str) -> list[tuple[str, int]]:
+    table = campaign.campaign_table(block)
+    return [
+        (r.name, campaign.resolution(r.spacing))
+        for r in campaign.campaign_runs(block, scale, table)
+    ]
+
+
+def test_every_case_of_the_table_runs_and_e_at_both_spacings():
+    table = campaign.campaign_table({})
+    assert list(table["cases"]) == ["A", "B", "C", "D", "E"]
+    full = keys(BLOCK, "full")
+    print(f"\nfull: {full}\nsmoke: {keys(BLOCK, 'smoke')}")
+    assert full == [("A", 20), ("B", 20), ("C", 20), ("D", 20), ("E", 20), ("E", 10)]
+    assert [k[0] for k in keys(BLOCK, "smoke")] == ["A", "B", "C", "D", "E"]
+    demo = keys(BLOCK, "demo")
+    assert [k[0] for k in demo] == ["A", "B", "C", "D", "E", "E"] and demo[-1][1] < demo[-2][1]
+
+
+def test_a_case_added_in_config_joins_and_a_known_one_is_overlaid():
+    block = {**BLOCK, "atomizer_cases": {"F": F, "E": {"gas_velocity": 60.0}}, "skip": ["B"]}
+    table = campaign.campaign_table(block)
+    assert table["cases"]["E"]["gas_velocity"] == 60.0
+    assert table["cases"]["E"]["liquid"] == "L2"  # the rest of E kept
+    assert [k[0] for k in keys(block, "smoke")] == ["A", "C", "D", "E", "F"]
+    f_run = campaign.campaign_runs(block, "smoke", table)[-1]
+    assert campaign.probe_pairs(f_run)[0] == ("P10", "P15")  # the table's default pairs
+    assert campaign.probe_pairs(f_run)[3] == ("P10_low", "P15_low")
+    assert campaign.figures(f_run) == {"liquid": 6, "csd": 8}
+
+
+def test_the_case_table_carries_the_papers_pairs_figures_and_results():
+    runs = {r.name: r for r in campaign.campaign_runs(BLOCK, "smoke", campaign.campaign_table({}))}
+    assert campaign.probe_pairs(runs["E"])[:3] == [("P8", "P13"), ("P8", "P18"), ("P8", "P23")]
+    assert campaign.figures(runs["E"]) == {"liquid": 14, "csd": 15, "closeup": 12, "series": 18}
+    assert campaign.figures(runs["A"]) == {"liquid": 6, "csd": 8}
+    assert runs["D"].entry["results"]["mean_viscosity"] == 0.122
+    assert campaign.dimotakis_inputs(runs["A"]) == (1233.0, 0.8574, 1.20, 58.3)
+    assert campaign.is_cross(runs["D"]) and not campaign.is_cross(runs["C"])
+
+
+@pytest.mark.parametrize(
+    ("block", "message"),
+    [
+        ({"atomizer_cases": {"F": {"liquid": "L1"}}}, "campaigns.paper.atomizer_cases.F: missing"),
+        ({"atomizer_cases": {"F": {**F, "liquid": "L9"}}}, "F.liquid: 'L9' is not in the table"),
+        ({"skip": ["Z"]}, "campaigns.paper.skip: 'Z' is not a case"),
+        ({"spacings": {"demo": "finest"}}, "campaigns.paper.spacings.demo: 'finest'; allowed"),
+        ({"atomizer_cases": {"F": {**F, "spacings": [1.0e-7]}}}, "not a whole number of micro"),
+    ],
+    ids=["missing-key", "unknown-liquid", "unknown-skip", "bad-spacings", "spacing-not-um"],
+)
+def test_bad_campaign_blocks_fail_with_the_field(block, message):
+    with pytest.raises(ConfigError, match=message.replace("(", r"\(")):
+        keys(block, "demo")
+
+
+def test_walltime_follows_the_cost_estimate():
+    run = campaign.campaign_runs(BLOCK, "full", campaign.campaign_table({}))[-1]  # E at 10 um
+    one = campaign.walltime_minutes(run, 1e-3, 1, 1)
+    many = campaign.walltime_minutes(run, 1e-3, 16, 4)
+    hours = run.estimate(1e-3)[3]
+    print(f"\nE 10 um, 1 ms: {hours:.3g} core-hours, {one} min on 1 core, {many} min on 64")
+    assert one == pytest.approx(1.5 * 60 * hours + 10, abs=1)
+    assert many < one / 40
+
+
+# --- the workflow ------------------------------------------------------------------------
+
+pytest.importorskip("snakemake", reason="the workflow extra: pip install -e '.[workflow]'")
+
+from test_workflow import CONFIG, copy_workflow, job_count, snakemake  # noqa: E402
+
+
+def paper_config(scale: str = "smoke", **paper) -> dict:
+    config = yaml.safe_load(yaml.safe_dump(CONFIG))
+    config["scale"] = scale
+    config["campaigns"]["paper"].update(paper)
+    return config
+
+
+@pytest.mark.parametrize("scale", ["demo", "full"])
+def test_dry_run_lists_every_paper_job(tmp_path, scale):
+    out = snakemake(copy_workflow(tmp_path, paper_config(scale)), "-n").stdout
+    runs = keys(CONFIG["campaigns"]["paper"], scale)
+    cross = [k for k in runs if k[0] in ("D", "E")]
+    counts = {rule: job_count(out, rule) for rule in (
+        "resolve_run", "simulate_scene", "paper_spectra", "paper_delays", "paper_csd",
+        "paper_liquid", "paper_profile", "paper_closeup", "paper_series", "paper_convergence",
+        "paper_tables", "paper_figures", "paper_domain", "paper_cross_curve")}  # fmt: skip
+    print(f"\n{scale}: {len(runs)} runs {runs}: {counts}")
+    assert counts["simulate_scene"] == counts["resolve_run"] == len(runs) == 6
+    for rule in ("paper_spectra", "paper_delays", "paper_csd", "paper_liquid"):
+        assert counts[rule] == len(runs), rule
+    assert counts["paper_profile"] == len(cross) and counts["paper_closeup"] == 2 * len(cross)
+    assert counts["paper_series"] == 2 and counts["paper_convergence"] == 1  # E
+    for rule in ("paper_tables", "paper_figures", "paper_domain", "paper_cross_curve"):
+        assert counts[rule] == 1, rule
+    assert job_count(out, "simulate_verification") == 0  # its own target now
+    for name in ("fig06_liquid_A", "fig08_csd_A", "fig13_csd_D", "fig12_viscosity_D",
+                 "fig15_csd_E", "fig18_series_E", "fig17_viscosity", "fig05_domain",
+                 "fig02_cross_curve", "tables/table3.csv", "tables/velocities.csv"):  # fmt: skip
+        assert name in out, name
+
+
+def test_slurm_profile_gives_paper_runs_ranks_threads_and_a_walltime(tmp_path):
+    config = paper_config("full", ranks=8, threads=2)
+    out = snakemake(
+        copy_workflow(tmp_path, config), "--profile", "workflow/profiles/slurm", "--dry-run"
+    ).stdout
+    sim = [b for b in out.split("\n\n") if "rule simulate_scene:" in b]
+    assert len(sim) == 6
+    table = campaign.campaign_table(config["campaigns"]["paper"])
+    for run in campaign.campaign_runs(config["campaigns"]["paper"], "full", table):
+        name = f"runs/{run.name}/n{campaign.resolution(run.spacing)}/"
+        (block,) = [b for b in sim if name in b]
+        minutes = campaign.walltime_minutes(run, 4.5e-2, 8, 2)
+        print(f"\n{name}: {minutes} min")
+        assert "tasks=8" in block and "cpus_per_task=2" in block and "mpi=auto" in block
+        assert f"runtime={minutes}" in block and " 8 'auto' > " in block
+
+
+def test_smoke_paper_chain_end_to_end_and_a_new_case_reruns_nothing_else(tmp_path):
+    """Case E at smoke scale at its two spacings (50 and 25 um, 2 us), every rule of the
+    chain, the report; then a case F added in config: a dry run lists F's jobs and the tables
+    and figures over every run, nothing else; a changed E entry reruns E's runs only."""
+    short = {"time": {"end": 2.0e-6}, "output": {"snapshot_interval": 1.0e-6},
+             "probes": {"interval": 2.5e-7}}  # fmt: skip
+    config = paper_config(skip=["A", "B", "C", "D"], atomizer_cases={}, set=short,
+                          spacings={"smoke": "all", "demo": "all", "full": "all"})  # fmt: skip
+    wf = copy_workflow(tmp_path, config)
+    start = time.perf_counter()
+    snakemake(wf, "--cores", "2")
+    elapsed = time.perf_counter() - start
+    print(f"\nsmoke paper chain (E at 50 and 25 um, 2 us): {elapsed:.1f} s wall")
+    results = wf / "results" / "paper"
+    for name in ("fig14_liquid_E_n50", "fig15_csd_E_n25", "fig12_shear_rate_E_n50",
+                 "fig12_viscosity_E_n25", "fig18_series_E_n50", "fig17_viscosity",
+                 "convergence_cost", "fig05_domain", "fig02_cross_curve"):  # fmt: skip
+        assert (results / "figures" / f"{name}.png").stat().st_size > 0, name
+    tables = results / "tables"
+    t3 = pd.read_csv(tables / "table3.csv")
+    assert list(t3["case"]) == ["E"] and t3["paper_simulated"].iloc[0] == 1320
+    assert t3["simulated"].isna().all() and t3["experiment"].isna().all()  # E: no experiment
+    assert "no clear peak" in t3["verdict"].iloc[0]  # 2 us hold no KH period: said so
+    velocities = pd.read_csv(tables / "velocities.csv")
+    assert len(velocities) == 6 and set(velocities["interface"]) == {"upper", "lower"}
+    assert velocities["dimotakis"].iloc[0] == pytest.approx(6.764, abs=1e-3)
+    assert list(velocities["paper_velocity"].iloc[:3]) == [15.9, 13.7, 13.9]
+    convergence = pd.read_csv(tables / "convergence.csv")
+    assert "profile_viscosity" in set(convergence["quantity"])
+    assert len(convergence) == 6 + 1  # f0 of six pairs and the profile, each with a note
+    runs = pd.read_csv(tables / "runs.csv")
+    assert list(runs["spacing_um"]) == [50, 25]
+    assert (runs["particle_steps"] == runs["particles"] * runs["steps"]).all()
+    assert runs["particle_steps"].iloc[1] > runs["particle_steps"].iloc[0]
+    assert (runs["cpu_s"] > 0).all() and (runs["wall_s"] >= 0).all()
+    table2 = pd.read_csv(tables / "table2.csv")
+    assert set(table2["quantity"]) >= {"We", "M", "GLR", "U_D"}
+    assert (wf / "results" / "paper" / "tables" / "tables.html").read_text().count("<table") == 6
+    assert "Nothing to be done" in snakemake(wf, "-n").stdout
+    report = snakemake(wf, "--report", "results/report.html")
+    assert report.returncode == 0 and (wf / "results" / "report.html").stat().st_size > 0
+
+    # A new case F: its run and analyses, the tables and figures over every run; nothing else.
+    config["campaigns"]["paper"]["atomizer_cases"]["F"] = F
+    (wf / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+    out = snakemake(wf, "-n").stdout
+    assert job_count(out, "resolve_run") == 1 and job_count(out, "simulate_scene") == 1
+    assert "runs/F/n50/run.yaml" in out
+    for rule in ("paper_spectra", "paper_delays", "paper_csd", "paper_liquid"):
+        assert job_count(out, rule) == 1, rule
+    for rule in ("paper_profile", "paper_closeup", "paper_series", "paper_convergence",
+                 "paper_domain", "paper_cross_curve"):  # fmt: skip
+        assert job_count(out, rule) == 0, rule  # F is Newtonian; E's stay as they are
+    assert job_count(out, "paper_tables") == 1 and job_count(out, "paper_figures") == 1
+    assert "/E/" not in "".join(b for b in out.split("\n\n") if "rule simulate_scene" in b)
+
+    # A changed E entry: E's two runs rerun (their configs changed), F's plan is unchanged.
+    config["campaigns"]["paper"]["atomizer_cases"]["E"] = {"coflow_velocity": 12.0}
+    (wf / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+    out = snakemake(wf, "-n").stdout
+    assert job_count(out, "resolve_run") == 3 and job_count(out, "simulate_scene") == 3
