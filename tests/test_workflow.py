@@ -152,7 +152,8 @@ def test_slurm_profile_renders_mpi_submissions(tmp_path):
     wf = copy_workflow(tmp_path)
     ranks = tmp_path / "ranks.yaml"
     scenes = {"enabled": True, "ranks": 4, "threads": 2}
-    ranks.write_text(yaml.safe_dump({"campaigns": {"scenes": scenes}}))
+    # the paper's runs on the SLURM profile: tests/test_paper_campaign.py
+    ranks.write_text(yaml.safe_dump({"campaigns": {"scenes": scenes, "paper": {"enabled": False}}}))
     out = snakemake(
         wf, "--profile", "workflow/profiles/slurm", "--dry-run", "--configfile", str(ranks),
         "--config", "scale=full",
