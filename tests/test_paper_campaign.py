@@ -202,3 +202,33 @@ def test_smoke_paper_chain_end_to_end_and_a_new_case_reruns_nothing_else(tmp_pat
     (wf / "config" / "config.yaml").write_text(yaml.safe_dump(config))
     out = snakemake(wf, "-n").stdout
     assert job_count(out, "resolve_run") == 3 and job_count(out, "simulate_scene") == 3
+
+
+@pytest.mark.parametrize(("on_stop", "rc"), [("result", 0), ("fail", 3)])
+def test_a_health_stop_is_a_result_of_a_paper_run_and_fails_another(tmp_path, on_stop, rc):
+    """run_scene with a `jetsph` that stops on a health check (exit 3): the paper campaign's
+    ON_STOP=result records it in the done file (its tables report failure.txt), else the job
+    fails; any other exit code fails either way."""
+    import os
+    import subprocess
+
+    from test_workflow import ROOT
+
+    fake = tmp_path / "bin" / "jetsph"
+    fake.parent.mkdir()
+    fake.write_text('#!/bin/sh\necho "jetsph $*"\nexit ${JETSPH_FAKE_RC:-3}\n')
+    fake.chmod(0o755)
+    config = tmp_path / "run.yaml"
+    config.write_text("name: x\n")
+    done = tmp_path / "done.txt"
+    env = {**os.environ, "PATH": f"{fake.parent}:{os.environ['PATH']}"}
+    script = str(ROOT / "workflow" / "scripts" / "run_scene")
+    args = [script, str(config), str(tmp_path / "out"), str(done), "1", "", on_stop]
+    proc = subprocess.run(args, env=env, capture_output=True, text=True)
+    assert proc.returncode == rc, proc.stdout + proc.stderr
+    assert done.is_file() == (rc == 0)
+    if rc == 0:
+        lines = done.read_text().splitlines()
+        assert "exit 3" in lines and any(line.startswith("cpu_s ") for line in lines)
+    other = subprocess.run(args, env={**env, "JETSPH_FAKE_RC": "2"}, capture_output=True)
+    assert other.returncode == 2

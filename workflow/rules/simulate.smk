@@ -35,6 +35,8 @@ rule simulate_scene:
         PATHS["run_done"],
     params:
         directory=PATHS["run_output"],
+        # a paper run's health stop is a result its tables report (where, why), not a failure
+        on_stop=lambda wc: "result" if CAMPAIGNS[wc.campaign]["type"] == "paper" else "fail",
     log:
         log_path("simulate", "{campaign}/{case}_n{resolution}"),
     threads: run_threads
@@ -43,4 +45,4 @@ rule simulate_scene:
         runtime=scene_runtime,
     shell:
         "workflow/scripts/run_scene {input} {params.directory} {output}"
-        " {resources.tasks} '{resources.mpi}' > {log} 2>&1"
+        " {resources.tasks} '{resources.mpi}' {params.on_stop} > {log} 2>&1"

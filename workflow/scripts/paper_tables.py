@@ -72,24 +72,37 @@ def mean_velocity(key):
 
 
 def run_cost(key):
-    """Particles, steps, particle-steps (deterministic), wall and CPU seconds of a run."""
+    """Particles, steps, particle-steps (deterministic), wall and CPU seconds of a run, and
+    where it stopped if a health check stopped it (failure.txt)."""
     directory = Path(outputs[key])
-    profile = json.loads((directory / "run_profile.json").read_text())
-    with h5py.File(latest_checkpoint(directory), "r") as f:
-        steps, t_end = int(f.attrs["step"]), float(f.attrs["time"])
+    last = [latest_checkpoint(directory), *sorted(directory.glob("failure_*.h5"))]
+    ends = []
+    for path in filter(None, last):
+        with h5py.File(path, "r") as f:
+            ends.append((int(f.attrs["step"]), float(f.attrs["time"])))
+    steps, t_end = max(ends)
+    profile = directory / "run_profile.json"
+    if profile.is_file():
+        particles = int(json.loads(profile.read_text())["particles"])
+    else:  # stopped: the count of its last snapshot
+        with h5py.File(sorted(directory.glob("snapshot_*.h5"))[-1], "r") as f:
+            particles = int(f.attrs["n_particles"])
     measured = dict(
         line.split(" ", 1)
         for line in Path(done[key]).read_text().splitlines()
         if line and not line.startswith("finished")
     )
+    failure = directory / "failure.txt"
+    stopped = failure.read_text().splitlines()[0] if failure.is_file() else ""
     return {
-        "particles": int(profile["fluid_particles"]),
+        "particles": particles,
         "steps": steps,
-        "particle_steps": int(profile["fluid_particles"]) * steps,
+        "particle_steps": particles * steps,
         "t_end_s": t_end,
         "wall_s": float(measured.get("wall_s", "nan")),
         "cpu_s": float(measured.get("cpu_s", "nan")),
         "continued": measured.get("restarted", "0") != "0",
+        "health_stop": stopped,
     }
 
 
@@ -237,7 +250,8 @@ CAPTIONS = {
     "(Pa s), beside the paper (0.122, case D) and the experiment (0.151).",
     "convergence": "The cases at two spacings: relative difference of f0 per pair and of the "
     "viscosity profile (relative L2), finest against the next coarser.",
-    "runs": "Every run: particles, steps, particle-steps, wall and CPU seconds, f0, mean "
+    "runs": "Every run: particles, steps, particle-steps, wall and CPU seconds, its health stop "
+    "if one stopped it (a result: where and why), f0, mean "
     "convective velocity, and the periods of the paper's f0 the run records.",
 }
 html = [f"<h1>The paper campaign at scale {scale}</h1>"]
