@@ -415,3 +415,49 @@ def test_cli_convergence_compares_two_resolutions(tmp_path, capsys):
     empty.mkdir()
     assert main(["-q", "analyse", "convergence", str(empty), str(empty), "--out", str(out)]) == 2
     assert "nothing to compare" in capsys.readouterr().err
+
+
+def test_cli_snapshot_window_and_series(tmp_path, capsys):
+    """--window keeps only the particles inside it (Fig. 12's close-up); `series` draws the
+    frames in time order (Fig. 18); a reversed window is bad input."""
+    from jetsph.plotting.figures import _particles as inside
+
+    writer = SnapshotWriter(tmp_path / "run")
+    paths = [str(writer.write(step, 1e-4 * step, _particles())) for step in (2, 0, 1)]
+    window = ["0.002", "0.004", "-0.0005", "0.0005"]
+    position, values = inside(_particles(), "pressure", [float(v) for v in window])
+    print(f"\n{len(position)} of {len(_particles()['position'])} particles in the window")
+    assert 0 < len(position) < len(_particles()["position"]) and len(values) == len(position)
+    assert (position[:, 0] >= 2.0).all() and (position[:, 0] <= 4.0).all()  # mm
+    out = tmp_path / "fig"
+    args = ["-q", "analyse", "snapshot", paths[0], "--color", "pressure", "--window", *window]
+    assert main([*args, "--out", str(out)]) == 0
+    assert (out / "snapshot_00000002_pressure.png").stat().st_size > 0
+    assert main(["-q", "analyse", "series", *paths, "--window", *window, "--out", str(out)]) == 0
+    assert (out / "series.png").stat().st_size > 0 and (out / "series.pdf").stat().st_size > 0
+    bad = ["-q", "analyse", "series", *paths, "--window", "0.004", "0.002", "0", "1"]
+    assert main([*bad, "--out", str(out)]) == EXIT_INPUT
+    assert "expected X0 < X1" in capsys.readouterr().err
+
+
+def test_cli_convergence_keeps_pairs_without_a_peak_with_a_note(tmp_path):
+    """A pair with no clear peak at one resolution, and a profile with no samples, are rows
+    with a note (a result at a short record), not an error."""
+    for name, f0 in (("coarse", [1252.0, None]), ("fine", [1307.0, 800.0])):
+        d = tmp_path / name
+        d.mkdir()
+        pd.DataFrame({"pair": ["P8:P13", "P8:P18"], "f0": f0}).to_csv(
+            d / "spectra.csv", index=False
+        )
+        pd.DataFrame({"x": [0.0, 1.0], "mean": [np.nan, np.nan], "count": 0}).to_csv(
+            d / "profile_viscosity.csv", index=False
+        )
+    out = tmp_path / "convergence.csv"
+    args = ["-q", "analyse", "convergence", str(tmp_path / "fine"), str(tmp_path / "coarse")]
+    assert main([*args, "--out", str(out)]) == 0
+    table = pd.read_csv(out, index_col="quantity")
+    print(f"\n{table}")
+    assert table.loc["f0 P8:P13", "relative_difference"] == pytest.approx(1252 / 1307 - 1)
+    assert pd.isna(table.loc["f0 P8:P18", "relative_difference"])
+    assert table.loc["f0 P8:P18", "note"] == "no clear peak at the other resolution"
+    assert "at least two finite points" in table.loc["profile_viscosity", "note"]

@@ -39,6 +39,7 @@ rule paper_spectra:
         log_path("analyse", "{campaign}/{case}_n{resolution}_spectra"),
     shell:
         "jetsph analyse spectra {params.output}/probes.h5 --pairs {params.pairs}"
+        " --title 'case {wildcards.case}, {wildcards.resolution} um'"
         " --out {params.directory} > {log} 2>&1"
 
 
