@@ -245,7 +245,7 @@ def info_text(name: str, scale: str = "demo", table: Mapping | None = None) -> s
     speed = table["speed"]
     lines.append(f"scale {scale} (cost at {speed / 1e6:.3g} M particle-steps/s, one thread):")
     lines.append(f"{'spacing':>10s} {'particles':>11s} {'dt':>10s} {'steps':>10s} "
-                 f"{'cost':>12s}")  # fmt: skip
+                 f"{'core-hours':>12s}")  # fmt: skip
     for run in runs:
         n, dt, steps, hours = run.estimate()
         lines.append(f"{run.spacing:10.3g} {n:11d} {dt:10.3g} {steps:10d} {hours:9.3g} h")
