@@ -100,7 +100,7 @@ def paper_config(scale: str = "smoke", **paper) -> dict:
     return config
 
 
-@pytest.mark.parametrize("scale", ["demo", "full"])
+@pytest.mark.parametrize("scale", ["smoke", "demo", "full"])
 def test_dry_run_lists_every_paper_job(tmp_path, scale):
     out = snakemake(copy_workflow(tmp_path, paper_config(scale)), "-n").stdout
     runs = keys(CONFIG["campaigns"]["paper"], scale)
@@ -110,11 +110,13 @@ def test_dry_run_lists_every_paper_job(tmp_path, scale):
         "paper_liquid", "paper_profile", "paper_closeup", "paper_series", "paper_convergence",
         "paper_tables", "paper_figures", "paper_domain", "paper_cross_curve")}  # fmt: skip
     print(f"\n{scale}: {len(runs)} runs {runs}: {counts}")
-    assert counts["simulate_scene"] == counts["resolve_run"] == len(runs) == 6
+    e_runs = sum(k[0] == "E" for k in runs)
+    assert len(runs) == 5 + (scale != "smoke") and e_runs == 1 + (scale != "smoke")
+    assert counts["simulate_scene"] == counts["resolve_run"] == len(runs)
     for rule in ("paper_spectra", "paper_delays", "paper_csd", "paper_liquid"):
         assert counts[rule] == len(runs), rule
     assert counts["paper_profile"] == len(cross) and counts["paper_closeup"] == 2 * len(cross)
-    assert counts["paper_series"] == 2 and counts["paper_convergence"] == 1  # E
+    assert counts["paper_series"] == e_runs and counts["paper_convergence"] == (e_runs > 1)
     for rule in ("paper_tables", "paper_figures", "paper_domain", "paper_cross_curve"):
         assert counts[rule] == 1, rule
     assert job_count(out, "simulate_verification") == 0  # its own target now
