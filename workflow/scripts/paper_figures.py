@@ -1,7 +1,8 @@
 """The paper campaign's figures over runs: the viscosity of every Cross run against x (the
 paper's Fig. 17: D and both resolutions of E) and the accuracy-versus-cost chart of the
 paper's observables (f0 and the mean convective velocity of each run against its cost:
-particle-steps, deterministic, and CPU seconds; wall time written beside each point)."""
+particle-steps, deterministic, and CPU seconds; wall time written beside each point; the
+paper's value of each case dashed)."""
 
 from pathlib import Path
 
@@ -49,6 +50,9 @@ for r, (column, ylabel) in enumerate(observables):
                 continue
             shown += 1
             ax.semilogx(rows[cost], rows[column], "o-", color=f"C{k}", label=case)
+            paper = rows[f"paper_{column}"].dropna()
+            if len(paper):  # the paper's value of this case (its 20 or 10 um run)
+                ax.axhline(paper.iloc[0], color=f"C{k}", ls="--", lw=0.8)
             for _, row in rows.iterrows():
                 ax.annotate(
                     f"{row['spacing_um']} um, {row['wall_s']:.0f} s wall",

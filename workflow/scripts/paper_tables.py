@@ -236,6 +236,12 @@ for key in keys:
             "mean_velocity": mean_velocity(key),
             "spectra": verdict,
             "paper_periods_recorded": cost["t_end_s"] * reference if reference else None,
+            "paper_f0": results.get("f0"),
+            "paper_mean_velocity": (
+                sum(results["velocities"]) / len(results["velocities"])
+                if results.get("velocities")
+                else None
+            ),
         }
     )
 tables["runs"] = pd.DataFrame(rows)
