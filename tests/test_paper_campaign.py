@@ -140,7 +140,7 @@ def test_slurm_profile_gives_paper_runs_ranks_threads_and_a_walltime(tmp_path):
         minutes = campaign.walltime_minutes(run, 4.5e-2, 8, 2)
         print(f"\n{name}: {minutes} min")
         assert "tasks=8" in block and "cpus_per_task=2" in block and "mpi=auto" in block
-        assert f"runtime={minutes}" in block and " 8 'auto' > " in block
+        assert f"runtime={minutes}" in block and " 8 'auto' result > " in block
 
 
 def test_smoke_paper_chain_end_to_end_and_a_new_case_reruns_nothing_else(tmp_path):

@@ -164,7 +164,7 @@ def test_slurm_profile_renders_mpi_submissions(tmp_path):
     for block in sim:
         assert "tasks=4" in block and "cpus_per_task=2" in block and "mpi=auto" in block
         assert "slurm_account=YOUR_ACCOUNT" in block and "slurm_partition=YOUR_PARTITION" in block
-        assert " 4 'auto' > " in block  # run_scene ... RANKS MPI: launched as srun -n 4
+        assert " 4 'auto' fail > " in block  # run_scene ... RANKS MPI ON_STOP: srun -n 4
     # One rank: no MPI resource (the plugin submits a plain --ntasks=1 job).
     (wf / "config" / "config.yaml").write_text(yaml.safe_dump(verification_config()))
     out = snakemake(wf, "--profile", "workflow/profiles/slurm", "--dry-run").stdout

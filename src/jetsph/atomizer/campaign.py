@@ -18,7 +18,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from ..config import ConfigError, overlay
-from .cases import Case, cases, check_table, load_table
+from .cases import WALL_LAYERS, Case, cases, check_table, load_table
 
 # The campaign's scales (config/schema.yaml) and the case table's scale each runs at.
 TABLE_SCALES = {"smoke": "smoke", "demo": "demo", "full": "paper"}
@@ -144,18 +144,26 @@ def viscosity_band(run: Case) -> dict[str, float]:
     }
 
 
-# The walltime a cluster job asks for: the estimated core-hours (Case.estimate, the measured
-# speed of one thread) spread over ranks x threads at PARALLEL_EFFICIENCY, times a margin,
-# plus the start-up (numba compilation, reading the layout). The halo exchange's share is
-# in the efficiency (docs/parallel.md measures it; 0.7 is a round lower bound, not a model).
-PARALLEL_EFFICIENCY = 0.7
+# The walltime a cluster job asks for: the run's steps (Case.estimate) times the step of one
+# rank in the halo model (parallel/model.py, docs/parallel.md; support WALL_LAYERS = 3
+# spacings, the kernel's) with c_p = 1 / the table's
+# measured `speed` and a copy at COPY_COST particle-steps (docs/parallel.md: c_h / c_p is
+# 1.4-2.1 in the two-rank fits), the threads of a rank taken as sharing its work evenly,
+# times a margin, plus the start-up (numba compilation, the layout).
+COPY_COST = 2.0
+BYTES_PER_COPY = 8 * 30  # 30 float64 per copy and step (bench_mpi's fit)
 WALLTIME_MARGIN = 1.5
 STARTUP_MINUTES = 10
 
 
 def walltime_minutes(run: Case, end: float, ranks: int, threads: int) -> int:
-    """Minutes of a run's cluster job (see PARALLEL_EFFICIENCY)."""
-    hours = run.estimate(end)[3]
-    cores = ranks * threads
-    efficiency = 1.0 if cores == 1 else PARALLEL_EFFICIENCY
-    return math.ceil(WALLTIME_MARGIN * 60.0 * hours / (cores * efficiency)) + STARTUP_MINUTES
+    """Minutes of a run's cluster job (see COPY_COST): ranks > 1 pay the halo."""
+    from ..parallel.model import HaloModel
+
+    particles, _, steps, _ = run.estimate(end)
+    compute = 1.0 / run.table["speed"]
+    model = HaloModel(support_spacings=WALL_LAYERS, compute_s=compute,
+                      copy_s=COPY_COST * compute, bytes_per_copy=BYTES_PER_COPY)  # fmt: skip
+    step = compute * particles if ranks == 1 else model.step(particles, ranks)["step_s"]
+    seconds = steps * step / threads
+    return math.ceil(WALLTIME_MARGIN * seconds / 60.0) + STARTUP_MINUTES
