@@ -34,12 +34,15 @@ rule paper_spectra:
     params:
         output=run_output,
         pairs=lambda wc: paper_campaign.pairs_argument(paper_campaign.probe_pairs(paper_run(wc))),
+        # the paper's frequencies (0.25-2.7 kHz) and 20 bins of the record at least
+        plot_f_max=lambda wc: max(5000.0, 20.0 / paper_run_block(wc)["config"]["time"]["end"]),
         directory=PAPER,
     log:
         log_path("analyse", "{campaign}/{case}_n{resolution}_spectra"),
     shell:
         "jetsph analyse spectra {params.output}/probes.h5 --pairs {params.pairs}"
         " --title 'case {wildcards.case}, {wildcards.resolution} um'"
+        " --plot-f-max {params.plot_f_max}"
         " --out {params.directory} > {log} 2>&1"
 
 

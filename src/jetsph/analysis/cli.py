@@ -109,7 +109,7 @@ def cmd_spectra(args: argparse.Namespace) -> int:
         spectra,
         out / "csd",
         peaks=[f for f in (first["f0"], first["f1"]) if f is not None],
-        f_max=args.f_max or (4.0 * max(found) if found else None),
+        f_max=args.plot_f_max or args.f_max or (4.0 * max(found) if found else None),
         title=f"{args.title or Path(args.probes).name}: {args.quantity}, {args.method} CSD",
     )
     return 0
@@ -326,6 +326,7 @@ def add_parsers(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--f-max", type=float, help="highest frequency searched (default Nyquist)")
     p.add_argument("--threshold", type=float, help="peak over noise floor (default: from bins)")
     p.add_argument("--title", help="the figure's title (default: the probe file's name)")
+    p.add_argument("--plot-f-max", type=float, help="the figure's frequency axis up to this [Hz]")
 
     p = probe_command("delays", "cross-correlation delays, velocities -> delays.csv", cmd_delays)
     p.add_argument("--max-lag", type=float, help="largest |delay| searched [s] (default T / 2)")
