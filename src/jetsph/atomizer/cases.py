@@ -36,11 +36,26 @@ INFO_FIELDS = ("U_l", "Re_l", "Re_g", "We", "M", "GLR", "L_c", "U_D")
 
 def load_table(path: str | Path = CASES_FILE) -> dict:
     """The case table, checked: every case names a liquid of the table."""
-    table = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    return check_table(yaml.safe_load(Path(path).read_text(encoding="utf-8")))
+
+
+CASE_KEYS = ("pressure", "gas_density", "gas_velocity", "liquid", "liquid_velocity",
+             "coflow_velocity", "spacings")  # fmt: skip
+
+
+def check_table(table: dict, source: str = "cases") -> dict:
+    """``table``, or ConfigError naming the first case (under ``source``) that lacks a key
+    of CASE_KEYS or names a liquid the table does not have."""
     for name, case in table["cases"].items():
+        missing = [key for key in CASE_KEYS if key not in case]
+        if missing:
+            raise ConfigError(
+                f"{source}.{name}: missing {', '.join(missing)}"
+                f" (a case sets {', '.join(CASE_KEYS)})"
+            )
         if case["liquid"] not in table["liquids"]:
             raise ConfigError(
-                f"cases.{name}.liquid: {case['liquid']!r} is not in the table's liquids;"
+                f"{source}.{name}.liquid: {case['liquid']!r} is not in the table's liquids;"
                 f" allowed: {', '.join(table['liquids'])}"
             )
     return table
@@ -162,6 +177,13 @@ class Case:
         )  # fmt: skip
         return control.dt(self.gas_peak, 0.0)
 
+    def estimate(self, end: float | None = None) -> tuple[int, float, int, float]:
+        """(particles, first time step, steps, core-hours) of a run to ``end`` (default the
+        scale's) at the table's measured `speed` (particle-steps per second, one thread)."""
+        n, dt = self.particles(), self.time_step()
+        steps = math.ceil((end or self.table["scales"][self.scale]["end"]) / dt)
+        return n, dt, steps, n * steps / self.table["speed"] / 3600.0
+
     def particles(self) -> int:
         """Particles of the layout (fluid, buffers, walls); above COUNT_LIMIT estimated as
         4 x the count at twice the spacing."""
@@ -224,11 +246,9 @@ def info_text(name: str, scale: str = "demo", table: Mapping | None = None) -> s
     speed = table["speed"]
     lines.append(f"scale {scale} (cost at {speed / 1e6:.3g} M particle-steps/s, one thread):")
     lines.append(f"{'spacing':>10s} {'particles':>11s} {'dt':>10s} {'steps':>10s} "
-                 f"{'cost':>12s}")  # fmt: skip
+                 f"{'core-hours':>12s}")  # fmt: skip
     for run in runs:
-        n, dt = run.particles(), run.time_step()
-        steps = math.ceil(table["scales"][scale]["end"] / dt)
-        hours = n * steps / speed / 3600.0
+        n, dt, steps, hours = run.estimate()
         lines.append(f"{run.spacing:10.3g} {n:11d} {dt:10.3g} {steps:10d} {hours:9.3g} h")
     return "\n".join(lines)
 
