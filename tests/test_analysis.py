@@ -393,22 +393,30 @@ def test_cli_bad_input_returns_2_with_one_line(tmp_path, capsys, args, message):
     assert message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
 
 
-def test_cli_convergence_compares_two_resolutions(tmp_path, capsys):
-    """f0 per pair and each profile of two analysis directories, e.g. of the paper's case E
-    at 20 and 10 um (CSD peaks 1252 and 1307 Hz: 4.4 %)."""
-    for name, f0, slope in (("coarse", 1252.0, 2.0), ("fine", 1307.0, 2.1)):
+def _convergence_table(tmp_path, pairs, runs):
+    """`analyse convergence` of a fine and a coarse directory, each written from its spectra
+    f0 per pair and its viscosity profile (x, mean, count): runs = {name: (f0s, profile)}."""
+    for name, (f0, profile) in runs.items():
         d = tmp_path / name
         d.mkdir()
-        pd.DataFrame({"pair": ["P0:P5"], "f0": [f0]}).to_csv(d / "spectra.csv", index=False)
-        x = np.linspace(0.0, 1.0, 11)
-        pd.DataFrame({"x": x, "mean": slope * x, "count": 5}).to_csv(
-            d / "profile_viscosity.csv", index=False
-        )
+        pd.DataFrame({"pair": pairs, "f0": f0}).to_csv(d / "spectra.csv", index=False)
+        pd.DataFrame(profile).to_csv(d / "profile_viscosity.csv", index=False)
     out = tmp_path / "convergence.csv"
     args = ["-q", "analyse", "convergence", str(tmp_path / "fine"), str(tmp_path / "coarse")]
     assert main([*args, "--out", str(out)]) == 0
     table = pd.read_csv(out, index_col="quantity")
     print(f"\n{table}")
+    return table, out
+
+
+def test_cli_convergence_compares_two_resolutions(tmp_path, capsys):
+    """f0 per pair and each profile of two analysis directories, e.g. of the paper's case E
+    at 20 and 10 um (CSD peaks 1252 and 1307 Hz: 4.4 %)."""
+    x = np.linspace(0.0, 1.0, 11)
+    table, out = _convergence_table(tmp_path, ["P0:P5"], {
+        "coarse": ([1252.0], {"x": x, "mean": 2.0 * x, "count": 5}),
+        "fine": ([1307.0], {"x": x, "mean": 2.1 * x, "count": 5}),
+    })  # fmt: skip
     assert table.loc["f0 P0:P5", "relative_difference"] == pytest.approx(1252 / 1307 - 1)
     assert table.loc["profile_viscosity", "relative_difference"] == pytest.approx(0.1 / 2.1)
     empty = tmp_path / "empty"
@@ -443,20 +451,10 @@ def test_cli_snapshot_window_and_series(tmp_path, capsys):
 def test_cli_convergence_keeps_pairs_without_a_peak_with_a_note(tmp_path):
     """A pair with no clear peak at one resolution, and a profile with no samples, are rows
     with a note (a result at a short record), not an error."""
-    for name, f0 in (("coarse", [1252.0, None]), ("fine", [1307.0, 800.0])):
-        d = tmp_path / name
-        d.mkdir()
-        pd.DataFrame({"pair": ["P8:P13", "P8:P18"], "f0": f0}).to_csv(
-            d / "spectra.csv", index=False
-        )
-        pd.DataFrame({"x": [0.0, 1.0], "mean": [np.nan, np.nan], "count": 0}).to_csv(
-            d / "profile_viscosity.csv", index=False
-        )
-    out = tmp_path / "convergence.csv"
-    args = ["-q", "analyse", "convergence", str(tmp_path / "fine"), str(tmp_path / "coarse")]
-    assert main([*args, "--out", str(out)]) == 0
-    table = pd.read_csv(out, index_col="quantity")
-    print(f"\n{table}")
+    empty = {"x": [0.0, 1.0], "mean": [np.nan, np.nan], "count": 0}
+    table, _ = _convergence_table(tmp_path, ["P8:P13", "P8:P18"], {
+        "coarse": ([1252.0, None], empty), "fine": ([1307.0, 800.0], empty),
+    })  # fmt: skip
     assert table.loc["f0 P8:P13", "relative_difference"] == pytest.approx(1252 / 1307 - 1)
     assert pd.isna(table.loc["f0 P8:P18", "relative_difference"])
     assert table.loc["f0 P8:P18", "note"] == "no clear peak at the other resolution"
