@@ -60,6 +60,8 @@ campaigns:
       square_droplet_ratio1000: {smoke: [40],   demo: [40],             full: [40]}
       kelvin_helmholtz:       {smoke: [32],     demo: [32, 64],         full: [32, 64, 128]}
       kelvin_helmholtz_stable: {smoke: [32],    demo: [32, 64],         full: [32, 64]}
+      # ratio 1000 (issue 14): 15 000 steps at 32, 30 000 at 64: no smoke rung
+      kelvin_helmholtz_ratio1000: {smoke: [], demo: [32],             full: [32, 64]}
       layer_at_rest:          {smoke: [40],     demo: [40],             full: [40]}
       cross_channel:          {smoke: [20],     demo: [20, 40],         full: [20, 40]}
       hagen_poiseuille:       {smoke: [20],     demo: [20, 40],         full: [20, 40, 80]}

@@ -1,11 +1,19 @@
-"""The exact solutions of the surface-tension cases checked against their known limits."""
+"""The exact solutions of the surface-tension cases checked against their known limits or
+an independent evaluation."""
 
 import math
 
 import numpy as np
 import pytest
 
-from jetsph.exact_solutions import capillary_wave_amplitude, lamb_frequency, lamb_mode_velocity
+from jetsph.exact_solutions import (
+    capillary_wave_amplitude,
+    kelvin_helmholtz_cutoff,
+    kelvin_helmholtz_growth_rate,
+    kelvin_helmholtz_wave_velocity,
+    lamb_frequency,
+    lamb_mode_velocity,
+)
 
 K = 2.0 * math.pi  # wavelength 1 m
 SIGMA = 1.0
@@ -59,3 +67,45 @@ def test_lamb_frequency_and_mode_flow():
         ux = lamb_mode_velocity(x + h, y, R, rate)[0] - lamb_mode_velocity(x - h, y, R, rate)[0]
         vy = lamb_mode_velocity(x, y + h, R, rate)[1] - lamb_mode_velocity(x, y - h, R, rate)[1]
         assert abs(ux + vy) / (2 * h) < 1e-6
+
+
+@pytest.mark.parametrize(
+    ("rho1", "u1", "rho2", "u2", "sigma"),
+    [(1.0, 0.5, 1.0, -0.5, 0.04), (1000.0, 0.0, 1.0, -30.0, 0.0716), (3.0, 2.0, 0.5, 7.0, 0.0)],
+)
+def test_kelvin_helmholtz_rate_and_wave_velocity_are_the_dispersion_roots(
+    rho1, u1, rho2, u2, sigma
+):
+    """Growth rate and wave velocity against the roots of the dispersion relation of a vortex
+    sheet (Chandrasekhar 1961, Sec. 101, g = 0), solved as a quadratic in omega:
+    rho1 (omega - k U1)^2 + rho2 (omega - k U2)^2 = sigma k^3, modes e^{i (k x - omega t)}."""
+    k = 2.0 * math.pi / 1e-3
+    coefficients = [
+        rho1 + rho2,
+        -2.0 * k * (rho1 * u1 + rho2 * u2),
+        k * k * (rho1 * u1 * u1 + rho2 * u2 * u2) - sigma * k**3,
+    ]
+    omega = np.roots(coefficients)
+    s = kelvin_helmholtz_growth_rate(k, rho1, rho2, abs(u1 - u2), sigma)
+    print(f"\nKH rate {s:.6g} 1/s, roots {omega}")
+    assert s == pytest.approx(np.abs(omega.imag).max(), rel=1e-9)
+    assert kelvin_helmholtz_wave_velocity(rho1, u1, rho2, u2) == pytest.approx(
+        omega.real.mean() / k, rel=1e-9
+    )
+
+
+def test_kelvin_helmholtz_cutoff_and_limits():
+    """Equal densities without surface tension: s = k dU / 2; at sigma_c the mode is neutral
+    and above it stable (s = 0); at sigma_c / 2 the rate is that without surface tension
+    over sqrt(2), at any density ratio."""
+    k, du = 2.0 * math.pi, 1.0
+    assert kelvin_helmholtz_growth_rate(k, 1.0, 1.0, du, 0.0) == pytest.approx(k * du / 2.0)
+    for rho1, rho2 in ((1.0, 1.0), (1000.0, 1.0)):
+        cut = kelvin_helmholtz_cutoff(k, rho1, rho2, du)
+        s0 = kelvin_helmholtz_growth_rate(k, rho1, rho2, du, 0.0)
+        assert s0 == pytest.approx(k * du * math.sqrt(rho1 * rho2) / (rho1 + rho2))
+        assert kelvin_helmholtz_growth_rate(k, rho1, rho2, du, cut / 2) == pytest.approx(
+            s0 / math.sqrt(2.0)
+        )
+        assert kelvin_helmholtz_growth_rate(k, rho1, rho2, du, cut * (1 + 1e-9)) == 0.0
+        assert kelvin_helmholtz_growth_rate(k, rho1, rho2, du, cut * (1 - 1e-6)) > 0.0

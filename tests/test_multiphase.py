@@ -1,15 +1,24 @@
 """The liquid/gas layer at density ratio 1000: at rest it stays at rest, and the
-instability that the artificial viscosity removes is caught by the health check."""
+instability that the artificial viscosity removes is caught by the health check; the set-up
+and the measured mode of the Kelvin-Helmholtz case at ratio 1000."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import pytest
 
 from jetsph.health import SimulationError
-from jetsph.scenes import simulation
+from jetsph.scenes import SCENES, simulation
 from jetsph.verify.cases import case_config
-from jetsph.verify.multiphase import stratified_layer
+from jetsph.verify.multiphase import (
+    KH_FIT_EFOLDS,
+    KH_RATIO1000_AMPLITUDE,
+    _mode_amplitude,
+    shear_layer_config,
+    stratified_layer,
+)
 
 
 def test_layer_at_rest_stays_at_rest(tmp_path):
@@ -35,3 +44,69 @@ def test_gas_layer_instability_without_artificial_viscosity_is_caught(make_confi
     print(f"\ndetected: {failure.value}")
     assert "phase 'gas'" in str(failure.value)
     assert np.isfinite(sim.store["u"]).all()
+
+
+def _ratio1000_layer(tmp_path):
+    config = shear_layer_config(1000, 32, tmp_path, KH_RATIO1000_AMPLITUDE, case_config)
+    cutoff = SCENES["shear_layer"].build(config).info["sigma_cutoff"]
+    config["physics"]["surface_tension"][0]["coefficient"] = 0.5 * cutoff
+    return simulation(config)
+
+
+def test_kelvin_helmholtz_ratio1000_numbers(tmp_path):
+    """The ratio-1000 shear layer is what docs/numerics.md says: sigma = sigma_c / 2 near
+    water's 0.072 N/m, s = 4211 1/s, one Tait stiffness, c_gas >= 10 x the gas speed, the
+    zero-momentum frame (the wave stands still, the liquid nearly at rest), and a viscous
+    shear layer k sqrt(nu t) <= 0.05 and a displacement k eta <= 0.1 at the end of the fit."""
+    sim = _ratio1000_layer(tmp_path)
+    info, s, phases = sim.setup.info, sim.store, sim.phases
+    print(f"\nsigma {info['sigma']:.5f} N/m, s {info['growth_rate']:.1f} 1/s")
+    assert info["sigma"] == pytest.approx(0.0716, abs=1e-4)
+    assert info["growth_rate"] == pytest.approx(4211.0, abs=1.0)
+    liquid, gas = info["layer_phase"], info["ambient_phase"]
+    assert phases.rho0[liquid] / phases.rho0[gas] == 1000.0
+    stiffness = phases.rho0 * phases.sound_speed**2
+    assert stiffness[liquid] == pytest.approx(stiffness[gas], rel=1e-12)
+    speed = np.hypot(s["u"], s["v"])
+    assert phases.sound_speed[gas] >= 10.0 * speed[s["phase"] == gas].max() * (1 - 1e-3)
+    assert abs(info["wave_velocity"]) < 1e-12
+    assert abs(np.sum(s["m"] * s["u"])) < 1e-12 * np.sum(s["m"] * speed)
+    assert np.abs(s["u"][s["phase"] == liquid]).max() < 0.1  # m/s: at rest but the mode
+    k, t_fit = info["wavenumber"], KH_FIT_EFOLDS / info["growth_rate"]
+    nu = phases.mu / phases.rho0
+    assert k * np.sqrt(nu.max() * t_fit) <= 0.05
+    du = info["velocity_difference"]
+    eta = KH_RATIO1000_AMPLITUDE * du / info["growth_rate"] * math.sinh(KH_FIT_EFOLDS)
+    assert k * eta <= 0.1
+
+
+def test_kelvin_helmholtz_mode_is_mass_weighted(tmp_path):
+    """Given the linear vortex-sheet flow at time t (interface velocity of side i
+    A (s cosh(s t) + i k (U_i - U_w) sinh(s t)), decaying as e^{-k |y - y_i|}), the measured
+    mode grows as cosh(s t) at ratio 1000, which the fit assumes; a volume weighting would
+    see the gas side's k dU sinh(s t), 30 times larger than the growth it measures."""
+    sim = _ratio1000_layer(tmp_path)
+    sim.initialise()  # the volumes of Eq. 6
+    info, s = sim.setup.info, sim.store
+    k, rate, w = info["wavenumber"], info["growth_rate"], info["wave_velocity"]
+    base = np.where(s["phase"] == info["layer_phase"], 0.5, -0.5) * info["velocity_difference"]
+    base += info["mean_velocity"]
+
+    def set_linear_flow(t):
+        s["v"][:] = 0.0
+        for yi in info["interfaces"]:
+            side = rate * math.cosh(rate * t) + 1j * k * (base - w) * math.sinh(rate * t)
+            s["v"][:] += np.real(side * np.exp(1j * k * s["x"])) * np.exp(-k * np.abs(s["y"] - yi))
+
+    def by_volume():  # the lower interface's mode, weighted by volume alone
+        m = np.abs(s["y"] - info["interfaces"][0]) < math.pi / k
+        return abs(np.sum(s["vol"][m] * s["v"][m] * np.exp(-1j * k * s["x"][m])))
+
+    set_linear_flow(0.0)
+    start, start_volume = _mode_amplitude(sim), by_volume()
+    set_linear_flow(1.0 / rate)
+    ratio, ratio_volume = _mode_amplitude(sim) / start, by_volume() / start_volume
+    print(f"\nmode growth over 1 / s: {ratio:.5f} (cosh 1 = {math.cosh(1.0):.5f}),"
+          f" by volume {ratio_volume:.1f}")  # fmt: skip
+    assert ratio == pytest.approx(math.cosh(1.0), rel=0.01)
+    assert ratio_volume > 10.0 * math.cosh(1.0)

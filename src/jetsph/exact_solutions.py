@@ -167,6 +167,33 @@ def lamb_mode_velocity(x, y, radius: float, rate: float) -> tuple[np.ndarray, np
     return np.where(inside, rate * x / radius, ux), np.where(inside, -rate * y / radius, uy)
 
 
+def kelvin_helmholtz_growth_rate(
+    k: float, rho1: float, rho2: float, du: float, sigma: float
+) -> float:  # fmt: skip
+    """Growth rate s of the inviscid Kelvin-Helmholtz mode of wavenumber k on a vortex sheet
+    between two deep fluids with velocity jump dU and surface tension sigma, no gravity
+    (Chandrasekhar 1961, Sec. 101, Eq. 25 with g = 0):
+      s^2 = k^2 rho1 rho2 dU^2 / (rho1 + rho2)^2 - sigma k^3 / (rho1 + rho2),
+    0 where the mode is stable (sigma above `kelvin_helmholtz_cutoff`)."""
+    with np.errstate(over="ignore", invalid="ignore"):  # absurd sizes give inf, not NaN
+        s2 = (k * du) ** 2 * rho1 * rho2 / (rho1 + rho2) ** 2 - sigma * k**3 / (rho1 + rho2)
+    return float(np.sqrt(s2)) if np.isfinite(s2) and s2 > 0 else 0.0
+
+
+def kelvin_helmholtz_cutoff(k: float, rho1: float, rho2: float, du: float) -> float:
+    """The surface tension above which the Kelvin-Helmholtz mode k is stable:
+    sigma_c = rho1 rho2 dU^2 / (k (rho1 + rho2))."""
+    return rho1 * rho2 * du * du / (k * (rho1 + rho2))
+
+
+def kelvin_helmholtz_wave_velocity(rho1: float, u1: float, rho2: float, u2: float) -> float:
+    """Velocity at which the unstable mode is advected, the real part of omega / k of the
+    same dispersion relation (rho1 (omega - k U1)^2 + rho2 (omega - k U2)^2 = sigma k^3):
+    the density-weighted mean (rho1 U1 + rho2 U2) / (rho1 + rho2). In the frame moving
+    with it (the zero-momentum frame of two equal volumes) the wave stands still."""
+    return (rho1 * u1 + rho2 * u2) / (rho1 + rho2)
+
+
 def two_layer_channel(
     y, interface: float, height: float, mu: tuple[float, float], rho: tuple[float, float],
     force: float, lid_velocity: float,

@@ -10,7 +10,10 @@ and a uniform velocity that advects the whole pattern (a known answer for probes
 inviscid theory with surface tension (Chandrasekhar 1961, Sec. 101) gives the growth rate s
 of the interface and its velocity,
   s^2 = k^2 rho1 rho2 dU^2 / (rho1 + rho2)^2 - sigma k^3 / (rho1 + rho2),
-unstable below the cut-off sigma_c = rho1 rho2 dU^2 / (k (rho1 + rho2)).
+unstable below the cut-off sigma_c = rho1 rho2 dU^2 / (k (rho1 + rho2))
+(`exact_solutions.kelvin_helmholtz_growth_rate`, `kelvin_helmholtz_cutoff`). The mode is
+advected at the density-weighted mean velocity (`kelvin_helmholtz_wave_velocity`): with
+mean_velocity 0 that is 0 at density ratio 1 and nearly the heavy band's +dU/2 at 1000.
 """
 
 from __future__ import annotations
@@ -22,6 +25,11 @@ import numpy as np
 
 from ..config.typed import scene_parameters
 from ..domain import Domain
+from ..exact_solutions import (
+    kelvin_helmholtz_cutoff,
+    kelvin_helmholtz_growth_rate,
+    kelvin_helmholtz_wave_velocity,
+)
 from ..scene_setup import SceneSetup
 from .base import (
     box_particles,
@@ -68,13 +76,6 @@ SCHEMA = {
 }  # fmt: skip
 
 
-def growth_rate(k: float, rho1: float, rho2: float, du: float, sigma: float) -> float:
-    """Inviscid Kelvin-Helmholtz growth rate s (0 where the mode is stable)."""
-    with np.errstate(over="ignore", invalid="ignore"):  # absurd sizes give inf, not NaN
-        s2 = (k * du) ** 2 * rho1 * rho2 / (rho1 + rho2) ** 2 - sigma * k**3 / (rho1 + rho2)
-    return math.sqrt(s2) if np.isfinite(s2) and s2 > 0 else 0.0
-
-
 def build(config: Mapping) -> SceneSetup:
     sc = scene_parameters(config)
     lam, n = float(sc.wavelength), int(sc.particles_across)
@@ -107,14 +108,17 @@ def build(config: Mapping) -> SceneSetup:
         )
         sy = sum(d * np.sin(k * x) for d in decay)
         parts["x"], parts["y"] = (x + sx) % lam, (y + sy) % height
-    parts["u"], parts["v"] = u + float(sc.mean_velocity), v
+    mean = float(sc.mean_velocity)
+    parts["u"], parts["v"] = u + mean, v
     sigma = surface_tension_coefficient(config, inner, outer)
     r1, r2 = rho0[inner], rho0[outer]
     return SceneSetup(
         parts, domain, dx, common_models(config, walls=False, phases_present={inner, outer}),
         info={"wavenumber": k, "interfaces": interfaces, "sigma": sigma,
-              "mean_velocity": float(sc.mean_velocity),
-              "growth_rate": growth_rate(k, r1, r2, du, sigma),
-              "sigma_cutoff": r1 * r2 * du * du / (k * (r1 + r2)), "velocity_difference": du,
-              "layer_phase": inner},
+              "mean_velocity": mean,
+              "growth_rate": kelvin_helmholtz_growth_rate(k, r1, r2, du, sigma),
+              "sigma_cutoff": kelvin_helmholtz_cutoff(k, r1, r2, du), "velocity_difference": du,
+              "wave_velocity": kelvin_helmholtz_wave_velocity(
+                  r1, mean + 0.5 * du, r2, mean - 0.5 * du),
+              "layer_phase": inner, "ambient_phase": outer},
     )  # fmt: skip

@@ -4,17 +4,23 @@ liquid/gas layer at rest, each at density ratio 1 or 1000 (the second phase's de
 
 from __future__ import annotations
 
+import logging
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 import numpy as np
 
+from ..config import overlay
 from ..driver import Simulation
+from ..exact_solutions import kelvin_helmholtz_wave_velocity
+from ..health import SimulationError
 from ..particles import fluid_mask
-from ..scenes import simulation
+from ..scenes import SCENES, simulation
 from .shape import radius_spread
+
+log = logging.getLogger(__name__)
 
 # Density ratio 1: the ambient phase gets the droplet's density, sound speed and viscosity.
 SAME_AS_DROPLET = ("density", "sound_speed", "viscosity")
@@ -129,35 +135,93 @@ def fit_cosh_growth(t: np.ndarray, amp: np.ndarray, s_max: float) -> float:
 
 
 def _mode_amplitude(sim: Simulation) -> float:
-    """|v_k| averaged over the two interfaces (particles within half a wavelength)."""
+    """|v_k| weighted by mass (rho0 of the phase times the volume) over the particles within
+    half a wavelength of an interface, averaged over the two interfaces. In linear theory the
+    interface velocity of side i is (s cosh(s t) + i k (U_i - U_w) sinh(s t)) times the
+    mode's amplitude, U_w the wave velocity (`exact_solutions.kelvin_helmholtz_wave_velocity`),
+    so the mass weighting, for which sum_i rho_i (U_i - U_w) = 0, leaves the cosh(s t) of
+    `fit_cosh_growth` at any density ratio (at ratio 1 it is the volume weighting)."""
     s, info = sim.store, sim.setup.info
     k = info["wavenumber"]
+    rho0 = sim.phases.rho0
     amps = []
     for yi in info["interfaces"]:
         m = np.abs(s["y"] - yi) < 0.5 * 2.0 * math.pi / k
-        vol = s["vol"][m]
-        amps.append(abs(np.sum(vol * s["v"][m] * np.exp(-1j * k * s["x"][m]))) / np.sum(vol))
+        mass = s["vol"][m] * rho0[s["phase"][m]]
+        amps.append(abs(np.sum(mass * s["v"][m] * np.exp(-1j * k * s["x"][m]))) / np.sum(mass))
     return float(np.mean(amps))
 
 
 KH_FIT_EFOLDS = 1.5  # the linear window: t <= 1.5 / s (before the growth saturates)
 KH_STABLE_TIME = 2.0  # s that the stable case is followed
 
+# Kelvin-Helmholtz at density ratio 1000 (issue 14; docs/numerics.md, "Kelvin-Helmholtz at
+# density ratio 1000"): a liquid band (rho 1000) in a gas (rho 1), lambda = 1 mm, dU = 30
+# m/s, so that water's surface tension against air (0.072 N/m) is about half the cut-off
+# (sigma_c = 0.1431 N/m; the case sets sigma = sigma_c / 2 = 0.0716 N/m) and s = 4211 1/s.
+KH_WAVELENGTH = 1.0e-3  # m
+KH_VELOCITY_DIFFERENCE = 30.0  # m/s
+# Both phases at nu = 1e-7 m^2/s: the shear layer that viscosity grows from the vortex sheet
+# in the fitted window 1.5 / s, sqrt(nu t), stays at k sqrt(nu t) = 0.04, below the ratio-1
+# case's 0.05 (its rate fell by 25 % at 0.12); water's nu (1e-6) gives 0.12, air's (1.5e-5)
+# 0.5, where the inviscid theory no longer holds.
+KH_NU = 1.0e-7  # m^2/s
+KH_GAS_SOUND_SPEED = 10.0 * KH_VELOCITY_DIFFERENCE  # the gas moves at about dU in the frame
+KH_PHASES = (
+    # one Tait stiffness for all phases: c_l = c_g sqrt(rho_g / rho_l) (docs/numerics.md)
+    {"name": "liquid", "density": 1000.0, "viscosity": 1000.0 * KH_NU,
+     "sound_speed": KH_GAS_SOUND_SPEED * math.sqrt(1.0 / 1000.0)},
+    {"name": "gas", "density": 1.0, "viscosity": 1.0 * KH_NU, "sound_speed": KH_GAS_SOUND_SPEED},
+)  # fmt: skip
+# Linear theory needs k |eta| << 1; the interface displacement reaches eta = 2.13 A dU / s at
+# t = 1.5 / s from a velocity start of amplitude A dU, k eta = 95 A at ratio 1000 (the gas
+# slides over the wave at dU: its perturbation k dU eta is set by the displacement).
+KH_RATIO1000_AMPLITUDE = 1.0e-3
+
+
+def shear_layer_config(
+    ratio: int, resolution: int, directory: Path, amplitude: float, case_config
+) -> dict:  # fmt: skip
+    """The shear-layer scene at density ratio 1 (the built-in config) or 1000: KH_PHASES,
+    the liquid in the band, KH_WAVELENGTH and KH_VELOCITY_DIFFERENCE, the default of physics
+    but surface tension, in the zero-momentum frame. That frame (the wave's: mean_velocity
+    = -U_w of the +-dU/2 frame) leaves the liquid at dU / 1001 = 0.03 m/s and the gas at
+    -29.97 m/s; in the +-dU/2 frame the liquid would move at 15 m/s, Mach 1.6 in its own
+    phase with one Tait stiffness, which the health check stops."""
+    if ratio == 1:
+        return case_config("shear_layer", resolution, directory, amplitude=amplitude)
+    liquid, gas = KH_PHASES
+    du = KH_VELOCITY_DIFFERENCE
+    wave = kelvin_helmholtz_wave_velocity(liquid["density"], du / 2, gas["density"], -du / 2)
+    config = case_config(
+        "shear_layer", resolution, directory, amplitude=amplitude, wavelength=KH_WAVELENGTH,
+        velocity_difference=du, mean_velocity=-wave, layer_phase="liquid", ambient_phase="gas",
+    )  # fmt: skip
+    config["phases"] = [{**ph, **new} for ph, new in zip(config["phases"], KH_PHASES, strict=True)]
+    config["physics"]["background_pressure"] = 0.0  # the default of physics
+    # the coefficient is set by the case, a fraction of the cut-off
+    config["physics"]["surface_tension"] = [{"phases": ["liquid", "gas"], "coefficient": 0.0}]
+    return config
+
 
 def kelvin_helmholtz(
-    sigma_over_cutoff: float, amplitude: float, case_config
-) -> Callable[[int, Path], dict]:
+    sigma_over_cutoff: float, amplitude: float, case_config, ratio: int = 1,
+    physics: Mapping | None = None,
+) -> Callable[[int, Path], dict]:  # fmt: skip
     """Growth rate of the interface velocity mode fitted in the linear window against
-    the inviscid theory; above the cut-off (s = 0) the error is the growth of the largest
-    amplitude over the initial one, (max |v_k| / |v_k(0)|) - 1, which a growing mode at
-    the rate without surface tension would make e^(k dU t / 2) - 1 = 530 in 2 s. The
+    the inviscid theory (`exact_solutions.kelvin_helmholtz_growth_rate`) at density ratio
+    1 or 1000 (`shear_layer_config`); above the cut-off (s = 0) the error is the growth of
+    the largest amplitude over the initial one, (max |v_k| / |v_k(0)|) - 1, which a growing
+    mode at the rate without surface tension would make e^(k dU t / 2) - 1 = 530 in 2 s. The
     stable case starts with a larger perturbation (amplitude, in dU) so that its mode
-    stands above the particle noise of the sheared interface (about 0.2 % of dU)."""
+    stands above the particle noise of the sheared interface (about 0.2 % of dU). `physics`
+    is merged over the case's physics (the measured variants). A health stop ends the run
+    with its step and message and an infinite error."""
 
     def run(resolution: int, directory: Path) -> dict:
-        config = case_config("shear_layer", resolution, directory, amplitude=amplitude)
-        sim0 = simulation(config)
-        cutoff = sim0.setup.info["sigma_cutoff"]
+        config = shear_layer_config(ratio, resolution, directory, amplitude, case_config)
+        config["physics"] = overlay(config["physics"], physics or {})
+        cutoff = SCENES["shear_layer"].build(config).info["sigma_cutoff"]
         pair = config["physics"]["surface_tension"][0]
         pair["coefficient"] = sigma_over_cutoff * cutoff
         sim = simulation(config)
@@ -166,16 +230,29 @@ def kelvin_helmholtz(
         end = KH_FIT_EFOLDS / s_exact if s_exact > 0 else KH_STABLE_TIME
         times = np.linspace(0.0, end, 31)
         sim.initialise()
-        amp0 = _mode_amplitude(sim)
-        amps, wall = _timed_samples(sim, times[1:], lambda: _mode_amplitude(sim))
-        amps = np.array([amp0, *amps])
-        out = {"particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall,
-               "sigma": pair["coefficient"], "growth_rate_exact": s_exact}  # fmt: skip
+        amps = [_mode_amplitude(sim)]
+        out = {}
+        t0 = time.perf_counter()
+        try:
+            for t in times[1:]:
+                sim.advance_to(t)
+                amps.append(_mode_amplitude(sim))
+        except SimulationError as failure:
+            out.update(failed_at_step=sim.step, failed_at_time=sim.t,
+                       failure=str(failure).splitlines()[0])  # fmt: skip
+        amps = np.array(amps)
+        log.debug("KH mode |v_k| at t = %s: %s", times[: len(amps)].tolist(), amps.tolist())
+        out.update(particles=sim.n_fluid, steps=sim.step, wall_time_s=time.perf_counter() - t0,
+                   sigma=pair["coefficient"], growth_rate_exact=s_exact,
+                   amplitude_growth=float(amps[-1] / amps[0]))  # fmt: skip
         if s_exact > 0:
-            fit = fit_cosh_growth(times, amps, 4.0 * s_exact)
+            n = len(amps)
+            fit = fit_cosh_growth(times[:n], amps, 4.0 * s_exact) if n > 3 else math.nan
             out.update(growth_rate=fit, error=abs(fit / s_exact - 1.0))
         else:
             out.update(error=float(amps.max() / amps[0] - 1.0))
+        if "failure" in out:
+            out["error"] = math.inf
         return out
 
     return run
