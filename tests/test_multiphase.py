@@ -55,7 +55,8 @@ def _ratio1000_layer(tmp_path):
 
 def test_kelvin_helmholtz_ratio1000_numbers(tmp_path):
     """The ratio-1000 shear layer is what docs/numerics.md says: sigma = sigma_c / 2 near
-    water's 0.072 N/m, s = 4211 1/s, one Tait stiffness, c_gas >= 10 x the gas speed, the
+    water's 0.072 N/m, s = 4211 1/s, one Tait stiffness, c_gas >= 10 x the gas speed,
+    p_back = rho_g dU^2 / 2 and no artificial viscosity, the
     zero-momentum frame (the wave stands still, the liquid nearly at rest), and a viscous
     shear layer k sqrt(nu t) <= 0.05 and a displacement k eta <= 0.1 at the end of the fit."""
     sim = _ratio1000_layer(tmp_path)
@@ -72,10 +73,12 @@ def test_kelvin_helmholtz_ratio1000_numbers(tmp_path):
     assert abs(info["wave_velocity"]) < 1e-12
     assert abs(np.sum(s["m"] * s["u"])) < 1e-12 * np.sum(s["m"] * speed)
     assert np.abs(s["u"][s["phase"] == liquid]).max() < 0.1  # m/s: at rest but the mode
+    du = info["velocity_difference"]
+    assert sim.config.physics.background_pressure == 0.5 * phases.rho0[gas] * du * du
+    assert sim.config.physics.artificial_viscosity == 0.0
     k, t_fit = info["wavenumber"], KH_FIT_EFOLDS / info["growth_rate"]
     nu = phases.mu / phases.rho0
     assert k * np.sqrt(nu.max() * t_fit) <= 0.05
-    du = info["velocity_difference"]
     eta = KH_RATIO1000_AMPLITUDE * du / info["growth_rate"] * math.sinh(KH_FIT_EFOLDS)
     assert k * eta <= 0.1
 

@@ -173,6 +173,10 @@ KH_PHASES = (
      "sound_speed": KH_GAS_SOUND_SPEED * math.sqrt(1.0 / 1000.0)},
     {"name": "gas", "density": 1.0, "viscosity": 1.0 * KH_NU, "sound_speed": KH_GAS_SOUND_SPEED},
 )  # fmt: skip
+# The background pressure: the gas's dynamic pressure rho_g dU^2 / 2 = 450 Pa (3.5 % of the
+# Tait stiffness 12 860 Pa; the lead of the air channels, docs/numerics.md). With the default
+# p_back = 0 the mode breaks up at s t = 0.9 (measured at 32 per wavelength).
+KH_BACKGROUND_PRESSURE = 0.5 * KH_PHASES[1]["density"] * KH_VELOCITY_DIFFERENCE**2
 # Linear theory needs k |eta| << 1; the interface displacement reaches eta = 2.13 A dU / s at
 # t = 1.5 / s from a velocity start of amplitude A dU, k eta = 95 A at ratio 1000 (the gas
 # slides over the wave at dU: its perturbation k dU eta is set by the displacement).
@@ -184,10 +188,11 @@ def shear_layer_config(
 ) -> dict:  # fmt: skip
     """The shear-layer scene at density ratio 1 (the built-in config) or 1000: KH_PHASES,
     the liquid in the band, KH_WAVELENGTH and KH_VELOCITY_DIFFERENCE, the default of physics
-    but surface tension, in the zero-momentum frame. That frame (the wave's: mean_velocity
-    = -U_w of the +-dU/2 frame) leaves the liquid at dU / 1001 = 0.03 m/s and the gas at
-    -29.97 m/s; in the +-dU/2 frame the liquid would move at 15 m/s, Mach 1.6 in its own
-    phase with one Tait stiffness, which the health check stops."""
+    (no artificial viscosity, no shifting) but KH_BACKGROUND_PRESSURE and surface tension, in
+    the zero-momentum frame. That frame (the wave's: mean_velocity = -U_w of the +-dU/2
+    frame) leaves the liquid at dU / 1001 = 0.03 m/s and the gas at -29.97 m/s; in the
+    +-dU/2 frame the liquid would move at 15 m/s, Mach 1.6 in its own phase with one Tait
+    stiffness, which the health check stops."""
     if ratio == 1:
         return case_config("shear_layer", resolution, directory, amplitude=amplitude)
     liquid, gas = KH_PHASES
@@ -198,7 +203,7 @@ def shear_layer_config(
         velocity_difference=du, mean_velocity=-wave, layer_phase="liquid", ambient_phase="gas",
     )  # fmt: skip
     config["phases"] = [{**ph, **new} for ph, new in zip(config["phases"], KH_PHASES, strict=True)]
-    config["physics"]["background_pressure"] = 0.0  # the default of physics
+    config["physics"]["background_pressure"] = KH_BACKGROUND_PRESSURE
     # the coefficient is set by the case, a fraction of the cut-off
     config["physics"]["surface_tension"] = [{"phases": ["liquid", "gas"], "coefficient": 0.0}]
     return config
