@@ -195,6 +195,8 @@ def shear_layer_config(
     stiffness, which the health check stops."""
     if ratio == 1:
         return case_config("shear_layer", resolution, directory, amplitude=amplitude)
+    if ratio != 1000:
+        raise ValueError(f"density ratio {ratio}: the shear layer is set up at 1 or 1000")
     liquid, gas = KH_PHASES
     du = KH_VELOCITY_DIFFERENCE
     wave = kelvin_helmholtz_wave_velocity(liquid["density"], du / 2, gas["density"], -du / 2)
