@@ -459,3 +459,32 @@ def test_cli_convergence_keeps_pairs_without_a_peak_with_a_note(tmp_path):
     assert pd.isna(table.loc["f0 P8:P18", "relative_difference"])
     assert table.loc["f0 P8:P18", "note"] == "no clear peak at the other resolution"
     assert "at least two finite points" in table.loc["profile_viscosity", "note"]
+
+
+def test_phase_compressibility_finds_the_largest_density_error_and_mach_number(tmp_path):
+    """Two snapshots of a liquid (phase 0) and a gas (phase 1): the liquid's worst particle is
+    3 % dense in the second, a buffer particle 50 % (not counted), the gas 1 % light."""
+    from jetsph.analysis import phase_compressibility
+    from jetsph.particles import BUFFER, FLUID
+
+    phases = [{"name": "liquid", "density": 1000.0, "sound_speed": 20.0},
+              {"name": "gas", "density": 1.0, "sound_speed": 600.0}]  # fmt: skip
+    n = 200
+    phase = np.repeat([0, 1], n // 2).astype(np.int8)
+    kind = np.full(n, FLUID, dtype=np.int8)
+    writer, paths = SnapshotWriter(tmp_path), []
+    for step, (dense, fast) in enumerate(((1.01, 5.0), (1.03, 12.0))):
+        density = np.where(phase == 0, 1000.0, 1.0)
+        density[3], density[150] = 1000.0 * dense, 0.99
+        density[4], kind[4] = 1500.0, FLUID | BUFFER
+        velocity = np.zeros((n, 2))
+        velocity[7, 1] = fast
+        fields = {"position": np.zeros((n, 2)), "velocity": velocity, "density": density,
+                  "kind": kind, "phase": phase}  # fmt: skip
+        paths.append(writer.write(step, 1e-3 * step, fields))
+    liquid, gas = phase_compressibility(paths, phases)
+    print(f"\n{liquid}\n{gas}")
+    assert (liquid.phase, gas.phase) == ("liquid", "gas")
+    assert math.isclose(liquid.largest, 0.03, rel_tol=1e-9) and liquid.time_of_largest == 1e-3
+    assert math.isclose(liquid.mach, 0.6) and gas.mach == 0.0
+    assert math.isclose(gas.largest, 0.01, rel_tol=1e-9) and liquid.p99 < liquid.largest

@@ -4,6 +4,7 @@ last good checkpoint."""
 import numpy as np
 import pytest
 
+from jetsph.errors import ConfigError
 from jetsph.health import SimulationError
 from jetsph.io import latest_checkpoint, load_checkpoint, read_snapshot
 from jetsph.scenes import simulation
@@ -73,3 +74,30 @@ def test_a_run_without_checkpoint_interval_still_keeps_a_good_state(make_config)
     good = load_checkpoint(latest_checkpoint(sim.directory))
     print(f"\nfailed at step {info.value.step}; last good checkpoint at step {good.step}")
     assert 0 < good.step < info.value.step
+
+
+@pytest.mark.parametrize(("max_mach", "stops"), [(0.3, True), ({"liquid": 1.0}, False)])
+def test_the_mach_limit_is_per_phase(make_config, max_mach, stops):
+    """A liquid particle at Mach 0.5 of its own phase (c_l = 18.7 m/s) stops a run at the
+    default limit and passes one that gives the liquid a limit of 1 (the gas keeps 0.3)."""
+    cfg = make_config("stratified_layer", scene={"particles_across": 10}, time={"end": 1.0},
+                      run={"max_mach": max_mach})  # fmt: skip
+    sim = simulation(cfg)
+    sim.initialise()
+    liquid = np.flatnonzero(sim.fluid & (sim.store["phase"] == 0))
+    sim.store["u"][liquid[len(liquid) // 2]] = 0.5 * sim.phases.sound_speed[0]
+    if stops:
+        with pytest.raises(SimulationError, match=r"phase 'liquid'.*run.max_mach = 0.3") as info:
+            sim.advance_to(1.0, max_steps=1)
+        print(f"\n{info.value}")
+    else:
+        sim.advance_to(1.0, max_steps=1)
+        assert sim.step == 1
+
+
+def test_a_mach_limit_of_an_undefined_phase_is_refused(make_config):
+    match = r"run.max_mach.oil: not a defined phase; allowed: gas, liquid"
+    with pytest.raises(ConfigError, match=match):
+        make_config(
+            "stratified_layer", scene={"particles_across": 10}, run={"max_mach": {"oil": 1}}
+        )

@@ -288,7 +288,7 @@ def test_the_health_scan_does_not_fail_a_buffer_particle_outside_the_fluid_regio
         one = np.ones(1)
         return health_scan(np.array([kind], dtype=np.int8), np.zeros(1, dtype=np.int8),
                            np.array([1.2]), 0.5 * one, one, 0 * one, 0 * one, 0 * one,
-                           1000 * one, np.array([1000.0]), np.array([20.0]), 0.2, 0.3,
+                           1000 * one, np.array([1000.0]), np.array([20.0]), 0.2, np.array([0.3]),
                            0.0, 0.0, 1.0, 1.0)  # fmt: skip
 
     assert scan(BUFFER_KIND) == (HEALTHY, -1)

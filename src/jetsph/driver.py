@@ -174,7 +174,7 @@ class Simulation:
         self.options = self.stepper.options
         self.control = time_step_control(self.config, self.setup.dx, self.phases)
         self.max_dev = run.max_density_deviation
-        self.max_mach = run.max_mach
+        self.max_mach = health.mach_limits(run.max_mach, self.phases)
         self.check_interval = run.check_interval
         self.progress_interval = run.progress_interval
         self.directory = Path(self.config.output.directory)

@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
+import numpy as np
+
+from .config.schema import MAX_MACH
 from .errors import SimulationError
 from .kernels.integration import (
     DENSITY_RUNAWAY,
@@ -25,6 +29,14 @@ HEALTH_KINDS = {
 }
 
 
+def mach_limits(max_mach: float | Mapping[str, float], phases: PhaseTable) -> np.ndarray:
+    """run.max_mach per phase (in the order of `phases`): one number for all, or a mapping
+    of phase names (validated to be defined phases) with MAX_MACH for the phases it omits."""
+    if isinstance(max_mach, Mapping):
+        return np.array([float(max_mach.get(name, MAX_MACH)) for name in phases.names])
+    return np.full(len(phases.names), float(max_mach))
+
+
 def check(
     store: ParticleStore,
     phases: PhaseTable,
@@ -33,9 +45,10 @@ def check(
     step: int,
     t: float,
     u_max: float,
-    max_mach: float = 0.3,
+    max_mach: np.ndarray,
 ) -> None:
-    """Raise SimulationError naming the first unhealthy particle and the likely cause."""
+    """Raise SimulationError naming the first unhealthy particle and the likely cause;
+    max_mach: the limit of each phase (`mach_limits`)."""
     s = store
     (lo_x, lo_y), (hi_x, hi_y) = bounds
     code, i = health_scan(
@@ -98,12 +111,15 @@ def check(
         speed = float(math.hypot(s["u"][i], s["v"][i]))
         raise SimulationError(
             f"{where}: speed {speed:.4g} m/s is Mach {speed / c:.3g} against c = {c:.4g} m/s of"
-            f" its phase (limit run.max_mach = {max_mach:g}): the flow has left the"
+            f" its phase (limit run.max_mach = {max_mach[ph]:g}): the flow has left the"
             f" weakly-compressible range, its densities and pressures no longer follow the"
             f" incompressible flow (a silent failure: velocities grow beyond physical ones). Raise"
             f" the phase's sound_speed (keep rho0 c^2 / gamma common, docs/numerics.md) to >= 10"
             f" times the largest physical speed; at large surface tension (a low Weber number)"
-            f" also the capillary speed sqrt(sigma / (rho dx)).",
+            f" also the capillary speed sqrt(sigma / (rho dx)). A heavy phase that a lighter,"
+            f" faster one carries at a common stiffness (liquid torn off by a gas stream) is"
+            f" compressed by the pressure, not by its speed: give it its own limit"
+            f" (run.max_mach: {{{phases.names[ph]}: ...}}) once its density error is measured.",
             step, t, kind,
         )  # fmt: skip
     raise AssertionError(f"unknown health code {code}")

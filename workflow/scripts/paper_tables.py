@@ -12,6 +12,7 @@ import h5py
 import pandas as pd
 from common import log_to
 
+from jetsph.analysis.compressibility import phase_compressibility
 from jetsph.analysis.tables import table3
 from jetsph.atomizer import campaign
 from jetsph.atomizer.cases import info_rows
@@ -103,7 +104,17 @@ def run_cost(key):
         "cpu_s": float(measured.get("cpu_s", "nan")),
         "continued": measured.get("restarted", "0") != "0",
         "health_stop": stopped,
+        **compressibility(key, directory),
     }
+
+
+def compressibility(key, directory):
+    """The liquid's largest density error, its largest 99th percentile in a snapshot and its
+    largest Mach number in its own phase, over the snapshots (and the failing state)."""
+    snapshots = sorted(directory.glob("snapshot_*.h5")) + sorted(directory.glob("failure_*.h5"))
+    liquid = phase_compressibility(snapshots, runs[key].phases())[0]
+    return {"liquid_density_error": liquid.largest, "liquid_density_error_p99": liquid.p99,
+            "liquid_mach": liquid.mach}  # fmt: skip
 
 
 # Table 2: derived numbers beside the paper's, per case (the inputs do not depend on dx).
@@ -257,7 +268,8 @@ CAPTIONS = {
     "convergence": "The cases at two spacings: relative difference of f0 per pair and of the "
     "viscosity profile (relative L2), finest against the next coarser.",
     "runs": "Every run: particles, steps, particle-steps, wall and CPU seconds, its health stop "
-    "if one stopped it (a result: where and why), f0, mean "
+    "if one stopped it (a result: where and why), the liquid's largest density error (and its "
+    "99th percentile) and Mach number in its own phase over the snapshots, f0, mean "
     "convective velocity, and the periods of the paper's f0 the run records.",
 }
 html = [f"<h1>The paper campaign at scale {scale}</h1>"]

@@ -11,6 +11,8 @@ from __future__ import annotations
 import importlib
 
 _EXPORTS = {
+    "PhaseCompressibility": "compressibility",
+    "phase_compressibility": "compressibility",
     "compare_frequencies": "convergence",
     "compare_profiles": "convergence",
     "DelayResult": "delays",

@@ -20,6 +20,7 @@ from typing import Any
 import yaml
 
 from ..config import ConfigError
+from ..config.schema import MAX_MACH
 from ..time_step import TimeStepControl
 from . import numbers
 from .geometry import PAPER_GEOMETRY, Geometry, layout
@@ -108,6 +109,18 @@ class Case:
         c_liq = max(c_gas * ratio, factor * numbers.LAMINAR_PEAK * self.entry["liquid_velocity"])
         return c_liq, c_gas
 
+    def liquid_mach_limit(self) -> float:
+        """run.max_mach of the liquid: MAX_MACH of the gas' sound speed, in the liquid's.
+
+        At one Tait stiffness a liquid is compressed by the pressure the gas sets, as the gas
+        is, not by its own speed: liquid torn off by the stream moves at a good part of the
+        gas speed, past MAX_MACH c_liquid (6-23 m/s against c_l = 21-76 m/s at demo scale)
+        with densities within 1.3 % (99th percentile) of rho0 (docs/numerics.md, "The
+        atomizer"). It may move as fast as the gas may; its compression is judged by
+        run.max_density_deviation."""
+        c_liq, c_gas = self.sound_speeds()
+        return round(MAX_MACH * c_gas / c_liq, 3)
+
     def phases(self) -> list[dict]:
         c_liq, c_gas = self.sound_speeds()
         liquid: dict[str, Any] = {"name": LIQUID, "density": self.liquid["density"]}
@@ -155,6 +168,7 @@ class Case:
                                                           "phases": [LIQUID]}},
             },  # fmt: skip
             "time": {"end": scale["end"]},
+            "run": {"max_mach": {LIQUID: self.liquid_mach_limit()}},
             "output": {"directory": directory or f"results/atomizer/{name}",
                        "snapshot_interval": scale["snapshot_interval"], "fields": fields},
             "probes": probes_block(scale["probe_interval"], self.geometry.liquid_diameter),

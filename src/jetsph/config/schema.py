@@ -18,6 +18,10 @@ from __future__ import annotations
 
 from typing import Any
 
+#: Largest Mach number |u| / c of a fluid particle in its phase (run.max_mach, the default of
+#: every phase): the weakly-compressible design rule c >= 10 max|u| with a margin of 3.
+MAX_MACH = 0.3
+
 #: Fields that can be written to snapshots, in the order the writer uses.
 OUTPUT_FIELDS = [
     "position",
@@ -655,12 +659,20 @@ RUN_SCHEMA: dict[str, Any] = {
                     ),
                 },
                 "max_mach": {
-                    "type": "number",
-                    "exclusiveMinimum": 0,
-                    "default": 0.3,
+                    "anyOf": [
+                        {"type": "number", "exclusiveMinimum": 0},
+                        {
+                            "type": "object",
+                            "minProperties": 1,
+                            "additionalProperties": {"type": "number", "exclusiveMinimum": 0},
+                        },
+                    ],
+                    "default": MAX_MACH,
                     "description": (
                         "the run stops when a fluid particle's |u| / c of its phase exceeds"
-                        " this (weakly compressible: c >= 10 max|u| is the design rule), > 0"
+                        " this (weakly compressible: c >= 10 max|u| is the design rule): a"
+                        f" number > 0 for every phase, or a mapping phase name -> number > 0"
+                        f" (phases not named get {MAX_MACH})"
                     ),
                 },
                 "check_interval": {

@@ -38,7 +38,7 @@ class RunSettings:
     progress_interval: float
     collective_timeout: float
     max_density_deviation: float
-    max_mach: float
+    max_mach: float | dict[str, float]
     check_interval: int
 
 

@@ -366,6 +366,13 @@ def _cross_field_issues(config: dict) -> list[_Issue]:
                 f"{_show(scene['phase'])} is not a defined phase; allowed: {', '.join(names)}",
             )
         )
+    max_mach = config["run"]["max_mach"]
+    if isinstance(max_mach, dict):
+        issues.extend(
+            _Issue(("run", "max_mach", name), f"not a defined phase; allowed: {', '.join(names)}")
+            for name in max_mach
+            if name not in names
+        )
     issues.extend(_surface_tension_issues(config["physics"]["surface_tension"], names))
     issues.extend(_probe_issues(config.get("probes"), names))
     issues.extend(_viscosity_issues(config))

@@ -113,12 +113,12 @@ def health_scan(
     (|rho/rho0 - 1| > max_dev). Buffer particles lie outside the fluid region by design
     (their buffer creates and removes them; a particle past an outlet has become a buffer
     particle or been removed before the check), so they are not tested for leaving it.
-    Only when no particle fails those: the fastest particle beyond the weakly-compressible
-    range, |u| / c_phase > max_mach (a silent failure otherwise: the Tait equation of
+    Only when no particle fails those: the particle furthest beyond the weakly-compressible
+    range, |u| / c_phase > max_mach[phase] (a silent failure otherwise: the Tait equation of
     state, Eq. 9, keeps the density near rho0 only for Mach numbers well below 1, and a run
-    past it goes on with compressible, wrong results).
+    past it goes on with compressible, wrong results). max_mach is per phase.
     """
-    mach2, fastest = max_mach * max_mach, -1
+    worst, fastest = 1.0, -1
     for i in range(x.shape[0]):
         if not has_fluid_state(kind[i]):
             continue
@@ -133,10 +133,10 @@ def health_scan(
             return LEFT_DOMAIN, i
         if abs(rho[i] / rho0[phase[i]] - 1.0) > max_dev:
             return DENSITY_RUNAWAY, i
-        c = sound_speed[phase[i]]
-        m2 = (u[i] * u[i] + v[i] * v[i]) / (c * c)
-        if m2 > mach2:
-            mach2, fastest = m2, i
+        limit = sound_speed[phase[i]] * max_mach[phase[i]]
+        excess = (u[i] * u[i] + v[i] * v[i]) / (limit * limit)
+        if excess > worst:
+            worst, fastest = excess, i
     if fastest >= 0:
         return MACH_EXCEEDED, fastest
     return HEALTHY, -1

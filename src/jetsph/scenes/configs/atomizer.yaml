@@ -24,6 +24,8 @@ physics:
     cylindrical_viscosity: {enabled: true}
     radial_velocity: {enabled: true, phases: [liquid]}
 time: {end: 1.0e-05}
+run:
+  max_mach: {liquid: 9.616}
 output:
   directory: results/scenes/atomizer
   snapshot_interval: 5.0e-06
