@@ -347,6 +347,16 @@ def test_sound_speeds_follow_the_inflow():
     assert 1233 * c_l**2 == pytest.approx(1.2 * c_g**2)
 
 
+@pytest.mark.parametrize("name", ["A", "B", "C", "D", "E"])
+def test_the_liquid_may_move_as_fast_as_the_gas_may(name):
+    """run.max_mach of a case: the gas at the default, the liquid at MAX_MACH c_g / c_l."""
+    case = C.cases(name, "demo")[0]
+    c_l, c_g = case.sound_speeds()
+    limits = case.config()["run"]["max_mach"]
+    assert set(limits) == {C.LIQUID}
+    assert limits[C.LIQUID] * c_l == pytest.approx(0.3 * c_g, rel=1e-3)
+
+
 def test_info_prints_numbers_beside_table_2(capsys):
     assert main(["-q", "info", "A", "--scale", "smoke"]) == 0
     out = capsys.readouterr().out
