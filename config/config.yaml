@@ -61,6 +61,8 @@ campaigns:
       kelvin_helmholtz:       {smoke: [32],     demo: [32, 64],         full: [32, 64, 128]}
       kelvin_helmholtz_stable: {smoke: [32],    demo: [32, 64],         full: [32, 64]}
       layer_at_rest:          {smoke: [40],     demo: [40],             full: [40]}
+      # the layer without artificial viscosity (issue 14): 1e5 steps, ~5 min at 20 across
+      wall_gas_layer:         {smoke: [],       demo: [20],             full: [20, 40]}
       cross_channel:          {smoke: [20],     demo: [20, 40],         full: [20, 40]}
       hagen_poiseuille:       {smoke: [20],     demo: [20, 40],         full: [20, 40, 80]}
       slice_plane_channel:    {smoke: [20],     demo: [20, 40],         full: [20, 40]}

@@ -8,7 +8,8 @@ import pytest
 
 from jetsph.health import SimulationError
 from jetsph.scenes import simulation
-from jetsph.verify.cases import case_config
+from jetsph.verify import multiphase as mp
+from jetsph.verify.cases import CASES, case_config
 from jetsph.verify.multiphase import stratified_layer
 
 
@@ -35,3 +36,37 @@ def test_gas_layer_instability_without_artificial_viscosity_is_caught(make_confi
     print(f"\ndetected: {failure.value}")
     assert "phase 'gas'" in str(failure.value)
     assert np.isfinite(sim.store["u"]).all()
+
+
+def test_wall_gas_layer_config_and_rungs(tmp_path):
+    """Issue 14's wall gas layer is the layer at rest (ratio 1000, gravity, walls, the
+    random start) without artificial viscosity, for 1e5 steps, claimed at 40 across."""
+    config = mp.layer_config(case_config, 40, tmp_path, mp.WALL_GAS_STEPS, mp.WALL_GAS_PHYSICS)
+    at_rest = mp.layer_config(case_config, 40, tmp_path, mp.LAYER_STEPS)
+    physics = config["physics"]
+    assert physics["artificial_viscosity"] == 0.0 < at_rest["physics"]["artificial_viscosity"]
+    assert {k: v for k, v in physics.items() if k != "artificial_viscosity"} == {
+        k: v for k, v in at_rest["physics"].items() if k != "artificial_viscosity"
+    }
+    assert physics["body_force"][1] < 0.0
+    assert physics["wall_pressure"] == "extrapolated"  # the default of physics
+    liquid, gas = config["phases"]
+    assert liquid["density"] / gas["density"] == 1000.0
+    assert config["scene"]["perturbation"] > 0.0
+    assert config["time"]["max_steps"] == mp.WALL_GAS_STEPS == 100_000
+    case = CASES["wall_gas_layer"]
+    assert case.tolerance == 1.0 and case.claimed_from == 40
+    assert 40 in case.ladder and case.quick == ()
+
+
+def test_wall_gas_layer_measure_records_the_default_failure(tmp_path):
+    """Under today's default (no artificial viscosity) the gas leaves through the top wall
+    at 20 across after a few thousand steps: the measure records the stop, keeps the kinetic
+    energy measured before it (far above that of the start) and makes the error inf."""
+    out = stratified_layer(5000, case_config, mp.WALL_GAS_PHYSICS, "energy", samples=5)(
+        20, tmp_path
+    )
+    print(f"\nwall gas layer, 20 across, default physics: {out}")
+    assert out["failed_at_step"] < 5000 and "phase 'gas'" in out["failure"]
+    assert out["error"] == np.inf
+    assert out["kinetic_energy_max_ratio"] > 1.0

@@ -41,7 +41,7 @@ class KernelOptions:
     radial_velocity: bool = False  # Eq. 16
     riemann: str = "none"  # pressure dissipation of the acoustic Riemann solver
     riemann_reconstruction: bool = False  # its states linearly reconstructed (all of grad u)
-    wall_pressure: str = "extrapolated"  # or 'mirrored'
+    wall_pressure: str = "extrapolated"  # or 'mirrored', 'summation' (kernels/walls.py)
     balsara: bool = False  # the artificial viscosity switched off in shear (Balsara 1995)
     transport_velocity: bool = False  # Adami, Hu & Adams 2013: a~ and the extra stress
 

@@ -29,7 +29,7 @@ from .kernels.forces import make_force_pass
 from .kernels.integration import damp_velocities, kick, kick_drift, shift_particles
 from .kernels.rheology import velocity_gradient_pass
 from .kernels.surface_tension import colour_gradient_pass, curvature_pass
-from .kernels.walls import wall_pass
+from .kernels.walls import WALL_PRESSURES, wall_pass
 from .models import (
     ArtificialViscosity,
     BodyForce,
@@ -177,7 +177,7 @@ class Stepper:
             s["kind"], s["phase"], s["m"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"],
             s["vol"], s["u_wall"], s["v_wall"], ns.nbr, ns.nbr_count, self.inv_h,
             ns.period_x, ns.period_y, gx, gy, ph.rho0, ph.sound_speed, ph.gamma, self.p_back,
-            self.options.wall_pressure == "mirrored",
+            WALL_PRESSURES.index(self.options.wall_pressure), s.get("wall_fill", self._empty),
         )  # fmt: skip
 
     def _velocity_gradient(self, t: float) -> None:

@@ -321,11 +321,12 @@ RUN_SCHEMA: dict[str, Any] = {
                 },
                 "wall_pressure": {
                     "type": "string",
-                    "enum": ["extrapolated", "mirrored"],
+                    "enum": ["extrapolated", "mirrored", "summation"],
                     "default": "extrapolated",
                     "description": "pressure a wall particle exerts: 'extrapolated' from the"
                     " fluid (Adami et al. 2012), 'mirrored' that of the fluid particle it acts"
-                    " on plus the hydrostatic increment; see docs/numerics.md",
+                    " on plus the hydrostatic increment, 'summation' Eq. 9 of the wall's"
+                    " density by Eq. 6 (from Eq. 27's start); see docs/numerics.md",
                 },
                 "viscous_operator": {
                     "type": "string",

@@ -9,6 +9,15 @@ Walls here move at a constant prescribed velocity, so a_w = 0.
 With `mirrored` (physics.wall_pressure) p_w holds p_back plus the hydrostatic part of Eq. 27
 only, (g - a_w) . sum_f rho_f r_wf W_wf / sum_f W_wf: the force pass adds p_a - p_back of the
 fluid particle it acts on (a mirrored pressure), while rho_w and V_w stay those of Eq. 27.
+With `summation` the wall's density follows Eq. 6 like the fluid's, and its pressure Eq. 9
+of its own phase (the phase of the fluid it faces):
+  rho_w = m_w (sum_f W_wf + n_w),  p_w = p(rho_w),  V_w = m_w / rho_w,
+where n_w (the field wall_fill) is set at the first wall pass so that the start is Eq. 27's
+state: the wall particles do not move, so n_w stands for the constant part of the wall
+particle's Eq. 6 sum (itself, its wall neighbours and the support that its outer layers
+lack), and rho_w changes by m_w times the change of sum_f W_wf, as a fluid particle's does.
+A gas particle that approaches the wall then raises the wall's pressure through Eq. 6, as it
+raises the liquid's on the other side of a gas layer (docs/numerics.md, "Liquid and gas").
 """
 
 from numba import njit, prange
@@ -16,16 +25,23 @@ from numba import njit, prange
 from . import FASTMATH
 from .capabilities import has_fluid_state, is_no_slip, is_wall
 from .cells import wrap_delta
-from .eos import tait_density
+from .eos import tait_density, tait_pressure
 from .quintic import w_value
+
+# physics.wall_pressure, by its index in the wall pass (`mode`)
+WALL_PRESSURES = ("extrapolated", "mirrored", "summation")
+MIRRORED = 1
+SUMMATION = 2
 
 
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def wall_pass(
     kind, phase, m, x, y, u, v, rho, p, vol, u_wall, v_wall, nbr, nbr_count, inv_h,
-    period_x, period_y, gx, gy, rho0, sound_speed, gamma, p_back, mirrored,
+    period_x, period_y, gx, gy, rho0, sound_speed, gamma, p_back, mode, fill,
 ):  # fmt: skip
-    """Set p, rho, vol and the viscous velocity (u, v) of every wall particle."""
+    """Set p, rho, vol and the viscous velocity (u, v) of every wall particle; `mode` the
+    index of physics.wall_pressure in WALL_PRESSURES, `fill` the n_w of `summation` (NaN
+    until the first pass sets it; empty for the other modes)."""
     inv_h2 = inv_h * inv_h
     for i in prange(x.shape[0]):
         if not is_wall(kind[i]):
@@ -59,7 +75,15 @@ def wall_pass(
             ut = u_wall[i]
             vt = v_wall[i]
         rho[i] = tait_density(pw, rho0[ph], sound_speed[ph], gamma[ph], p_back)
-        p[i] = pw - sp / sw + p_back if mirrored and sw > 0.0 else pw
+        if mode == SUMMATION:
+            if fill[i] != fill[i]:  # NaN: the first pass, whose state is that of Eq. 27
+                fill[i] = rho[i] / m[i] - sw
+            rho[i] = m[i] * (sw + fill[i])
+            p[i] = tait_pressure(rho[i], rho0[ph], sound_speed[ph], gamma[ph], p_back)
+        elif mode == MIRRORED and sw > 0.0:
+            p[i] = pw - sp / sw + p_back
+        else:
+            p[i] = pw
         vol[i] = m[i] / rho[i]
         if is_no_slip(kind[i]):
             u[i] = 2.0 * u_wall[i] - ut

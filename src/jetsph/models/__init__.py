@@ -97,13 +97,20 @@ class AdamiWalls(Model):
     """Generalized wall boundary (Adami, Hu & Adams 2012) with prescribed wall velocity."""
 
     stages: ClassVar[tuple[str, ...]] = ("walls",)
-    pressure: str = "extrapolated"  # or 'mirrored' (kernels/walls.py)
+    pressure: str = "extrapolated"  # or 'mirrored', 'summation' (kernels/walls.py)
 
     def fields(self) -> tuple[FieldSpec, ...]:
-        return (
+        velocity = (
             FieldSpec("u_wall", state=True, doc="prescribed wall velocity x [m/s]"),
             FieldSpec("v_wall", state=True, doc="prescribed wall velocity y [m/s]"),
         )
+        if self.pressure != "summation":
+            return velocity
+        fill = FieldSpec(
+            "wall_fill", state=True, fill=math.nan,
+            doc="constant part of a wall particle's Eq. 6 sum [1/m^2] (wall_pressure summation)",
+        )  # fmt: skip
+        return (*velocity, fill)
 
 
 @dataclass(frozen=True)

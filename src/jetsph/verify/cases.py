@@ -184,6 +184,13 @@ CASES = {
              0.5, 32, (32, 64), (32,), mp.kelvin_helmholtz(2.0, 0.05, case_config)),
         Case("layer_at_rest", "largest crossing of the interface in dx over 20 000 steps",
              0.0, 40, (40,), (), mp.stratified_layer(mp.LAYER_STEPS, case_config)),
+        # Issue 14: the same layer without artificial viscosity (the instability of its gas
+        # between the wall and the liquid, docs/numerics.md); 1e5 steps at 40 across.
+        Case("wall_gas_layer", "largest kinetic energy over that of the random start in 1e5"
+             " steps of the layer at rest (ratio 1000, gravity), no artificial viscosity",
+             1.0, 40, (20, 40), (), mp.stratified_layer(
+                 mp.WALL_GAS_STEPS, case_config, mp.WALL_GAS_PHYSICS, "energy",
+                 mp.WALL_GAS_SAMPLES)),
         # Surface tension in motion (issue 14): droplet resolution = R / dx; capillary wave
         # resolution = particles per wavelength.
         # No quick rungs: their smallest rungs miss the tolerance (docs/numerics.md, "Surface

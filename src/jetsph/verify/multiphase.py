@@ -6,12 +6,14 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 import numpy as np
 
+from ..config import overlay
 from ..driver import Simulation
+from ..health import SimulationError
 from ..particles import fluid_mask
 from ..scenes import simulation
 from .shape import radius_spread
@@ -182,29 +184,56 @@ def kelvin_helmholtz(
 
 
 LAYER_STEPS = 20000
+# Issue 14's wall gas layer: the layer at rest without the artificial viscosity that damps
+# the instability of its gas between the top wall and the liquid (docs/numerics.md).
+WALL_GAS_PHYSICS = {"artificial_viscosity": 0.0}
+WALL_GAS_STEPS = 100_000
+WALL_GAS_SAMPLES = 100  # the kinetic energy every 1000 steps
 
 
-def stratified_layer(steps: int, case_config) -> Callable[[int, Path], dict]:
-    """A liquid layer under gas at rest for `steps` steps: the error is the largest
-    distance any particle got to the other side of the interface, in dx (0 when none
-    crossed); also the largest speed and the growth of the kinetic energy, its largest
-    value in the second half of the run over its initial value (the scene's random start)."""
+def layer_config(
+    case_config, resolution: int, directory: Path, steps: int, physics: Mapping | None = None
+) -> dict:
+    """The stratified layer's config at `resolution` with `physics` over its physics block,
+    bounded by `steps` steps rather than by a time (the run budget needs one of them)."""
+    config = case_config("stratified_layer", resolution, directory)
+    config["physics"] = overlay(config["physics"], physics or {})
+    config["time"]["end"] = 1.0e9
+    config["time"]["max_steps"] = steps
+    return config
+
+
+def stratified_layer(
+    steps: int, case_config, physics: Mapping | None = None, judge: str = "crossing",
+    samples: int = 20,
+) -> Callable[[int, Path], dict]:  # fmt: skip
+    """A liquid layer under gas at rest for `steps` steps, `physics` over the scene's config,
+    measured `samples` times. Reported: the largest distance any particle got to the other
+    side of the interface, in dx (0 when none crossed), the largest speed, and the kinetic
+    energy against that of the scene's random start: its largest value in the second half
+    of the run ('kinetic_energy_growth') and over the whole run ('kinetic_energy_max_ratio',
+    at step 'kinetic_energy_max_step', which includes the hydrostatic start's transient).
+    The error is the crossing (judge 'crossing') or the second half's energy ratio
+    ('energy'); a health stop ends the run, is recorded ('failed_at_step') and makes the
+    error inf."""
 
     def run(resolution: int, directory: Path) -> dict:
-        config = case_config("stratified_layer", resolution, directory)
-        # Bounded by its step count, not by a time (the run budget needs one of them).
-        config["time"]["end"] = 1.0e9
-        config["time"]["max_steps"] = steps
-        sim = simulation(config)
+        sim = simulation(layer_config(case_config, resolution, directory, steps, physics))
         info, s, dx = sim.setup.info, sim.store, sim.setup.dx
         yi = info["interface"]
+        out: dict = {}
         crossed, u_max, energies = 0.0, 0.0, []
         t0 = time.perf_counter()
         sim.initialise()
         f = fluid_mask(s["kind"])
         energies.append(0.5 * float(np.sum(s["m"][f] * (s["u"][f] ** 2 + s["v"][f] ** 2))))
-        for _ in range(20):
-            sim.advance_to(math.inf, max_steps=steps // 20)
+        for _ in range(samples):
+            try:
+                sim.advance_to(math.inf, max_steps=steps // samples)
+            except SimulationError as failure:
+                out.update(failed_at_step=sim.step, failed_at_time=sim.t,
+                           failure=str(failure).splitlines()[0])  # fmt: skip
+                break
             f = fluid_mask(s["kind"])
             low = (s["phase"] == info["lower_phase"]) & f
             up = (s["phase"] == info["upper_phase"]) & f
@@ -214,10 +243,17 @@ def stratified_layer(steps: int, case_config) -> Callable[[int, Path], dict]:
             energies.append(0.5 * float(np.sum(s["m"][f] * speed**2)))
         wall = time.perf_counter() - t0
         half = len(energies) // 2
-        return {
+        later = energies[1:] or [math.nan]
+        peak = int(np.argmax(later))
+        out.update({
             "particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall,
-            "error": max(0.0, crossed), "largest_speed_m_s": u_max,
+            "crossing_dx": max(0.0, crossed), "largest_speed_m_s": u_max,
             "kinetic_energy_growth": max(energies[half:]) / energies[0],
-        }  # fmt: skip
+            "kinetic_energy_max_ratio": later[peak] / energies[0],
+            "kinetic_energy_max_step": (peak + 1) * (steps // samples),
+        })  # fmt: skip
+        measured = out["crossing_dx"] if judge == "crossing" else out["kinetic_energy_growth"]
+        out["error"] = math.inf if "failure" in out else measured
+        return out
 
     return run
