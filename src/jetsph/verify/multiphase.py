@@ -209,10 +209,12 @@ def stratified_layer(
 ) -> Callable[[int, Path], dict]:  # fmt: skip
     """A liquid layer under gas at rest for `steps` steps, `physics` over the scene's config,
     measured `samples` times. Reported: the largest distance any particle got to the other
-    side of the interface, in dx (0 when none crossed), the largest speed, and the kinetic
-    energy against that of the scene's random start: its largest value in the second half
-    of the run ('kinetic_energy_growth') and over the whole run ('kinetic_energy_max_ratio',
-    at step 'kinetic_energy_max_step', which includes the hydrostatic start's transient).
+    side of the interface, in dx (0 when none crossed), the largest speed (also per layer,
+    'lower' the liquid), and the kinetic energy against that of the scene's random start:
+    its largest value in the second half of the run ('kinetic_energy_growth') and over the
+    whole run ('kinetic_energy_max_ratio', at step 'kinetic_energy_max_step', which includes
+    the hydrostatic start's transient; 'kinetic_energy_lower_share' the lower layer's part
+    of it).
     The error is the crossing (judge 'crossing') or the second half's energy ratio
     ('energy'); a health stop ends the run, is recorded ('failed_at_step') and makes the
     error inf."""
@@ -222,7 +224,7 @@ def stratified_layer(
         info, s, dx = sim.setup.info, sim.store, sim.setup.dx
         yi = info["interface"]
         out: dict = {}
-        crossed, u_max, energies = 0.0, 0.0, []
+        crossed, u_max, energies, lower = 0.0, {"lower": 0.0, "upper": 0.0}, [], [math.nan]
         t0 = time.perf_counter()
         sim.initialise()
         f = fluid_mask(s["kind"])
@@ -238,19 +240,23 @@ def stratified_layer(
             low = (s["phase"] == info["lower_phase"]) & f
             up = (s["phase"] == info["upper_phase"]) & f
             crossed = max(crossed, (s["y"][low].max() - yi) / dx, (yi - s["y"][up].min()) / dx)
-            speed = np.hypot(s["u"][f], s["v"][f])
-            u_max = max(u_max, float(speed.max()))
-            energies.append(0.5 * float(np.sum(s["m"][f] * speed**2)))
+            for side, mask in (("lower", low), ("upper", up)):
+                u_max[side] = max(u_max[side], float(np.hypot(s["u"][mask], s["v"][mask]).max()))
+            e = 0.5 * s["m"] * (s["u"] ** 2 + s["v"] ** 2)
+            energies.append(float(np.sum(e[f])))
+            lower.append(float(np.sum(e[low])))
         wall = time.perf_counter() - t0
         half = len(energies) // 2
         later = energies[1:] or [math.nan]
         peak = int(np.argmax(later))
         out.update({
             "particles": sim.n_fluid, "steps": sim.step, "wall_time_s": wall,
-            "crossing_dx": max(0.0, crossed), "largest_speed_m_s": u_max,
+            "crossing_dx": max(0.0, crossed), "largest_speed_m_s": max(u_max.values()),
+            "largest_speed_lower_m_s": u_max["lower"], "largest_speed_upper_m_s": u_max["upper"],
             "kinetic_energy_growth": max(energies[half:]) / energies[0],
             "kinetic_energy_max_ratio": later[peak] / energies[0],
             "kinetic_energy_max_step": (peak + 1) * (steps // samples),
+            "kinetic_energy_lower_share": lower[peak + 1] / later[peak] if lower[1:] else math.nan,
         })  # fmt: skip
         measured = out["crossing_dx"] if judge == "crossing" else out["kinetic_energy_growth"]
         out["error"] = math.inf if "failure" in out else measured
