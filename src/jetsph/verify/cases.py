@@ -186,8 +186,9 @@ CASES = {
              0.0, 40, (40,), (), mp.stratified_layer(mp.LAYER_STEPS, case_config)),
         # Issue 14: the same layer without artificial viscosity (the instability of its gas
         # between the wall and the liquid, docs/numerics.md); 1e5 steps at 40 across.
-        Case("wall_gas_layer", "largest kinetic energy over that of the random start in 1e5"
-             " steps of the layer at rest (ratio 1000, gravity), no artificial viscosity",
+        Case("wall_gas_layer", "largest kinetic energy of the second half of 1e5 steps over"
+             " that of the random start, layer at rest (ratio 1000, gravity), no artificial"
+             " viscosity",
              1.0, 40, (20, 40), (), mp.stratified_layer(
                  mp.WALL_GAS_STEPS, case_config, mp.WALL_GAS_PHYSICS, "energy",
                  mp.WALL_GAS_SAMPLES)),
