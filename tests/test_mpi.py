@@ -203,20 +203,32 @@ def test_walls_cross_viscosity_and_slice_corrections_agree_bitwise_on_three_rank
     assert_bitwise(out[1], out[3], "Cross channel in the slice, 3 ranks")
 
 
-def test_a_thin_wall_with_sides_agrees_bitwise_on_three_ranks(tmp_path):
-    """A lip of half a spacing between liquid and gas (models.SidedWalls): its wall
-    particles' body and side travel with them, and the pairs it hides are dropped on every
-    rank alike, halo copies included."""
+# Walls that carry state of their own, 300 steps on 1 and 3 ranks:
+# - a lip of half a spacing between liquid and gas (models.SidedWalls): its wall particles'
+#   body and side travel with them, and the pairs it hides are dropped on every rank alike,
+#   halo copies included;
+# - the wall whose density follows Eq. 6 (physics.wall_pressure: summation) under a gas
+#   layer at density ratio 1000: its fill n_w, set at the first wall pass, travels with it.
+WALLS_WITH_STATE = {
+    "separated_layers": (16, {"scene": {"separator_thickness": 0.5 / 16}}),
+    "stratified_layer": (
+        10,
+        {"physics": {"wall_pressure": "summation", "artificial_viscosity": 0.0}},
+    ),
+}
+
+
+@pytest.mark.parametrize("scene", sorted(WALLS_WITH_STATE))
+def test_walls_with_state_of_their_own_agree_bitwise_on_three_ranks(tmp_path, scene):
+    across, blocks = WALLS_WITH_STATE[scene]
     out = {}
     for ranks in (1, 3):
         directory = tmp_path / str(ranks)
         directory.mkdir()
-        config = write_config(
-            directory, "separated_layers", 16, 300, scene={"separator_thickness": 0.5 / 16}
-        )
+        config = write_config(directory, scene, across, 300, **blocks)
         run(ranks, "run", str(config))
         out[ranks] = last_snapshot(directory / "out")
-    assert_bitwise(out[1], out[3], "separated layers, 3 ranks")
+    assert_bitwise(out[1], out[3], f"{scene}, 3 ranks")
 
 
 def test_probes_h5_is_the_same_to_the_bit_on_one_two_and_three_ranks(runs):

@@ -29,6 +29,13 @@ CASES = {
     # tension, the slice corrections, probes) for 1 us, 59 steps, its gas inflows ramped
     # over 0.34 us (0.05 crossings): they create particles after the restart
     "atomizer": {"time": {"end": 1.0e-6}, "scene": {"inflow_ramp": 0.05}},
+    # the wall whose density follows Eq. 6 (its fill n_w is set once and checkpointed) under
+    # a gas layer at density ratio 1000, about 190 steps
+    "stratified_layer": {
+        "scene": {"particles_across": 10},
+        "time": {"end": 0.008},
+        "physics": {"wall_pressure": "summation", "artificial_viscosity": 0.0},
+    },
     "separated_layers": {
         "scene": {"particles_across": 16, "separator_thickness": 0.5 / 16},
         "time": {"end": 0.004},
