@@ -5,6 +5,7 @@ with a new case F that reruns nothing else."""
 
 from __future__ import annotations
 
+import re
 import time
 
 import pandas as pd
@@ -12,6 +13,7 @@ import pytest
 import yaml
 
 from jetsph.atomizer import campaign
+from jetsph.atomizer.cases import ladder
 from jetsph.config import ConfigError
 
 BLOCK = {"spacings": {"smoke": "coarsest", "demo": "all", "full": "all"}}
@@ -35,7 +37,17 @@ def test_every_case_of_the_table_runs_and_e_at_both_spacings():
     assert full == [("A", 20), ("B", 20), ("C", 20), ("D", 20), ("E", 20), ("E", 10)]
     assert [k[0] for k in keys(BLOCK, "smoke")] == ["A", "B", "C", "D", "E"]
     demo = keys(BLOCK, "demo")
-    assert [k[0] for k in demo] == ["A", "B", "C", "D", "E", "E"] and demo[-1][1] < demo[-2][1]
+    print(f"demo: {demo}")
+    # the demo's pair is 1.5 x finer (cases.yaml, scales.demo.refinement), not the paper's 2
+    assert demo == [("A", 100), ("B", 100), ("C", 100), ("D", 100), ("E", 100), ("E", 67)]
+
+
+def test_a_scale_with_a_refinement_keeps_the_coarsest_and_refines_from_it():
+    scale = {"spacing_factor": 5.0, "coarsest_only": False, "refinement": 1.5}
+    assert ladder([1e-5, 2e-5, 4e-5], scale) == pytest.approx([2e-4, 1.33e-4, 8.9e-5], rel=1e-12)
+    del scale["refinement"]
+    assert ladder([1e-5, 2e-5], scale) == pytest.approx([1e-4, 5e-5], rel=1e-12)
+    assert ladder([1e-5, 2e-5], {**scale, "coarsest_only": True}) == pytest.approx([1e-4])
 
 
 def test_a_case_added_in_config_joins_and_a_known_one_is_overlaid():
@@ -120,6 +132,12 @@ def test_dry_run_lists_every_paper_job(tmp_path, scale):
     for rule in ("paper_tables", "paper_figures", "paper_domain", "paper_cross_curve"):
         assert counts[rule] == 1, rule
     assert job_count(out, "simulate_verification") == 0  # its own target now
+    # runs are started costliest first (rule simulate_scene's priority: estimated minutes)
+    priority = re.findall(r"case=(\w+), resolution=(\d+)\n\s+priority: (\d+)", out)
+    first = max(priority, key=lambda p: int(p[2]))
+    assert len(priority) == len(runs)
+    if scale != "smoke":  # E's finer run (at smoke the five are within a minute)
+        assert (first[0], int(first[1])) == ("E", min(k[1] for k in runs if k[0] == "E"))
     for name in ("fig06_liquid_A", "fig08_csd_A", "fig13_csd_D", "fig12_viscosity_D",
                  "fig15_csd_E", "fig18_series_E", "fig17_viscosity", "fig05_domain",
                  "fig02_cross_curve", "tables/table3.csv", "tables/velocities.csv"):  # fmt: skip

@@ -155,6 +155,14 @@ def scene_runtime(wildcards):
     return 60
 
 
+def scene_priority(wildcards):
+    """A paper run's estimated minutes, so that the costliest run starts first and the
+    others fill the remaining cores beside it (E's finer run at demo); other runs 0."""
+    if CAMPAIGNS[wildcards.campaign]["type"] == "paper":
+        return paper_walltime(wildcards)
+    return 0
+
+
 def stability_points(campaign):
     """The points of a stability campaign at this scale (jetsph.stability.campaign_points)."""
     from jetsph.stability import campaign_points

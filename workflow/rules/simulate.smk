@@ -40,6 +40,7 @@ rule simulate_scene:
     log:
         log_path("simulate", "{campaign}/{case}_n{resolution}"),
     threads: run_threads
+    priority: scene_priority
     resources:
         **RUN_RESOURCES,
         runtime=scene_runtime,

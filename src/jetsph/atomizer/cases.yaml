@@ -33,13 +33,12 @@ background_factor: 1.0
 physics: {artificial_viscosity: 0.2, artificial_viscosity_switch: balsara}
 
 # Particle-steps per second on one thread used for the cost estimate of `jetsph info`, per
-# particle of the layout (walls and buffers included, as the cost counts them): the
-# atomizer's 0.47-0.49 M fluid particle-steps/s on one thread, measured on this machine
-# (`jetsph bench --scene atomizer`, case D demo: 0.474 M; `jetsph run` of case A demo over
-# 300 steps: 0.488 M; load about 1 on 2 vCPUs), x 32 782 / 29 882 particles per fluid
-# particle. The square droplet at 40 000 gave 0.60-0.64 M in the same minutes, on main and
-# on the tree of stop 11 alike (not the 1.46 M of docs/performance.md's older timing).
-speed: 5.3e+5
+# particle of the layout (walls and buffers included, as the cost counts them): case E at
+# demo, `jetsph run` over 813 steps alone (load 0.3 on 2 vCPUs, 2026-12-15): 0.335 M fluid
+# particle-steps/s, x 8 882 / 7 474 layout particles per fluid particle; two such runs at
+# once gave 0.306 and 0.318 M each (the 2 vCPUs nearly double the throughput of two runs).
+# `jetsph bench --scene atomizer` (case D demo) gave 0.327 M fluid particle-steps/s.
+speed: 4.0e+5
 
 # The probe pairs of the spectra and delays (campaign.py): the paper's (P10, P15), (P10, P20),
 # (P10, P25) of Figs. 8-10 (spacings 0.5, 1.0, 1.5 mm), analysed on the upper interface and,
@@ -134,8 +133,9 @@ scales:
     probe_interval: 1.0e-6
     snapshot_interval: 5.0e-6
   demo:                        # the campaign on this 2-core machine: 100 um (the separator
-    spacing_factor: 5.0        # one spacing: walls with sides), about 8 min of one core a
-    coarsest_only: true        # case for 1 ms at 0.53 M particle-steps/s (jetsph info)
+    spacing_factor: 5.0        # one spacing: walls with sides), about 11 min of one core a
+    coarsest_only: true        # case for 1 ms (jetsph info); the finer spacing of a pair
+    refinement: 1.5            # 1.5 x finer (E: 67 um, 3.3 x the coarse run's cost)
     scene: {gas_duct_length: 3.0e-3, liquid_duct_length: 2.0e-3, nozzle_wall: 5.0e-4,
             nozzle_protrusion: 1.0e-3, cavity_length: 6.0e-3, cavity_height: 4.5e-3,
             coflow_height: 1.0e-3, separator: sided}
