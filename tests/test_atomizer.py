@@ -376,6 +376,10 @@ def test_info_writes_a_valid_run_config(tmp_path):
     assert {"shear_rate", "viscosity"} <= set(config["output"]["fields"])
     assert config["scene"]["spacing"] == pytest.approx(1e-4)  # 5 x 20 um
     assert config["scene"]["separator"] == "sided"  # one spacing thick at demo scale
+    finer = tmp_path / "E67.yaml"  # the demo's second spacing (scales.demo.refinement)
+    args = ["-q", "info", "E", "--scale", "demo", "--spacing", "6.7e-5", "--write-config"]
+    assert main([*args, str(finer)]) == 0
+    assert load_config(finer, scene_schemas())["scene"]["spacing"] == pytest.approx(6.7e-5)
 
 
 def test_info_does_not_import_numba():

@@ -43,11 +43,11 @@ def test_every_case_of_the_table_runs_and_e_at_both_spacings():
 
 
 def test_a_scale_with_a_refinement_keeps_the_coarsest_and_refines_from_it():
-    scale = {"spacing_factor": 5.0, "coarsest_only": False, "refinement": 1.5}
+    scale = {"spacing_factor": 5.0, "refinement": 1.5}
     assert ladder([1e-5, 2e-5, 4e-5], scale) == pytest.approx([2e-4, 1.33e-4, 8.9e-5], rel=1e-12)
+    assert ladder([1e-5, 2e-5], scale, coarsest_only=True) == pytest.approx([1e-4])
     del scale["refinement"]
     assert ladder([1e-5, 2e-5], scale) == pytest.approx([1e-4, 5e-5], rel=1e-12)
-    assert ladder([1e-5, 2e-5], {**scale, "coarsest_only": True}) == pytest.approx([1e-4])
 
 
 def test_a_case_added_in_config_joins_and_a_known_one_is_overlaid():

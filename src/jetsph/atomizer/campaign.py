@@ -73,14 +73,11 @@ def campaign_runs(block: Mapping[str, Any], scale: str, table: Mapping) -> list[
         raise ConfigError(
             f"campaigns.paper.spacings.{scale}: {choice!r}; allowed: {', '.join(SPACING_CHOICES)}"
         )
-    table = copy.deepcopy(dict(table))
-    table_scale = TABLE_SCALES[scale]
-    table["scales"][table_scale]["coarsest_only"] = choice == "coarsest"
     skip = set(block.get("skip") or ())
     runs = []
     for name in table["cases"]:
         if name not in skip:
-            runs += cases(name, table_scale, table)
+            runs += cases(name, TABLE_SCALES[scale], table, coarsest_only=choice == "coarsest")
     for run in runs:
         resolution(run.spacing)
     return runs

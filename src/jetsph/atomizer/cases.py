@@ -217,14 +217,14 @@ def probes_block(interval: float, d_l: float) -> dict:
     return {"interval": interval, "phase": LIQUID, "lines": lines, "names": names}
 
 
-def ladder(spacings: list[float], sc: Mapping) -> list[float]:
+def ladder(spacings: list[float], sc: Mapping, coarsest_only: bool = False) -> list[float]:
     """A case's spacings at scale ``sc``, coarsest first: its own times the scale's
-    spacing_factor (only the coarsest where coarsest_only). A scale with ``refinement`` keeps
-    the coarsest and makes each finer one that much finer than the one before, rounded to
-    whole micrometres (runs are named by them): the demo's E pair is 100 and 67 um, where
-    the paper's ratio of 2 would cost 8 times the coarse run (docs/campaign.md)."""
+    spacing_factor (only the coarsest if ``coarsest_only``). A scale with ``refinement``
+    keeps the coarsest and makes each finer one that much finer than the one before, rounded
+    to whole micrometres (runs are named by them): the demo's E pair is 100 and 67 um, where
+    the paper's ratio of 2 would cost 8 times the coarse run (README, "Campaign")."""
     scaled = sorted((s * sc["spacing_factor"] for s in spacings), reverse=True)
-    if sc["coarsest_only"]:
+    if coarsest_only:
         return scaled[:1]
     ratio = sc.get("refinement")
     if ratio is None:
@@ -232,12 +232,13 @@ def ladder(spacings: list[float], sc: Mapping) -> list[float]:
     return [scaled[0]] + [round(scaled[0] / ratio**k * 1e6) * 1e-6 for k in range(1, len(scaled))]
 
 
-def cases(name: str, scale: str = "demo", table: Mapping | None = None) -> list[Case]:
-    """The case `name` at `scale`, one per spacing of its ladder (smoke: the coarsest)."""
+def cases(
+    name: str, scale: str = "demo", table: Mapping | None = None, coarsest_only: bool = False
+) -> list[Case]:
+    """The case `name` at `scale`, one per spacing of its ladder (or its coarsest only)."""
     table = table or load_table()
     entry = _pick(table, "cases", name)
-    sc = _pick(table, "scales", scale)
-    spacings = ladder(entry["spacings"], sc)
+    spacings = ladder(entry["spacings"], _pick(table, "scales", scale), coarsest_only)
     liquid = table["liquids"][entry["liquid"]]
     return [Case(name, scale, dx, entry, liquid, table) for dx in spacings]
 

@@ -118,13 +118,15 @@ cases:
               velocities: [15.9, 13.7, 13.9]}  # f0: 1252 at 10 um, 1307 at 20 um
     figures: {liquid: 14, csd: 15, series: 18}
 
-# Scales of the same scene: spacing_factor multiplies the case's spacings (smoke: only the
-# coarsest); `scene` overrides the paper geometry of the scene's defaults; probes sampled
-# every probe_interval (2 us: delays of 10 us are resolved to a fifth).
+# Scales of the same scene: spacing_factor multiplies the case's spacings (the paper campaign's
+# `spacings` runs the coarsest or all of them, per scale), `refinement` (optional) makes each
+# finer spacing that much finer than the one before instead; `scene` overrides the paper
+# geometry of the scene's defaults; probes sampled every probe_interval (2 us: delays of
+# 10 us are resolved to a fifth).
 scales:
   smoke:                       # CI: seconds, every feature on; at 50 um, where the separator
     spacing_factor: 2.5        # is two spacings (no pair across it), a nozzle of half the
-    coarsest_only: true        # paper's liquid diameter in a cavity that holds the probes
+                               # paper's liquid diameter in a cavity that holds the probes
     scene: {liquid_diameter: 1.0e-3, gas_height: 1.2e-3, liquid_duct_length: 5.0e-4,
             gas_duct_length: 1.0e-3, nozzle_wall: 4.0e-4, nozzle_protrusion: 5.0e-4,
             cavity_length: 4.0e-3, cavity_height: 2.8e-3, coflow_height: 4.0e-4,
@@ -134,8 +136,8 @@ scales:
     snapshot_interval: 5.0e-6
   demo:                        # the campaign on this 2-core machine: 100 um (the separator
     spacing_factor: 5.0        # one spacing: walls with sides), about 11 min of one core a
-    coarsest_only: true        # case for 1 ms (jetsph info); the finer spacing of a pair
-    refinement: 1.5            # 1.5 x finer (E: 67 um, 3.3 x the coarse run's cost)
+    refinement: 1.5            # case for 1 ms (jetsph info); E's finer run 1.5 x finer
+                               # (67 um: 3.3 x the coarse run's cost, the paper's 2 x: 8 x)
     scene: {gas_duct_length: 3.0e-3, liquid_duct_length: 2.0e-3, nozzle_wall: 5.0e-4,
             nozzle_protrusion: 1.0e-3, cavity_length: 6.0e-3, cavity_height: 4.5e-3,
             coflow_height: 1.0e-3, separator: sided}
@@ -144,7 +146,6 @@ scales:
     snapshot_interval: 1.0e-4
   paper:                       # Table 2 resolutions, the full domain, 45 ms (a cluster)
     spacing_factor: 1.0
-    coarsest_only: false
     scene: {}
     end: 4.5e-2
     probe_interval: 2.0e-6
