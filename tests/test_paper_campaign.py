@@ -12,6 +12,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from jetsph.analysis.probe_data import load_probes
 from jetsph.atomizer import campaign
 from jetsph.atomizer.cases import ladder
 from jetsph.config import ConfigError
@@ -102,7 +103,7 @@ def test_walltime_follows_the_cost_estimate():
 
 pytest.importorskip("snakemake", reason="the workflow extra: pip install -e '.[workflow]'")
 
-from test_workflow import CONFIG, copy_workflow, job_count, snakemake  # noqa: E402
+from test_workflow import CONFIG, copy_workflow, job_count, kill_when, snakemake  # noqa: E402
 
 
 def paper_config(scale: str = "smoke", **paper) -> dict:
@@ -132,10 +133,11 @@ def test_dry_run_lists_every_paper_job(tmp_path, scale):
     for rule in ("paper_tables", "paper_figures", "paper_domain", "paper_cross_curve"):
         assert counts[rule] == 1, rule
     assert job_count(out, "simulate_verification") == 0  # its own target now
-    # runs are started costliest first (rule simulate_scene's priority: estimated minutes)
+    # runs are started costliest first (resolve_run's and simulate_scene's priority: the
+    # run's estimated minutes)
     priority = re.findall(r"case=(\w+), resolution=(\d+)\n\s+priority: (\d+)", out)
     first = max(priority, key=lambda p: int(p[2]))
-    assert len(priority) == len(runs)
+    assert len(priority) == 2 * len(runs)
     if scale != "smoke":  # E's finer run (at smoke the five are within a minute)
         assert (first[0], int(first[1])) == ("E", min(k[1] for k in runs if k[0] == "E"))
     for name in ("fig06_liquid_A", "fig08_csd_A", "fig13_csd_D", "fig12_viscosity_D",
@@ -252,3 +254,33 @@ def test_a_health_stop_is_a_result_of_a_paper_run_and_fails_another(tmp_path, on
         assert "exit 3" in lines and any(line.startswith("cpu_s ") for line in lines)
     other = subprocess.run(args, env={**env, "JETSPH_FAKE_RC": "2"}, capture_output=True)
     assert other.returncode == 2
+
+
+def test_a_killed_paper_run_continues_and_its_probes_match_an_uninterrupted_run(tmp_path):
+    """Case A at smoke (4 us, a checkpoint every 1 us): Snakemake killed at the run's first
+    checkpoint; the rerun continues from it, and the probe signals the chain analyses are
+    those of the same run done in one go, sample for sample (tolerance zero)."""
+    short = {"time": {"end": 4.0e-6}, "probes": {"interval": 2.5e-7},
+             "output": {"checkpoint_interval": 1.0e-6, "snapshot_interval": 2.0e-6}}  # fmt: skip
+    config = paper_config(skip=["B", "C", "D", "E"], set=short)
+    killed = copy_workflow(tmp_path / "killed", config)
+    run = killed / "results" / "paper" / "runs" / "A" / "n50"
+    kill_when(killed, lambda _: any((run / "output").glob("checkpoint_*.h5")), group=False)
+    assert not (run / "done.txt").exists()
+    snakemake(killed, "--unlock")
+    snakemake(killed, "--cores", "2")
+    log = (killed / "logs" / "simulate" / "paper" / "A_n50.log").read_text()
+    assert "continuing from a checkpoint" in log and "restarted from" in log
+    assert "restarted 1" in (run / "done.txt").read_text()
+
+    whole = copy_workflow(tmp_path / "whole", config)
+    snakemake(whole, "--cores", "2", "results/paper/runs/A/n50/done.txt")
+    resumed = load_probes(run / "output" / "probes.h5")
+    one_go = load_probes(
+        whole / "results" / "paper" / "runs" / "A" / "n50" / "output" / "probes.h5"
+    )
+    print(f"\n{len(resumed.time)} samples to t = {resumed.time[-1]:.3g} s, resumed and in one go")
+    assert len(resumed.time) == len(one_go.time) == 17  # 0, 0.25, ..., 4 us: no gap, no repeat
+    assert (resumed.time == one_go.time).all()
+    assert (resumed.liquid_fraction == one_go.liquid_fraction).all()
+    assert (resumed.liquid == one_go.liquid).all()

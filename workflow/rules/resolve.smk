@@ -12,6 +12,9 @@ rule resolve_run:
         PATHS["run_config"],
     params:
         run=run_block,
+    # the run's own priority: a priority is not inherited, and the scheduler would start
+    # the first resolved run, not the costliest
+    priority: scene_priority
     log:
         log_path("resolve", "{campaign}/{case}_n{resolution}"),
     script:
