@@ -92,6 +92,8 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "body_force": [0.0, -9.81],
         "background_pressure": 0.0,
         "body_force_ramp": 0.0,
+        "density": "summation",
+        "density_diffusion": 0.1,
         "viscous_operator": "morris",
         "pressure_operator": "sum",
         "riemann_dissipation": "none",

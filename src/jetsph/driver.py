@@ -150,13 +150,24 @@ class Simulation:
         models = self.setup.models
         run = self.config.run
         is_open = any(isinstance(m, OpenBoundary) for m in models)
+        if is_open and self.config.physics.density == "continuity":
+            raise ConfigError(
+                "physics.density: continuity is not implemented with open boundaries (the"
+                " particles they create and convert have no integrated density); allowed"
+                " here: summation"
+            )
         reach = SUPPORT_RADIUS * self.setup.dx * (HALO_SUPPORTS if is_open else 1)
         self.sync = make_sync(
             self.setup.domain, reach, plain["run"]["decomposition"], run.collective_timeout
         )
         specs = list(CORE_FIELDS) + ([OWNER] if self.sync.size > 1 else [])
+        core = {f.name: k for k, f in enumerate(CORE_FIELDS)}
         for model in models:
-            specs.extend(f for f in model.fields() if f not in specs)  # shared by models
+            for f in model.fields():
+                if f.name in core:  # a model may redeclare a core field (rho as state)
+                    specs[core[f.name]] = f
+                elif f not in specs:  # shared by models
+                    specs.append(f)
         particles = dict(self.setup.particles)
         particles.setdefault("gid", np.arange(len(particles["x"]), dtype=np.int64))
         self.ids = GlobalIds(int(particles["gid"].max(initial=-1)) + 1)

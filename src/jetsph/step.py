@@ -24,6 +24,7 @@ import numpy as np
 
 from .domain import Domain
 from .kernel_options import KernelOptions
+from .kernels.continuity import continuity_rate, kick_density
 from .kernels.density import density_pass
 from .kernels.forces import make_force_pass
 from .kernels.integration import damp_velocities, kick, kick_drift, shift_particles
@@ -33,6 +34,7 @@ from .kernels.walls import WALL_PRESSURES, wall_pass
 from .models import (
     ArtificialViscosity,
     BodyForce,
+    ContinuityDensity,
     Model,
     ParticleShifting,
     RadialVelocityCorrection,
@@ -76,7 +78,7 @@ ALWAYS = frozenset({"neighbours", "forces"})
 HALO_FIELDS = {
     "boundaries": (),  # before the neighbours, which fetch fresh copies
     "neighbours": (),
-    "density": ("rho", "p", "vol"),
+    "density": ("rho", "p", "vol", "drho"),
     "buffers": ("rho", "p", "vol", "u", "v"),
     "walls": ("rho", "p", "vol", "u", "v"),
     "velocity_gradient": ("shear_rate", "mu", "dudx", "dudy", "dvdx", "dvdy"),
@@ -118,6 +120,11 @@ class Stepper:
         self.p_back = background_pressure
         self.shifting = _first(models, ParticleShifting)
         self.damping = _first(models, VelocityDamping)
+        self.continuity = _first(models, ContinuityDensity)
+        # What the continuity density does in this evaluation (evaluate sets them): a step's
+        # second half kick over dt, the start (dt 0) or a restart (no forces).
+        self._step_dt = 0.0
+        self._fresh = True
         transport = _first(models, TransportVelocity)
         self.p_tv = transport.background_pressure if transport else 0.0
         # grad C and grad u for the shift: only allocated when the scene shifts particles.
@@ -158,10 +165,33 @@ class Stepper:
 
     def _density(self, t: float) -> None:
         s, ph, ns = self.store, self.phases, self.search
-        density_pass(
-            s["kind"], s["phase"], s["m"], s["x"], s["y"], ns.nbr, ns.nbr_count, self.inv_h,
-            ns.period_x, ns.period_y, ph.rho0, ph.sound_speed, ph.gamma, self.p_back,
-            s["rho"], s["p"], s["vol"],
+        start = self._fresh and self._step_dt == 0.0
+        if self.continuity is None or start:  # Eq. 6: the density, or the continuity's start
+            density_pass(
+                s["kind"], s["phase"], s["m"], s["x"], s["y"], ns.nbr, ns.nbr_count,
+                self.inv_h, ns.period_x, ns.period_y, ph.rho0, ph.sound_speed, ph.gamma,
+                self.p_back, s["rho"], s["p"], s["vol"],
+            )  # fmt: skip
+        if self.continuity is None:
+            return
+        # The continuity density: in a step (and at the start) its rate at the new positions,
+        # then the second half kick; after a restart, whose density and rate are the
+        # checkpoint's, the pressure and volume of that density only (half kick of 0). The
+        # rate reads the wall volumes of the last wall pass: at the start, there is none yet.
+        e = self._empty
+        if start and "walls" in (st.name for st in self.stages):
+            self._walls(t)
+            self.sync.exchange(s, self._halo_fields("walls"))
+        if self._fresh:
+            continuity_rate(
+                s["kind"], s["phase"], s["m"], s["x"], s["y"], s["u"], s["v"], s["rho"],
+                s.get("u_wall", e), s.get("v_wall", e), ns.nbr, ns.nbr_count, self.inv_h,
+                ns.period_x, ns.period_y, self.continuity.diffusion, ph.sound_speed,
+                s["drho"],
+            )  # fmt: skip
+        kick_density(
+            s["kind"], s["phase"], s["m"], s["rho"], s["drho"], 0.5 * self._step_dt, ph.rho0,
+            ph.sound_speed, ph.gamma, self.p_back, s["p"], s["vol"],
         )  # fmt: skip
 
     def _boundaries(self, t: float) -> None:
@@ -228,9 +258,11 @@ class Stepper:
         )  # fmt: skip
 
     # -- the step -------------------------------------------------------------------------
-    def evaluate(self, t: float, forces: bool = True) -> None:
+    def evaluate(self, t: float, forces: bool = True, dt: float = 0.0) -> None:
         """Run every stage at time t: fills rho, p, vol and the accelerations (without the
-        stages that write state, as a restart needs: its derived fields only)."""
+        stages that write state, as a restart needs: its derived fields only). dt: the step
+        that ended at t (0 at the start), whose second half the continuity density kicks."""
+        self._fresh, self._step_dt = forces, dt
         for stage in (
             self.stages if forces else [s for s in self.stages if s.name not in WRITE_STATE]
         ):
@@ -253,8 +285,14 @@ class Stepper:
         )  # fmt: skip
         if self.open_boundaries:
             self.open_boundaries.drift(dt)
+        if self.continuity is not None:
+            ph = self.phases
+            kick_density(
+                s["kind"], s["phase"], s["m"], s["rho"], s["drho"], 0.5 * dt, ph.rho0,
+                ph.sound_speed, ph.gamma, self.p_back, s["p"], s["vol"],
+            )  # fmt: skip
         self.kick_seconds += time.perf_counter() - t0
-        self.evaluate(t + dt)
+        self.evaluate(t + dt, dt=dt)
         t0 = time.perf_counter()
         kick(s["kind"], s["u"], s["v"], s["ax"], s["ay"], dt)
         if self.damping is not None and t + dt <= self.damping.duration:

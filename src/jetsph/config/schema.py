@@ -300,6 +300,23 @@ RUN_SCHEMA: dict[str, Any] = {
                     "default": 0.0,
                     "description": "time in s over which the body force is ramped up from 0, >= 0",
                 },
+                "density": {
+                    "type": "string",
+                    "enum": ["continuity", "summation"],
+                    "default": "summation",
+                    "description": "how the density is found: 'summation' is the paper's"
+                    " Eq. 6 (V_a = 1 / sum_b W_ab), 'continuity' integrates the continuity"
+                    " equation with the delta-SPH density diffusion (Molteni & Colagrossi"
+                    " 2009; one phase, no open boundaries); see docs/numerics.md",
+                },
+                "density_diffusion": {
+                    "type": "number",
+                    "minimum": 0,
+                    "maximum": 1,
+                    "default": 0.1,
+                    "description": "delta of the density diffusion of physics.density"
+                    " continuity, 0 <= delta <= 1 (0: none; Antuono et al. 2010 use 0.1)",
+                },
                 "pressure_operator": {
                     "type": "string",
                     "enum": ["density_weighted", "sum"],

@@ -137,6 +137,8 @@ class Physics:
     background_pressure: float
     body_force: tuple[float, ...]
     body_force_ramp: float
+    density: str
+    density_diffusion: float
     pressure_operator: str
     riemann_dissipation: str
     riemann_reconstruction: bool

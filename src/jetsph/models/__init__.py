@@ -46,6 +46,28 @@ class TaitEOS(Model):
 
 
 @dataclass(frozen=True)
+class ContinuityDensity(Model):
+    """The density as a state integrated in time instead of Eq. 6 (not in the paper):
+      d rho_a/dt = rho_a sum_b V_b (u_a - u_b) . grad W_ab
+                   + 2 delta h c_a sum_b V_b (rho_a - rho_b) F_ab   (fluid pairs b only)
+    with V_b = m_b / rho_b, a wall neighbour taking its prescribed velocity; the second term
+    is the density diffusion of Molteni & Colagrossi (2009), the delta-SPH term of Antuono
+    et al. (2010) without its renormalised-gradient correction. V_a = m_a / rho_a and Eq. 9
+    follow as with Eq. 6 (kernels/continuity.py). The start is Eq. 6's density. rho
+    becomes part of the restart state, with the rate of the last step (the first half kick
+    of the next uses it)."""
+
+    stages: ClassVar[tuple[str, ...]] = ("density", "update")
+    diffusion: float = 0.1  # delta
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return (
+            FieldSpec("rho", state=True, doc="density [kg/m^3] (continuity equation)"),
+            FieldSpec("drho", state=True, doc="d rho/dt [kg/(m^3 s)] of the last density pass"),
+        )
+
+
+@dataclass(frozen=True)
 class NewtonianViscosity(Model):
     """Viscous force with the inter-particle viscosity of Eq. 10.
 

@@ -18,6 +18,7 @@ from ..models import (
     ArtificialViscosity,
     BalsaraSwitch,
     BodyForce,
+    ContinuityDensity,
     CrossViscosity,
     CylindricalViscosity,
     Model,
@@ -100,6 +101,13 @@ def common_models(
     enables (Eq. 14 only with an interface in the scene)."""
     physics = config["physics"]
     models: list[Model] = [TaitEOS(physics["pressure_operator"], physics["riemann_dissipation"])]
+    if physics["density"] == "continuity":
+        if len(config["phases"]) > 1:
+            raise ConfigError(
+                f"physics.density: continuity is implemented for one phase, the config has"
+                f" {len(config['phases'])}; allowed here: summation"
+            )
+        models.append(ContinuityDensity(physics["density_diffusion"]))
     if any(zero_shear_viscosity(ph) > 0 for ph in config["phases"]):
         models.append(NewtonianViscosity(physics["viscous_operator"]))
     if any(is_cross_phase(ph) for ph in config["phases"]):
