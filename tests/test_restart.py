@@ -13,6 +13,12 @@ CASES = {
     "taylor_green": {"scene": {"particles_across": 20}, "time": {"end": 0.04}},
     # walls with a moving lid
     "couette": {"scene": {"particles_across": 10}, "time": {"end": 0.02}},
+    # the continuity density (physics.density): rho and its rate are restart state
+    "poiseuille": {
+        "scene": {"particles_across": 10},
+        "time": {"end": 0.02},
+        "physics": {"density": "continuity"},
+    },
     # two phases at density ratio 1000, surface tension, damped start (interface fields
     # are recomputed, not checkpointed)
     # open boundaries: particles created at the inflow and removed at the outflow while it
