@@ -413,3 +413,16 @@ def test_the_slice_corrections_and_the_reconstructed_dissipation_share_the_gradi
     )  # fmt: skip
     sim = simulation(validate_config(config, scene_schemas()))
     assert {"dudx", "dudy", "dvdx", "dvdy"} <= set(sim.store.specs)
+
+
+@pytest.mark.parametrize(
+    ("dx", "thickness"),
+    [(1.0e-4, 1.0e-4), (6.7e-5, 6.7e-5), (5.0e-5, 1.0e-4), (4.0e-5, 8.0e-5), (2.0e-4, 1.0e-4)],
+    ids=["one-spacing", "1.5-spacings", "two-spacings", "2.5-spacings", "half-a-spacing"],
+)
+def test_the_separator_is_snapped_to_whole_spacings_unless_thinner_than_one(dx, thickness):
+    """0.1 mm at dx: whole spacings where it is one spacing or more (round half to even, as
+    every length), as given where thinner (a wall with sides; scene.separator: sided)."""
+    g = geo.Geometry.from_scene(geo.PAPER_GEOMETRY).snapped(dx)
+    assert g.separator_thickness == pytest.approx(thickness, rel=1e-12)
+    assert g.r_i - g.r_l == pytest.approx(thickness, rel=1e-9)

@@ -23,8 +23,8 @@ Particles are laid out on lattices fitted to the walls (`layout`): x on (i + 1/2
 exit plane; upstream of it y in bands, each anchored at its lower wall: the liquid rows
 (j + 1/2) dx from the axis, the gas rows from the separator's gas face, the outer rows from
 the annulus' outer wall; downstream of it the rows (j + 1/2) dx from the axis. Lengths are
-snapped to whole spacings (the separator thickness is kept as given: it may be thinner than
-a spacing), so every fluid row lies half a spacing from its walls and the
+snapped to whole spacings (the separator thickness too where it is one spacing or more; a
+thinner one is kept as given), so every fluid row lies half a spacing from its walls and the
 inflow buffers' rows continue the ducts' rows. Wall particles are the lattice points inside
 a solid within `wall_layers` spacings of a fluid or buffer point (the kernel support, 3 h).
 """
@@ -188,14 +188,19 @@ class Geometry:
 
     def snapped(self, dx: float) -> Geometry:
         """The geometry the lattice of spacing dx holds: lengths in whole spacings (at least
-        one), the separator as given; the chamfer angle follows the snapped walls."""
+        one); the separator as given where it is thinner than a spacing, else in whole
+        spacings too (a wall with sides holds its end's volume right only for whole
+        spacings: at 1.5 spacings, case E at 67 um, the lip's end drew gas into itself and
+        compressed it by 20 % at 174 us); the chamfer angle follows the snapped walls."""
         self.check_spacing(dx)
 
         def whole(v: float) -> float:
             return max(1, round(v / dx)) * dx
 
+        e = self.separator_thickness
         return replace(
             self, liquid_diameter=2.0 * whole(self.r_l),
+            separator_thickness=e if e < dx else whole(e),
             **{k: whole(getattr(self, k)) for k in LENGTHS if k not in
                ("liquid_diameter", "separator_thickness")},
         )  # fmt: skip
