@@ -263,6 +263,8 @@ def test_a_killed_paper_run_continues_and_its_probes_match_an_uninterrupted_run(
     short = {"time": {"end": 4.0e-6}, "probes": {"interval": 2.5e-7},
              "output": {"checkpoint_interval": 1.0e-6, "snapshot_interval": 2.0e-6}}  # fmt: skip
     config = paper_config(skip=["B", "C", "D", "E"], set=short)
+    (tmp_path / "killed").mkdir()
+    (tmp_path / "whole").mkdir()
     killed = copy_workflow(tmp_path / "killed", config)
     run = killed / "results" / "paper" / "runs" / "A" / "n50"
     kill_when(killed, lambda _: any((run / "output").glob("checkpoint_*.h5")), group=False)
