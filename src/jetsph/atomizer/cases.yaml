@@ -19,18 +19,23 @@ gas:
 # The sound speeds follow from the inflow: c_gas = sound_speed_factor x the largest inflow
 # speed, c_liquid = c_gas sqrt(rho_g / rho_l) (one Tait stiffness for both phases,
 # docs/numerics.md), at least sound_speed_factor x the liquid's peak. The background pressure
-# is background_factor x rho_g u_max^2 (the gas's dynamic pressure, so every pressure stays
-# positive).
+# is background_factor x rho_g u_max^2: twice the gas's largest pressure drop (rho_g u^2 in a
+# vortex core), so that the absolute pressure stays positive in the wake behind the jet's tip.
+# At 1 x, case E at 67 um stopped at 471 us on a gas particle on the axis 1.77 mm downstream,
+# rarefied by 20 % (negative pressure: the tensile instability opens a void).
 sound_speed_factor: 10.0
-background_factor: 1.0
+background_factor: 2.0
 
 # Physics settings of every case beyond the scene's own (merged into its physics block).
 # The core's default formulation (no artificial viscosity) does not carry the atomizer's
 # gas: at demo scale its particle-scale noise in the cavity (+-30 m/s, +-30 kPa against a
 # dynamic pressure of 2 kPa) rarefied the co-flow's entry by 25 % at 217 us of case A.
 # Until issue 14's formulation lands, the gas gets Monaghan's artificial viscosity with
-# Balsara's switch (docs/numerics.md, "The atomizer").
-physics: {artificial_viscosity: 0.2, artificial_viscosity_switch: balsara}
+# Balsara's switch (docs/numerics.md, "The atomizer"). The walls' density follows Eq. 6
+# (wall_pressure summation): with the extrapolated pressure the gas passing the end of the
+# one-spacing lip at 67 um is drawn into its end face (A stopped at 182 us, E at 450 us).
+physics: {artificial_viscosity: 0.2, artificial_viscosity_switch: balsara,
+          wall_pressure: summation}
 
 # Particle-steps per second on one thread used for the cost estimate of `jetsph info`, per
 # particle of the layout (walls and buffers included, as the cost counts them): case E at

@@ -15,7 +15,8 @@ phases:
 physics:
   artificial_viscosity: 0.2
   artificial_viscosity_switch: balsara
-  background_pressure: 5327.24
+  wall_pressure: summation
+  background_pressure: 10654.48
   surface_tension:
   - phases: [liquid, gas]
     coefficient: 0.0636
