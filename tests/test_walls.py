@@ -13,6 +13,7 @@ from jetsph.kernels.eos import tait_density, tait_pressure
 from jetsph.kernels.quintic import w_value
 from jetsph.kernels.walls import SUMMATION, WALL_PRESSURES, wall_pass
 from jetsph.models import AdamiWalls
+from jetsph.open_boundaries import BUFFER_KIND
 from jetsph.particles import FLUID, WALL_NO_SLIP
 
 H = 0.01
@@ -29,9 +30,10 @@ def _scene():
     return x, y, p, rho
 
 
-def _wall_pass(x, y, p, rho, mode: str, fill: np.ndarray) -> dict:
+def _wall_pass(x, y, p, rho, mode: str, fill: np.ndarray, kind=None) -> dict:
     n = len(x)
-    kind = np.array([WALL_NO_SLIP] + [FLUID] * (n - 1), dtype=np.int8)
+    if kind is None:
+        kind = np.array([WALL_NO_SLIP] + [FLUID] * (n - 1), dtype=np.int8)
     nbr = np.zeros((n, 8), dtype=np.int32)
     nbr[0, : n - 1] = np.arange(1, n)
     nbr_count = np.zeros(n, dtype=np.int32)
@@ -81,6 +83,29 @@ def test_summation_wall_starts_at_eq27_and_then_follows_eq6():
     assert second["p"][0] == pytest.approx(tait_pressure(rho_w, RHO0, C, GAMMA, P_BACK), rel=1e-12)
     assert second["vol"][0] == pytest.approx(1.1e-4 / rho_w, rel=1e-12)
     assert WALL_PRESSURES[SUMMATION] == "summation"
+
+
+def test_summation_wall_counts_free_fluid_only():
+    """A buffer particle is the boundary's (its rows refilled a spacing at a time): moving it
+    leaves a summation wall's density as it was, where a free fluid particle's move changes it
+    by m_w times its change of weight; the pressure of Eq. 27 still reads both."""
+    x, y, p, rho = _scene()
+    kind = np.array([WALL_NO_SLIP, BUFFER_KIND, FLUID, FLUID, BUFFER_KIND], dtype=np.int8)
+    fill = np.full(len(x), math.nan)
+    first = _wall_pass(x, y, p, rho, "summation", fill, kind)
+    extrapolated = _wall_pass(x, y, p, rho, "extrapolated", np.zeros(0), kind)
+    assert first["rho"][0] == pytest.approx(extrapolated["rho"][0], rel=1e-14)
+    y2 = y.copy()
+    y2[1] = 0.4 * H  # a buffer particle approaches the wall
+    y2[4] = 3.5 * H  # and another leaves its support
+    moved = _wall_pass(x, y2, p, rho, "summation", fill, kind)
+    print(f"\nsummation wall, buffer moved: rho_w {first['rho'][0]:.9f} -> {moved['rho'][0]:.9f}")
+    assert moved["rho"][0] == first["rho"][0]
+    y3 = y.copy()
+    y3[2] = 0.9 * H  # a free fluid particle approaches
+    w = [w_value(math.hypot(x[2], yy) / H, 1.0 / H**2) for yy in (y[2], y3[2])]
+    fluid_moved = _wall_pass(x, y3, p, rho, "summation", fill, kind)
+    assert fluid_moved["rho"][0] == pytest.approx(first["rho"][0] + 1.1e-4 * (w[1] - w[0]), rel=1e-12)
 
 
 def test_only_the_summation_wall_has_the_fill_field():

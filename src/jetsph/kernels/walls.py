@@ -18,12 +18,18 @@ particle's Eq. 6 sum (itself, its wall neighbours and the support that its outer
 lack), and rho_w changes by m_w times the change of sum_f W_wf, as a fluid particle's does.
 A gas particle that approaches the wall then raises the wall's pressure through Eq. 6, as it
 raises the liquid's on the other side of a gas layer (docs/numerics.md, "Liquid and gas").
+The sum counts free fluid only: an inflow or outflow buffer's particles are the boundary's,
+placed by it rather than pushed by the wall, and their part stays in n_w as it was at the
+start. Counted, the rows of an inflow buffer, each refilled only when its last particle has
+moved a spacing on, leave a gap of up to a spacing at the buffer's upstream end that a slow
+row near the wall opens over hundreds of microseconds (the wall there lost 6 % of its
+density in 400 us of the atomizer's case C and pulled the liquid at the inlet into tension).
 """
 
 from numba import njit, prange
 
 from . import FASTMATH
-from .capabilities import has_fluid_state, is_no_slip, is_wall
+from .capabilities import has_fluid_state, is_buffer, is_no_slip, is_wall
 from .cells import wrap_delta
 from .eos import tait_density, tait_pressure
 from .quintic import w_value
@@ -47,6 +53,7 @@ def wall_pass(
         if not is_wall(kind[i]):
             continue
         sw = 0.0
+        sw_free = 0.0
         sp = 0.0
         srx = 0.0
         sry = 0.0
@@ -60,6 +67,8 @@ def wall_pass(
             dy = wrap_delta(y[i] - y[k], period_y)
             w = w_value((dx * dx + dy * dy) ** 0.5 * inv_h, inv_h2)
             sw += w
+            if not is_buffer(kind[k]):
+                sw_free += w
             sp += p[k] * w
             srx += rho[k] * dx * w
             sry += rho[k] * dy * w
@@ -77,8 +86,8 @@ def wall_pass(
         rho[i] = tait_density(pw, rho0[ph], sound_speed[ph], gamma[ph], p_back)
         if mode == SUMMATION:
             if fill[i] != fill[i]:  # NaN: the first pass, whose state is that of Eq. 27
-                fill[i] = rho[i] / m[i] - sw
-            rho[i] = m[i] * (sw + fill[i])
+                fill[i] = rho[i] / m[i] - sw_free
+            rho[i] = m[i] * (sw_free + fill[i])
             p[i] = tait_pressure(rho[i], rho0[ph], sound_speed[ph], gamma[ph], p_back)
         elif mode == MIRRORED and sw > 0.0:
             p[i] = pw - sp / sw + p_back
