@@ -11,7 +11,7 @@ import pytest
 
 from jetsph.kernels.eos import tait_density, tait_pressure
 from jetsph.kernels.quintic import w_value
-from jetsph.kernels.walls import SUMMATION, WALL_PRESSURES, wall_pass
+from jetsph.kernels.walls import FILL_EXTRAPOLATED, SUMMATION, WALL_PRESSURES, wall_pass
 from jetsph.models import AdamiWalls
 from jetsph.open_boundaries import BUFFER_KIND
 from jetsph.particles import FLUID, WALL_NO_SLIP
@@ -85,27 +85,30 @@ def test_summation_wall_starts_at_eq27_and_then_follows_eq6():
     assert WALL_PRESSURES[SUMMATION] == "summation"
 
 
-def test_summation_wall_counts_free_fluid_only():
-    """A buffer particle is the boundary's (its rows refilled a spacing at a time): moving it
-    leaves a summation wall's density as it was, where a free fluid particle's move changes it
-    by m_w times its change of weight; the pressure of Eq. 27 still reads both."""
+def test_a_summation_wall_beside_a_buffer_keeps_eq27():
+    """A wall with a buffer particle in its support at the first pass keeps the extrapolated
+    pressure after its neighbours move (a buffer's rows, refilled a spacing at a time, would
+    hold its kernel sum in a sawtooth); the same wall beside fluid only follows Eq. 6."""
     x, y, p, rho = _scene()
-    kind = np.array([WALL_NO_SLIP, BUFFER_KIND, FLUID, FLUID, BUFFER_KIND], dtype=np.int8)
-    fill = np.full(len(x), math.nan)
-    first = _wall_pass(x, y, p, rho, "summation", fill, kind)
-    extrapolated = _wall_pass(x, y, p, rho, "extrapolated", np.zeros(0), kind)
-    assert first["rho"][0] == pytest.approx(extrapolated["rho"][0], rel=1e-14)
+    kind = np.array([WALL_NO_SLIP, BUFFER_KIND, FLUID, FLUID, FLUID], dtype=np.int8)
     y2 = y.copy()
-    y2[1] = 0.4 * H  # a buffer particle approaches the wall
-    y2[4] = 3.5 * H  # and another leaves its support
+    y2[1] = 0.4 * H  # the buffer particle approaches the wall
+    y2[2] = 0.9 * H  # and so does a fluid particle
+    fill = np.full(len(x), math.nan)
+    _wall_pass(x, y, p, rho, "summation", fill, kind)
+    assert fill[0] == FILL_EXTRAPOLATED
     moved = _wall_pass(x, y2, p, rho, "summation", fill, kind)
-    print(f"\nsummation wall, buffer moved: rho_w {first['rho'][0]:.9f} -> {moved['rho'][0]:.9f}")
-    assert moved["rho"][0] == first["rho"][0]
-    y3 = y.copy()
-    y3[2] = 0.9 * H  # a free fluid particle approaches
-    w = [w_value(math.hypot(x[2], yy) / H, 1.0 / H**2) for yy in (y[2], y3[2])]
-    fluid_moved = _wall_pass(x, y3, p, rho, "summation", fill, kind)
-    assert fluid_moved["rho"][0] == pytest.approx(first["rho"][0] + 1.1e-4 * (w[1] - w[0]), rel=1e-12)
+    extrapolated = _wall_pass(x, y2, p, rho, "extrapolated", np.zeros(0), kind)
+    fluid_only = np.full(len(x), math.nan)
+    _wall_pass(x, y, p, rho, "summation", fluid_only)
+    followed = _wall_pass(x, y2, p, rho, "summation", fluid_only)
+    print(
+        f"\nwall beside a buffer p_w {moved['p'][0]:.6f} Pa (Eq. 27 {extrapolated['p'][0]:.6f});"
+        f" beside fluid only {followed['p'][0]:.6f} Pa"
+    )
+    for field in ("p", "rho", "vol"):
+        assert moved[field][0] == extrapolated[field][0]
+    assert followed["p"][0] != pytest.approx(extrapolated["p"][0], rel=1e-3)
 
 
 def test_only_the_summation_wall_has_the_fill_field():

@@ -18,13 +18,16 @@ particle's Eq. 6 sum (itself, its wall neighbours and the support that its outer
 lack), and rho_w changes by m_w times the change of sum_f W_wf, as a fluid particle's does.
 A gas particle that approaches the wall then raises the wall's pressure through Eq. 6, as it
 raises the liquid's on the other side of a gas layer (docs/numerics.md, "Liquid and gas").
-The sum counts free fluid only: an inflow or outflow buffer's particles are the boundary's,
-placed by it rather than pushed by the wall, and their part stays in n_w as it was at the
-start. Counted, the rows of an inflow buffer, each refilled only when its last particle has
-moved a spacing on, leave a gap of up to a spacing at the buffer's upstream end that a slow
-row near the wall opens over hundreds of microseconds (the wall there lost 6 % of its
-density in 400 us of the atomizer's case C and pulled the liquid at the inlet into tension).
+A wall particle with an inflow or outflow buffer particle in its support at the first pass
+keeps Eq. 27 throughout (its n_w is set to +inf to say so): a buffer's rows, each given its
+next particle only when its last one has moved a spacing on, keep the kernel sum of such a
+wall in a sawtooth that a slow row beside the wall draws out over hundreds of microseconds,
+at the buffer's upstream end (counted) or at its line (not counted). Buffers do not move, so
+the set of such walls is fixed, and a buffer's own kinematics are prescribed: the gas that
+Eq. 6 keeps out of a wall (a lip's end face) meets these walls only in a buffer's flow.
 """
+
+import math
 
 from numba import njit, prange
 
@@ -38,6 +41,8 @@ from .quintic import w_value
 WALL_PRESSURES = ("extrapolated", "mirrored", "summation")
 MIRRORED = 1
 SUMMATION = 2
+# n_w of a `summation` wall that keeps Eq. 27 (an open boundary's buffer in its support)
+FILL_EXTRAPOLATED = math.inf
 
 
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
@@ -53,7 +58,7 @@ def wall_pass(
         if not is_wall(kind[i]):
             continue
         sw = 0.0
-        sw_free = 0.0
+        beside_buffer = False
         sp = 0.0
         srx = 0.0
         sry = 0.0
@@ -63,12 +68,11 @@ def wall_pass(
             k = nbr[i, j]
             if not has_fluid_state(kind[k]):
                 continue
+            beside_buffer |= is_buffer(kind[k])
             dx = wrap_delta(x[i] - x[k], period_x)
             dy = wrap_delta(y[i] - y[k], period_y)
             w = w_value((dx * dx + dy * dy) ** 0.5 * inv_h, inv_h2)
             sw += w
-            if not is_buffer(kind[k]):
-                sw_free += w
             sp += p[k] * w
             srx += rho[k] * dx * w
             sry += rho[k] * dy * w
@@ -84,10 +88,10 @@ def wall_pass(
             ut = u_wall[i]
             vt = v_wall[i]
         rho[i] = tait_density(pw, rho0[ph], sound_speed[ph], gamma[ph], p_back)
-        if mode == SUMMATION:
-            if fill[i] != fill[i]:  # NaN: the first pass, whose state is that of Eq. 27
-                fill[i] = rho[i] / m[i] - sw_free
-            rho[i] = m[i] * (sw_free + fill[i])
+        if mode == SUMMATION and fill[i] != fill[i]:  # NaN: the first pass, Eq. 27's state
+            fill[i] = FILL_EXTRAPOLATED if beside_buffer else rho[i] / m[i] - sw
+        if mode == SUMMATION and fill[i] != FILL_EXTRAPOLATED:
+            rho[i] = m[i] * (sw + fill[i])
             p[i] = tait_pressure(rho[i], rho0[ph], sound_speed[ph], gamma[ph], p_back)
         elif mode == MIRRORED and sw > 0.0:
             p[i] = pw - sp / sw + p_back
