@@ -76,6 +76,8 @@ campaigns:
       # air at 58 m/s in the 1.6 mm annulus (issue 14): ~1e5 steps at 32, no smoke rung
       air_poiseuille:         {smoke: [],       demo: [16, 32],         full: [16, 32]}
       air_couette:            {smoke: [],       demo: [16, 32],         full: [16, 32]}
+      # the same air sheared without walls: the sheared particles' failure apart from a wall's
+      air_shear_wave:         {smoke: [],       demo: [16, 32],         full: [16, 32]}
       # L1 in air at 58 m/s (issue 14): droplet 3000 steps at 96, channel 1e5 steps at 40
       droplet_in_stream:      {smoke: [],       demo: [96],             full: [96]}
       droplet_in_stream_own_range: {smoke: [],  demo: [96],             full: [96]}

@@ -1,11 +1,11 @@
 """Air at atomizer speeds along walls (issue 14, verify/air.py): the fitted-viscosity
 measurement and quick runs of the air channel. The claimed rungs (32 across, 2 ms, 1e5
-steps) run with `jetsph verify --case air_poiseuille air_couette`."""
+steps) run with `jetsph verify --case air_poiseuille air_couette air_shear_wave`."""
 
 import numpy as np
 import pytest
 
-from jetsph.exact_solutions import couette_startup, poiseuille_startup
+from jetsph.exact_solutions import couette_startup, poiseuille_startup, shear_wave
 from jetsph.verify import air
 
 NU_AIR = air.AIR["viscosity"] / air.AIR["density"]
@@ -25,6 +25,31 @@ def test_fitted_viscosity_recovers_the_series_viscosity(scene, factor):
         fit = air.fitted_viscosity(air.channel_profile(scene, t, y), u, NU_AIR)
         print(f"\n{scene} t = {t:g} s: nu_fit / nu = {fit / (factor * NU_AIR):.6f}")
         assert fit / (factor * NU_AIR) == pytest.approx(1.0, abs=1e-4)
+
+
+def test_fitted_viscosity_recovers_the_shear_waves_viscosity():
+    """The shear wave's decay, sampled at the rows of a 32 x 32 square, gives back its
+    viscosity (the fit of the case `air_shear_wave`)."""
+    y = (np.arange(32) + 0.5) * air.GAP / 32
+    t = air.TIMES[-1]
+    for factor in (0.5, 1.0, 20.0):
+        u = shear_wave(y, t, air.GAP, factor * NU_AIR, air.LID)
+        fit = air.fitted_viscosity(lambda nu: shear_wave(y, t, air.GAP, nu, air.LID), u, NU_AIR)
+        assert fit / (factor * NU_AIR) == pytest.approx(1.0, abs=1e-4)
+
+
+def test_shear_wave_starts_on_the_exact_profile(tmp_path):
+    """One step of the shear wave of air (16 x 16): u is the exact sine within 1e-4, v zero
+    to the noise of one step, and the physics is the core's default, not the shipped
+    Taylor-Green config's shifting."""
+    config = air.shear_wave_config(16, tmp_path)
+    assert config["physics"]["shifting"]["enabled"] is False
+    assert config["scene"]["length"] == air.GAP and config["phases"][0]["sound_speed"] == 580.0
+    out = air.measure_shear_wave(16, tmp_path, times=(1e-8,))
+    print(f"\nshear wave after one step: {out}")
+    assert out["particles"] == 256
+    assert out["l2_t1e-05ms"] < 1e-4
+    assert out["v_rms_t1e-05ms"] < 1e-3 * air.LID
 
 
 def test_artificial_viscosity_thickens_the_air(tmp_path):

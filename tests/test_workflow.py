@@ -205,7 +205,8 @@ def test_launcher_runs_one_rank_directly_and_more_through_mpi(tmp_path):
         ),
         (
             lambda c: c["campaigns"]["verification"].update(ranks=2),
-            "(type verification): ranks > 1 for ['air_couette', 'air_poiseuille', 'ca",
+            "(type verification): ranks > 1 for ['air_couette', 'air_poiseuille',"
+            " 'air_shear_wave', 'ca",
         ),
     ],
     ids=["bad-scale", "unknown-case", "bad-resolution", "verification-on-ranks"],

@@ -46,6 +46,14 @@ def couette_startup(y, t: float, width: float, nu: float, wall_velocity: float) 
     return u
 
 
+def shear_wave(y, t: float, length: float, nu: float, amplitude: float) -> np.ndarray:
+    """Decaying shear wave of a periodic box of side L, an exact solution of the
+    Navier-Stokes equations at uniform pressure (its advection term u . grad u is zero):
+    u(y, t) = U sin(k y) exp(-nu k^2 t), v = 0, k = 2 pi / L."""
+    k = 2.0 * np.pi / length
+    return amplitude * np.sin(k * np.asarray(y, dtype=float)) * np.exp(-nu * k * k * t)
+
+
 def relative_l2(numeric, exact) -> float:
     """||numeric - exact||_2 / ||exact||_2 over the sample points."""
     numeric, exact = np.asarray(numeric, float), np.asarray(exact, float)

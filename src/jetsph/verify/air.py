@@ -1,6 +1,8 @@
 """Air at atomizer speeds along no-slip walls (issue 14): the start-up of a body-force-driven
 Poiseuille flow and of a Couette flow in the gas annulus of the paper's nozzle
-(H_g = 1.6 mm, air rho 1.2 kg/m^3, mu 1.8e-5 Pa s), driven to about 60 m/s.
+(H_g = 1.6 mm, air rho 1.2 kg/m^3, mu 1.8e-5 Pa s), driven to about 60 m/s; and the same
+air sheared without walls, a decaying shear wave of 58 m/s in a periodic square of side H_g
+(it tells the sheared particles' failure from the wall's: docs/numerics.md).
 
 Two measures per run, at several times of the start-up:
 - the relative L2 error of u(y) against the series solution (Morris, Fox & Zhu 1997);
@@ -21,9 +23,10 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from ..config import overlay
-from ..exact_solutions import couette_startup, poiseuille_startup, relative_l2
+from ..config.validation import validate_config
+from ..exact_solutions import couette_startup, poiseuille_startup, relative_l2, shear_wave
 from ..health import SimulationError
-from ..scenes import simulation
+from ..scenes import scene_schemas, simulation, taylor_green
 
 AIR = {"name": "air", "density": 1.2, "viscosity": 1.8e-5, "sound_speed": 580.0}
 GAP = 1.6e-3  # m: the gas annulus H_g of the nozzle (SPEC.md)
@@ -83,8 +86,60 @@ def measure(
     """Run the air channel to each time; per time the relative L2 error of u(y), the fitted
     viscosity ratio nu_fit / nu_air and the centreline (Poiseuille) or mid-gap (Couette)
     speed. A health stop ends the run: the row then says when ('failed_at_step')."""
-    config = air_config(scene, resolution, directory, physics, end=times[-1])
-    sim = simulation(config)
+    sim = simulation(air_config(scene, resolution, directory, physics, end=times[-1]))
+
+    def sample(t: float, y: np.ndarray, u: np.ndarray, v: np.ndarray) -> tuple:
+        mid = np.abs(y - 0.5 * GAP) < 0.6 * GAP / resolution  # the row(s) nearest mid-gap
+        return channel_profile(scene, t, y), {"u_mid": float(u[mid].mean())}
+
+    return _measured(sim, times, sample)
+
+
+def shear_wave_config(
+    resolution: int, directory: Path, physics: Mapping | None = None, end: float = TIMES[-1]
+) -> dict:
+    """The taylor_green scene's periodic square of side GAP filled with air at uniform
+    pressure, with the core's default physics (not that scene's shipped shifting) and
+    `physics` over it; its velocity is replaced by the shear wave in `measure_shear_wave`."""
+    from .cases import case_config  # the cases module imports this one
+
+    config = case_config(
+        "taylor_green", resolution, directory, length=GAP, velocity=LID, initial_pressure="uniform"
+    )
+    config["phases"] = [{**config["phases"][0], **AIR}]
+    config["time"]["end"] = end
+    # the physics block validated on its own defaults (the case's output block, with its
+    # checkpoints switched off by an infinite interval, is not one a user could write)
+    raw = {**config, "physics": dict(physics or {}), "output": {"directory": str(directory)}}
+    config["physics"] = validate_config(raw, scene_schemas())["physics"]
+    return config
+
+
+def measure_shear_wave(
+    resolution: int, directory: Path, physics: Mapping | None = None,
+    times: tuple[float, ...] = TIMES,
+) -> dict:  # fmt: skip
+    """Run the shear wave u = LID sin(k y) e^{-nu k^2 t}, v = 0 (exact_solutions.shear_wave)
+    from the square lattice to each time; per time the relative L2 error of u, the fitted
+    viscosity ratio and the rms of v (zero in the exact flow). A health stop ends the run."""
+    config = shear_wave_config(resolution, directory, physics, end=times[-1])
+    setup = taylor_green.build(config)
+    setup.particles["u"] = shear_wave(setup.particles["y"], 0.0, GAP, 0.0, LID)
+    setup.particles["v"] = np.zeros_like(setup.particles["u"])
+
+    def sample(t: float, y: np.ndarray, u: np.ndarray, v: np.ndarray) -> tuple:
+        return (
+            lambda nu: shear_wave(y, t, GAP, nu, LID),
+            {"v_rms": float(np.sqrt(np.mean(v**2)))},
+        )
+
+    return _measured(simulation(config, setup), times, sample)
+
+
+def _measured(sim, times: tuple[float, ...], sample: Callable) -> dict:
+    """Advance to each time and record the relative L2 error of the fluid's u against the
+    exact profile(nu_air), the fitted viscosity ratio and the extras of
+    sample(t, y, u, v) -> (profile, extras); a health stop ends the record."""
     nu = AIR["viscosity"] / AIR["density"]
     out: dict = {"particles": sim.n_fluid}
     errors, ratios = [], []
@@ -98,14 +153,13 @@ def measure(
             out["failure"] = str(failure).splitlines()[0]
             break
         f = sim.fluid
-        y, u = sim.store["y"][f], sim.store["u"][f]
-        profile = channel_profile(scene, t, y)
+        y, u, v = sim.store["y"][f], sim.store["u"][f], sim.store["v"][f]
+        profile, extras = sample(t, y, u, v)
         err = relative_l2(u, profile(nu))
         ratio = fitted_viscosity(profile, u, nu) / nu
-        mid = np.abs(y - 0.5 * GAP) < 0.6 * GAP / resolution  # the row(s) nearest mid-gap
         out[f"l2_t{t * 1e3:g}ms"] = err
         out[f"nu_ratio_t{t * 1e3:g}ms"] = ratio
-        out[f"u_mid_t{t * 1e3:g}ms"] = float(u[mid].mean())
+        out.update({f"{name}_t{t * 1e3:g}ms": value for name, value in extras.items()})
         errors.append(err)
         ratios.append(ratio)
     out["wall_time_s"] = time.perf_counter() - t0
@@ -114,6 +168,16 @@ def measure(
     out["error"] = max(errors) if completed else math.inf
     out["nu_ratio_error"] = max(abs(r - 1.0) for r in ratios) if completed else math.inf
     return out
+
+
+def air_shear_wave(times: tuple[float, ...] = TIMES) -> Callable[[int, Path], dict]:
+    """Verification case: the worst L2 error of the shear wave over `times`, the worst
+    |nu_fit / nu_air - 1| beside it."""
+
+    def run(resolution: int, directory: Path) -> dict:
+        return measure_shear_wave(resolution, directory, times=times)
+
+    return run
 
 
 def air_channel(scene: str, times: tuple[float, ...] = TIMES) -> Callable[[int, Path], dict]:

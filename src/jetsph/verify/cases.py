@@ -233,6 +233,10 @@ CASES = {
         Case("air_couette", "max relative L2 error of u(y) at t = 0.5, 1, 1.5, 2 ms of an air"
              " Couette start-up (lid 58 m/s, 1e5 steps at 32); |nu_fit/nu_air - 1| <= 0.1",
              0.03, 32, (16, 32), (), air.air_channel("couette"), (("nu_ratio_error", 0.10),)),
+        Case("air_shear_wave", "max relative L2 error of u(y) at t = 0.5, 1, 1.5, 2 ms of a"
+             " decaying shear wave of air without walls (58 m/s, periodic square of 1.6 mm);"
+             " |nu_fit/nu_air - 1| <= 0.1 beside", 0.03, 32, (16, 32), (), air.air_shear_wave(),
+             (("nu_ratio_error", 0.10),)),
         # Liquid L1 in air at 58 m/s (issue 14), under the default of physics. The droplet:
         # resolution = particles across the box, R = resolution / 8 dx; the liquid's sound
         # speed by one Tait stiffness (the default rule) or from its own speed range.
