@@ -203,6 +203,28 @@ def test_walls_cross_viscosity_and_slice_corrections_agree_bitwise_on_three_rank
     assert_bitwise(out[1], out[3], "Cross channel in the slice, 3 ranks")
 
 
+def test_hyperviscosity_agrees_bitwise_on_three_ranks(tmp_path):
+    """The hyperviscosity's two Laplacian passes, their sync points and the walls' mirror
+    between them (models.HyperViscosity): the air channel, 16 across, 300 steps."""
+    out = {}
+    for ranks in (1, 3):
+        directory = tmp_path / str(ranks)
+        directory.mkdir()
+        config = write_config(
+            directory, "poiseuille", 16, 300,
+            physics={"body_force": [29000.0, 0.0], "background_pressure": 2000.0,
+                     "hyperviscosity": 4.0},
+        )  # fmt: skip
+        data = yaml.safe_load(config.read_text())
+        air = {"name": "air", "density": 1.2, "viscosity": 1.8e-5, "sound_speed": 580.0}
+        data["phases"] = [air]
+        data["scene"]["width"] = 1.6e-3
+        config.write_text(yaml.safe_dump(data))
+        run(ranks, "run", str(config))
+        out[ranks] = last_snapshot(directory / "out")
+    assert_bitwise(out[1], out[3], "air channel with the hyperviscosity, 3 ranks")
+
+
 # Walls that carry state of their own, 300 steps on 1 and 3 ranks:
 # - a lip of half a spacing between liquid and gas (models.SidedWalls): its wall particles'
 #   body and side travel with them, and the pairs it hides are dropped on every rank alike,

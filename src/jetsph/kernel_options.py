@@ -12,6 +12,7 @@ from .models import (
     BalsaraSwitch,
     CrossViscosity,
     CylindricalViscosity,
+    HyperViscosity,
     Model,
     NewtonianViscosity,
     ParticleShifting,
@@ -44,6 +45,7 @@ class KernelOptions:
     wall_pressure: str = "extrapolated"  # or 'mirrored', 'summation' (kernels/walls.py)
     balsara: bool = False  # the artificial viscosity switched off in shear (Balsara 1995)
     transport_velocity: bool = False  # Adami, Hu & Adams 2013: a~ and the extra stress
+    hyperviscosity: bool = False  # C h^4 lap(mu lap(lap(u))) (models.HyperViscosity)
 
     @classmethod
     def from_models(cls, models: Iterable[Model]) -> KernelOptions:
@@ -68,4 +70,5 @@ class KernelOptions:
             wall_pressure=walls[0].pressure if walls else "extrapolated",
             balsara=any(isinstance(m, BalsaraSwitch) for m in models),
             transport_velocity=any(isinstance(m, TransportVelocity) for m in models),
+            hyperviscosity=any(isinstance(m, HyperViscosity) for m in models),
         )

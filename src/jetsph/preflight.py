@@ -65,6 +65,7 @@ def time_step_control(config: RunConfig, dx: float, phases: PhaseTable) -> TimeS
         viscous_factor=tc.viscous_factor, force_factor=tc.force_factor,
         capillary_factor=tc.capillary_factor,
         capillary_pairs=tuple(phases.capillary_pairs()), fixed_dt=tc.dt,
+        hyperviscosity=config.physics.hyperviscosity,
     )  # fmt: skip
 
 

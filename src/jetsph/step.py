@@ -6,7 +6,8 @@ boundaries: particles created, converted and removed; open_boundaries.py) -> nei
 sort, lists) -> density (Eq. 6, 9) -> buffers (the buffer particles' pressure and velocity
 from their ghost points, Tafuni et al. 2018) -> walls (Adami 2012) -> velocity_gradient (Eq. 13 and,
 for Cross phases, Eq. 11, 12, 1; for the cylindrical viscosity Eq. 15 its du/dy, dv/dy) ->
-interface (colour gradient and normals) -> curvature (both for surface tension) -> forces
+interface (colour gradient and normals) -> curvature (both for surface tension) ->
+hyperviscosity (lap(u) and lap(lap(u)), walls mirrored between them) -> forces
 (Eq. 7, 8a, 8b, 8c, 10 and the slice corrections Eq. 14-16). After each stage sits a sync
 point that refreshes the halo copies of the fields the stage wrote, so that halo copies
 equal their owners' particles at every sync point: nothing to do in a serial run. Under MPI
@@ -27,6 +28,7 @@ from .kernel_options import KernelOptions
 from .kernels.continuity import continuity_rate, kick_density
 from .kernels.density import density_pass
 from .kernels.forces import make_force_pass
+from .kernels.hyperviscosity import laplacian_pass, wall_mirror_pass
 from .kernels.integration import damp_velocities, kick, kick_drift, shift_particles
 from .kernels.rheology import velocity_gradient_pass
 from .kernels.surface_tension import colour_gradient_pass, curvature_pass
@@ -35,6 +37,7 @@ from .models import (
     ArtificialViscosity,
     BodyForce,
     ContinuityDensity,
+    HyperViscosity,
     Model,
     ParticleShifting,
     RadialVelocityCorrection,
@@ -66,7 +69,7 @@ def _first(models: Sequence[Model], kind: type) -> Model | None:
 # before the walls that read their pressure.
 STAGE_ORDER = (
     "boundaries", "neighbours", "density", "buffers", "walls", "velocity_gradient",
-    "interface", "curvature", "forces",
+    "interface", "curvature", "hyperviscosity", "forces",
 )  # fmt: skip
 ALWAYS = frozenset({"neighbours", "forces"})
 
@@ -84,6 +87,7 @@ HALO_FIELDS = {
     "velocity_gradient": ("shear_rate", "mu", "dudx", "dudy", "dvdx", "dvdy"),
     "interface": ("cx", "cy", "nx", "ny"),
     "curvature": ("kappa",),
+    "hyperviscosity": ("lap_u", "lap_v", "bilap_u", "bilap_v"),
     "forces": ("ax", "ay", "tax", "tay"),
 }
 
@@ -127,6 +131,8 @@ class Stepper:
         self._fresh = True
         transport = _first(models, TransportVelocity)
         self.p_tv = transport.background_pressure if transport else 0.0
+        hyper = _first(models, HyperViscosity)
+        self.hyper_h4 = hyper.coefficient * h**4 if hyper else 0.0
         # grad C and grad u for the shift: only allocated when the scene shifts particles.
         self._shift_gradients = np.zeros((store.capacity if self.shifting else 0, 6))
         self.sync = sync or SerialSync()
@@ -236,6 +242,27 @@ class Stepper:
             ns.period_x, ns.period_y, self.phases.partner, s["nx"], s["ny"], s["kappa"],
         )  # fmt: skip
 
+    def _hyperviscosity(self, t: float) -> None:
+        # The second Laplacian reads the neighbours' first: halo copies refreshed between
+        # (the stage's own sync point refreshes the second).
+        self._laplacian(("u", "v"), ("lap_u", "lap_v"))
+        self.sync.exchange(self.store, ("lap_u", "lap_v"))
+        self._laplacian(("lap_u", "lap_v"), ("bilap_u", "bilap_v"))
+
+    def _laplacian(self, source: tuple[str, str], target: tuple[str, str]) -> None:
+        """lap of the fields `source` into `target`, the no-slip walls' by their mirror."""
+        s, ns = self.store, self.search
+        walls = self.options.has_walls
+        cells = (ns.nbr, ns.nbr_count, self.inv_h, ns.period_x, ns.period_y)
+        f, g = (s[name] for name in target)
+        laplacian_pass(
+            s["kind"], s["x"], s["y"], s[source[0]], s[source[1]], s["vol"], *cells, walls,
+            f, g,
+        )  # fmt: skip
+        if walls:  # a wall's mirror reads its fluid neighbours' fresh values
+            self.sync.exchange(s, target)
+            wall_mirror_pass(s["kind"], s["x"], s["y"], *cells, f, g)
+
     def _forces(self, t: float) -> None:
         s, ns, ph, e = self.store, self.search, self.phases, self._empty
         gx, gy = self.body_force.at(t)
@@ -255,6 +282,7 @@ class Stepper:
             inv_lc=self.inv_lc, rho0=ph.rho0, p_back=self.p_back, dudx=s.get("dudx", e),
             dvdx=s.get("dvdx", e), p_tv=self.p_tv, tu=s.get("tu", e), tv=s.get("tv", e),
             tax=s.get("tax", e), tay=s.get("tay", e), radial_weight=self.radial_weight,
+            bilap_u=s.get("bilap_u", e), bilap_v=s.get("bilap_v", e), hyper_h4=self.hyper_h4,
         )  # fmt: skip
 
     # -- the step -------------------------------------------------------------------------

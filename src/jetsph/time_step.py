@@ -6,8 +6,11 @@ with one force evaluation per step, which suits Eq. 6 (positions alone give the 
   a^{n+1} = a(x^{n+1}, u^{n+1/2}),  u^{n+1} = u^{n+1/2} + dt/2 a^{n+1}.
 Limits (Adami, Hu & Adams 2012/2013; Morris et al. 1997), h the smoothing length:
   acoustic  dt <= cfl h / (c_max + |u|_max)
-  viscous   dt <= viscous_factor h^2 / nu_max   (nu_max: the largest current mu_a/rho_a
-            over the fluid when a phase is Cross, Eq. 1; else the phases' largest mu/rho0)
+  viscous   dt <= viscous_factor h^2 / (nu_max (1 + C lambda^2))   (nu_max: the largest
+            current mu_a/rho_a over the fluid when a phase is Cross, Eq. 1; else the phases'
+            largest mu/rho0; C the hyperviscosity's coefficient, lambda = 3.84 the largest
+            eigenvalue of -h^2 lap on the lattice: the hyperviscous rate C nu lambda^3 / h^2
+            adds to the viscous nu lambda / h^2 at the fastest mode)
   force     dt <= force_factor sqrt(h / |a|_max)
   capillary dt <= capillary_factor sqrt(rho_mean h^3 / (2 pi sigma))  per surface-tension
             pair, rho_mean the mean of the pair's reference densities (Brackbill, Kothe &
@@ -18,6 +21,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+from .kernels.hyperviscosity import lattice_laplacian_radius
 
 
 @dataclass(frozen=True)
@@ -30,12 +35,14 @@ class TimeStepControl:
     force_factor: float = 0.25
     capillary_factor: float = 0.25
     capillary_pairs: tuple[tuple[float, float], ...] = ()  # (sigma, rho_mean) per pair
+    hyperviscosity: float = 0.0  # C of models.HyperViscosity
     fixed_dt: float | None = None
 
     def limits(self, u_max: float, a_max: float, nu_max: float | None = None) -> dict[str, float]:
         """Each stability limit in seconds (infinite where the term is absent); nu_max, when
         given, replaces the constant one (the current viscosity of a Cross run)."""
         nu = self.nu_max if nu_max is None else nu_max
+        nu *= 1.0 + self.hyperviscosity * lattice_laplacian_radius() ** 2
         out = {"acoustic": self.cfl * self.h / (self.c_max + u_max)}
         out["viscous"] = self.viscous_factor * self.h**2 / nu if nu > 0 else math.inf
         out["force"] = self.force_factor * math.sqrt(self.h / a_max) if a_max > 0 else math.inf

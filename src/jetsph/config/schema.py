@@ -398,6 +398,15 @@ RUN_SCHEMA: dict[str, Any] = {
                     " alpha by |div u| / (|div u| + |curl u|) (Balsara 1995: no damping of a"
                     " shear flow); see docs/numerics.md",
                 },
+                "hyperviscosity": {
+                    "type": "number",
+                    "minimum": 0,
+                    "maximum": 100,
+                    "default": 0.0,
+                    "description": "coefficient C of the sixth-order hyperviscosity"
+                    " C h^4 lap(mu lap(lap(u))), 0 <= C <= 100 (not in the paper; 0: off;"
+                    " needs a viscous phase; see docs/numerics.md)",
+                },
                 "relaxation": {
                     "type": "object",
                     "additionalProperties": False,

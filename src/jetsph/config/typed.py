@@ -147,6 +147,7 @@ class Physics:
     surface_tension: tuple[SurfaceTensionPair, ...]
     artificial_viscosity: float
     artificial_viscosity_switch: str
+    hyperviscosity: float
     relaxation: Relaxation
     slice_corrections: SliceCorrections
     shifting: Shifting

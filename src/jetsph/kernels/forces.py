@@ -208,6 +208,9 @@ def make_force_pass(options: KernelOptions):
     pass writes the transport acceleration a~_a = -2 p_tv / rho_a sum_b V_b grad W_ab (every
     neighbour, walls included, as in Eq. 6) for the next drift.
 
+    With options.hyperviscosity (models.HyperViscosity) the viscous term of each pair gains
+    C h^4 times the same Morris form applied to lap(lap(u)) of the hyperviscosity stage.
+
     With shifting, the pass also accumulates the particle-concentration gradient of Lind et
     al. (2012) into gc[:, 0:2] and the velocity gradient of Eq. 13 into gc[:, 2:6] (du/dx,
     du/dy, dv/dx, dv/dy), so the shift can carry the velocity along.
@@ -231,13 +234,14 @@ def make_force_pass(options: KernelOptions):
     mirrored = options.wall_pressure == "mirrored"
     transport = options.transport_velocity
     balsara = options.balsara
+    hyper = options.hyperviscosity
 
     @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
     def force_pass(
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
         gx, gy, mu, ax, ay, gc, partner, sigma, colour_gx, colour_gy, nx, ny, kappa, alpha,
         sound_speed, mu_p, dudy, dvdy, inv_lc, rho0, p_back, dudx, dvdx, p_tv, tu, tv, tax,
-        tay, radial_weight,
+        tay, radial_weight, bilap_u, bilap_v, hyper_h4,
     ):  # fmt: skip
         """Acceleration of every fluid particle; mu is the dynamic viscosity per phase (mu_p
         per particle with `cross`), partner and sigma the surface-tension partner phase and
@@ -245,7 +249,8 @@ def make_force_pass(options: KernelOptions):
         interface stage; inv_lc = 1 / L_c of Eq. 14 (0: eps_x = 1); radial_weight the
         factor per phase of Eq. 16's correction. With the transport
         velocity, p_tv is its background pressure, tu, tv the u~ - u of the drift, and the
-        pass writes the transport acceleration into tax, tay (TransportVelocity)."""
+        pass writes the transport acceleration into tax, tay (TransportVelocity). With the
+        hyperviscosity, hyper_h4 = C h^4 and bilap_u, bilap_v = lap(lap(u)) of its stage."""
         eta2 = (ETA_OVER_H / inv_h) ** 2
         eps2 = 0.01 / (inv_h * inv_h)
         inv_h2 = inv_h * inv_h
@@ -338,6 +343,13 @@ def make_force_pass(options: KernelOptions):
                         vfx, vfy = viscous_morris(vb, mu_ab, F, u[i] - u[k], v[i] - v[k])
                         fx += vfx
                         fy += vfy
+                    if hyper:
+                        hfx, hfy = viscous_morris(
+                            vb, hyper_h4 * mu_ab, F, bilap_u[i] - bilap_u[k],
+                            bilap_v[i] - bilap_v[k],
+                        )  # fmt: skip
+                        fx += hfx
+                        fy += hfy
                 fx += s * dx
                 fy += s * dy
                 if transport:

@@ -253,6 +253,30 @@ class ArtificialViscosity(Model):
     alpha: float = 0.0
 
 
+@dataclass(frozen=True)
+class HyperViscosity(Model):
+    """Sixth-order hyperviscosity, not in the paper: the momentum gains
+      f_a += C h^4 lap(mu lap(lap(u)))_a,  the Laplacian that of the viscous term (Morris,
+    Fox & Zhu 1997) and mu_ab of Eq. 10 in the last one (kernels/hyperviscosity.py),
+    so that a mode of wavenumber k decays at nu k^2 (1 + C (k h)^4) instead of nu k^2: 0.6 %
+    more at 32 particles per wavelength and C = 4, while the lattice's checkerboard decays
+    at 1 + 15 C times its viscous rate. An option against the particle noise that a
+    sustained shear at a particle Reynolds number U h / nu of hundreds grows into a break
+    (docs/numerics.md, air at atomizer speeds); it scales with each pair's own viscosity,
+    so an inviscid phase gets none."""
+
+    stages: ClassVar[tuple[str, ...]] = ("hyperviscosity", "forces")
+    coefficient: float = 0.0  # C
+
+    def fields(self) -> tuple[FieldSpec, ...]:
+        return (
+            FieldSpec("lap_u", doc="lap(u) [1/(m s)] of the hyperviscosity"),
+            FieldSpec("lap_v", doc="lap(v) [1/(m s)]"),
+            FieldSpec("bilap_u", doc="lap(lap(u)) [1/(m^3 s)] of the hyperviscosity"),
+            FieldSpec("bilap_v", doc="lap(lap(v)) [1/(m^3 s)]"),
+        )
+
+
 # The corrected velocity gradient (Eq. 13) of the velocity-gradient stage, one spec per
 # component shared by every model that reads it (the store holds each field once).
 VELOCITY_GRADIENT = {

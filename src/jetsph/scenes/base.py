@@ -21,6 +21,7 @@ from ..models import (
     ContinuityDensity,
     CrossViscosity,
     CylindricalViscosity,
+    HyperViscosity,
     Model,
     NewtonianViscosity,
     ParticleShifting,
@@ -138,6 +139,13 @@ def common_models(
         models.append(ArtificialViscosity(physics["artificial_viscosity"]))
         if physics["artificial_viscosity_switch"] == "balsara":
             models.append(BalsaraSwitch())
+    if physics["hyperviscosity"] > 0:
+        if not any(zero_shear_viscosity(ph) > 0 for ph in config["phases"]):
+            raise ConfigError(
+                "physics.hyperviscosity: scales with the phases' viscosity, and no phase is"
+                " viscous; set it to 0 or give a phase a viscosity > 0"
+            )
+        models.append(HyperViscosity(physics["hyperviscosity"]))
     relaxation = physics["relaxation"]
     if relaxation["duration"] > 0:
         models.append(VelocityDamping(relaxation["duration"], relaxation["timescale"]))

@@ -1,0 +1,91 @@
+"""The Laplacians of the sixth-order hyperviscosity (models.HyperViscosity).
+
+The force pass adds C h^4 mu_ab times the Laplacian of B = lap(lap(u)), so that the whole
+term is C h^4 mu lap^3 u: the same Morris, Fox & Zhu (1997) Laplacian as the viscous term,
+applied three times. Here are its first two applications,
+  lap(f)_a = 2 sum_b V_b F_ab (f_a - f_b)   over fluid neighbours and no-slip walls,
+and the walls' values between them: a no-slip wall carries the mirror of the fluid's
+velocity (Adami et al. 2012, u_w = 2 u_wall - <u>), so its Laplacians are the mirror's too,
+minus the Shepard average of the fluid's: lap(f)_w = -sum_f W_wf lap(f)_f / sum_f W_wf (a
+rigid wall's own velocity has no Laplacian).
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+import numpy as np
+from numba import njit, prange
+
+from . import FASTMATH
+from .capabilities import exerts_shear, has_fluid_state
+from .cells import wrap_delta
+from .quintic import SUPPORT_RADIUS, f_value, w_value
+
+
+@njit(parallel=True, fastmath=set(FASTMATH), cache=True)
+def laplacian_pass(
+    kind, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x, period_y, has_walls, lap_f, lap_g
+):  # fmt: skip
+    """lap(f), lap(g) of every particle with a fluid state (Eq. 6) into lap_f, lap_g; no-slip
+    walls take part as neighbours with their f, g (with has_walls), other particles not."""
+    for i in prange(x.shape[0]):
+        if not has_fluid_state(kind[i]):
+            continue
+        sf = 0.0
+        sg = 0.0
+        for j in range(nbr_count[i]):
+            k = nbr[i, j]
+            if not (has_fluid_state(kind[k]) or (has_walls and exerts_shear(kind[k]))):
+                continue
+            dx = wrap_delta(x[i] - x[k], period_x)
+            dy = wrap_delta(y[i] - y[k], period_y)
+            m = 2.0 * vol[k] * f_value((dx * dx + dy * dy) ** 0.5, inv_h)
+            sf += m * (f[i] - f[k])
+            sg += m * (g[i] - g[k])
+        lap_f[i] = sf
+        lap_g[i] = sg
+
+
+@njit(parallel=True, fastmath=set(FASTMATH), cache=True)
+def wall_mirror_pass(kind, x, y, nbr, nbr_count, inv_h, period_x, period_y, lap_f, lap_g):
+    """lap_f, lap_g of each no-slip wall particle: minus the Shepard average of its fluid
+    neighbours' (0 where it has none)."""
+    inv_h2 = inv_h * inv_h
+    for i in prange(x.shape[0]):
+        if has_fluid_state(kind[i]) or not exerts_shear(kind[i]):
+            continue
+        sf = 0.0
+        sg = 0.0
+        ws = 0.0
+        for j in range(nbr_count[i]):
+            k = nbr[i, j]
+            if not has_fluid_state(kind[k]):
+                continue
+            dx = wrap_delta(x[i] - x[k], period_x)
+            dy = wrap_delta(y[i] - y[k], period_y)
+            w = w_value((dx * dx + dy * dy) ** 0.5 * inv_h, inv_h2)
+            sf += w * lap_f[k]
+            sg += w * lap_g[k]
+            ws += w
+        lap_f[i] = -sf / ws if ws > 0.0 else 0.0
+        lap_g[i] = -sg / ws if ws > 0.0 else 0.0
+
+
+@cache
+def lattice_laplacian_radius() -> float:
+    """The largest eigenvalue of -h^2 lap on the square lattice of spacing h (its symbol
+    2 sum_b V_b |F_ab| (1 - cos k.r_ab), maximised over the Brillouin zone): 3.84 for the
+    quintic spline at h = dx, at the checkerboard mode. The time-step limit of the
+    hyperviscosity follows from it (time_step.py)."""
+    reach = int(SUPPORT_RADIUS) + 1
+    i = np.arange(-reach, reach + 1, dtype=float)
+    rx, ry = (a.ravel() for a in np.meshgrid(i, i))
+    r = np.hypot(rx, ry)
+    inside = (r > 0.0) & (r < SUPPORT_RADIUS)
+    rx, ry, r = rx[inside], ry[inside], r[inside]
+    weight = -2.0 * np.array([f_value(q, 1.0) for q in r])  # V_b = h^2 = 1 on the lattice
+    k = np.linspace(0.0, np.pi, 65)
+    kx, ky = (a.ravel() for a in np.meshgrid(k, k))
+    symbol = (weight * (1.0 - np.cos(np.outer(kx, rx) + np.outer(ky, ry)))).sum(axis=1)
+    return float(symbol.max())

@@ -1,0 +1,161 @@
+"""The sixth-order hyperviscosity (models.HyperViscosity, kernels/hyperviscosity.py): its
+Laplacian on the lattice against the exact symbol, the walls' mirror, momentum
+conservation, the time-step limit, the option's validation, and the air shear wave at 58 m/s
+that it holds where the core without it breaks (docs/numerics.md)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from jetsph.config import ConfigError, validate_config
+from jetsph.kernels.hyperviscosity import (
+    laplacian_pass,
+    lattice_laplacian_radius,
+    wall_mirror_pass,
+)
+from jetsph.particles import FLUID, WALL_NO_SLIP
+from jetsph.scenes import scene_schemas, simulation
+from jetsph.time_step import TimeStepControl
+from jetsph.verify import air
+from test_conservation import momentum_imbalance, perturb
+
+N = 32  # lattice points per period
+
+
+def vortex(directory, viscosity: float, hyperviscosity: float):
+    """The Taylor-Green box, 24 across, with the hyperviscosity's coefficient C."""
+    raw = {
+        "scene": {"type": "taylor_green", "particles_across": 24},
+        "phases": [{"name": "fluid", "density": 1.0, "viscosity": viscosity, "sound_speed": 10.0}],
+        "physics": {"background_pressure": 1.0, "hyperviscosity": hyperviscosity},
+        "time": {"end": 0.01},
+        "output": {"directory": str(directory)},
+        "run": {"progress_interval": 0},
+    }
+    return simulation(validate_config(raw, scene_schemas()))
+
+
+def lattice_laplacian(values: list[np.ndarray]) -> list[np.ndarray]:
+    """laplacian_pass over an N x N periodic lattice of spacing 1 (= h), V = 1, of the
+    fields in `values` (two at a time), with the neighbour lists built by brute force."""
+    i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
+    x, y = i.ravel().astype(float), j.ravel().astype(float)
+    dx = (x[:, None] - x[None, :] + N / 2) % N - N / 2
+    dy = (y[:, None] - y[None, :] + N / 2) % N - N / 2
+    inside = np.hypot(dx, dy) < 3.0
+    nbr_count = inside.sum(axis=1).astype(np.int64)
+    nbr = np.zeros((x.size, nbr_count.max()), dtype=np.int64)
+    for a in range(x.size):
+        nbr[a, : nbr_count[a]] = np.flatnonzero(inside[a])
+    kind = np.full(x.size, FLUID, dtype=np.int8)
+    out = [np.zeros(x.size), np.zeros(x.size)]
+    laplacian_pass(
+        kind, x, y, values[0], values[1], np.ones(x.size), nbr, nbr_count, 1.0, float(N),
+        float(N), False, out[0], out[1],
+    )  # fmt: skip
+    return out, (x, y)
+
+
+def test_checkerboard_is_the_fastest_mode_and_its_eigenvalue_the_radius():
+    """lap of the checkerboard (-1)^(i+j) on the lattice is -lambda times it (an
+    eigenvector), lambda the radius the time-step limit uses (3.84); the stripe (-1)^i
+    decays slower."""
+    i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
+    board = ((-1.0) ** (i + j)).ravel()
+    stripe = ((-1.0) ** i).ravel()
+    (lap_board, lap_stripe), _ = lattice_laplacian([board, stripe])
+    radius = lattice_laplacian_radius()
+    print(f"\nlattice radius {radius:.6f}; stripe {-lap_stripe[0] / stripe[0]:.6f}")
+    assert radius == pytest.approx(3.8427, abs=1e-4)
+    assert np.abs(lap_board + radius * board).max() < 1e-12
+    assert -lap_stripe[0] / stripe[0] < radius
+
+
+def test_triple_laplacian_of_a_sine_against_minus_k_to_the_sixth():
+    """lap^3 sin(k y) on the lattice, 32 points per wavelength (k h = 0.196), against the
+    exact -k^6 sin(k y): the relative error is the lattice's O((k h)^2), below 2 %."""
+    k = 2.0 * np.pi / N
+    _, (x, y) = lattice_laplacian([np.zeros(N * N), np.zeros(N * N)])
+    u = np.sin(k * y)
+    f = [u, np.cos(k * x)]
+    for _ in range(3):
+        f, _ = lattice_laplacian(f)
+    error = np.abs(f[0] + k**6 * u).max() / k**6
+    print(f"\nlap^3 sin(ky) at 32 per wavelength: max error {error:.3e} of k^6")
+    assert error < 0.02
+    assert np.abs(f[1] + k**6 * np.cos(k * x)).max() / k**6 < 0.02
+
+
+def test_no_slip_wall_carries_minus_the_fluids_laplacian():
+    """A wall particle's lap is minus the Shepard average of its fluid neighbours' (the
+    mirror of the fluid's velocity, Adami et al. 2012): for a fluid lap of 2 and -3 the
+    wall's is -2 and 3 whatever the weights (to round-off); a wall with no fluid neighbour
+    gets 0."""
+    x = np.array([0.0, 0.5, 1.2, 0.3, 10.0])
+    y = np.array([0.0, 0.9, 1.1, -0.8, 10.0])
+    kind = np.array([WALL_NO_SLIP, FLUID, FLUID, WALL_NO_SLIP, WALL_NO_SLIP], dtype=np.int8)
+    nbr = np.array([[1, 2, 3], [0, 2, 3], [0, 1, 3], [0, 1, 2], [0, 0, 0]], dtype=np.int64)
+    nbr_count = np.array([3, 3, 3, 3, 0], dtype=np.int64)
+    lf = np.array([7.0, 2.0, 2.0, 7.0, 7.0])
+    lg = np.array([7.0, -3.0, -3.0, 7.0, 7.0])
+    wall_mirror_pass(kind, x, y, nbr, nbr_count, 1.0, 0.0, 0.0, lf, lg)
+    assert lf == pytest.approx([-2.0, 2.0, 2.0, -2.0, 0.0], abs=1e-14)
+    assert lg == pytest.approx([3.0, -3.0, -3.0, 3.0, 0.0], abs=1e-14)
+
+
+def test_hyperviscosity_conserves_momentum(tmp_path):
+    """The last Laplacian is the viscous term's Morris form on lap(lap(u)), antisymmetric in
+    a and b: with random positions and velocities, the force with the hyperviscosity
+    (C = 4) still sums to round-off (1e-12 of sum |m a|), and the term itself is not
+    small (its own sum |m a| at least a tenth of the viscous one's)."""
+    forces = {}
+    for c in (0.0, 4.0):
+        sim = vortex(tmp_path / str(c), viscosity=0.05, hyperviscosity=c)
+        perturb(sim, seed=11, position=0.25, velocity=1.0)
+        sim.initialise()
+        s = sim.store
+        s["p"][:] = 0.0
+        for stage in sim.stepper.stages:
+            if stage.name in ("hyperviscosity", "forces"):
+                stage.run(sim.t)
+        imbalance, scale = momentum_imbalance(sim)
+        forces[c] = (s["m"] * s["ax"], s["m"] * s["ay"])
+        print(f"\nC = {c}: |sum m a| / sum |m a| = {imbalance:.2e} (sum {scale:.3g})")
+        assert imbalance < 1e-12
+    assert sim.options.hyperviscosity
+    added = np.hypot(forces[4.0][0] - forces[0.0][0], forces[4.0][1] - forces[0.0][1]).sum()
+    assert added > 0.1 * np.hypot(*forces[0.0]).sum()
+
+
+def test_time_step_limit_scales_with_one_plus_c_lambda_squared():
+    plain = TimeStepControl(h=1e-4, c_max=10.0, nu_max=1e-3)
+    hyper = TimeStepControl(h=1e-4, c_max=10.0, nu_max=1e-3, hyperviscosity=4.0)
+    ratio = plain.limits(0.0, 0.0)["viscous"] / hyper.limits(0.0, 0.0)["viscous"]
+    assert ratio == pytest.approx(1.0 + 4.0 * lattice_laplacian_radius() ** 2, rel=1e-12)
+    assert plain.limits(0.0, 0.0)["acoustic"] == hyper.limits(0.0, 0.0)["acoustic"]
+
+
+def test_hyperviscosity_without_a_viscous_phase_is_a_config_error(tmp_path):
+    with pytest.raises(ConfigError, match="physics.hyperviscosity"):
+        vortex(tmp_path, viscosity=0.0, hyperviscosity=1.0)
+
+
+def test_air_shear_wave_holds_with_background_pressure_and_hyperviscosity(tmp_path):
+    """The shear wave of air at 58 m/s, 32 across (U h / nu = 193), to 0.4 ms (a strain of
+    90 at the rows of largest shear, 20 000 steps): with background_pressure 2000 Pa and
+    C = 4 the profile stays within 3 % of the exact decay and the fitted viscosity within
+    10 % of air's (measured: 0.1 % and 1.00 to 2 ms, docs/numerics.md); without the
+    hyperviscosity the same settings are at 22 % by 0.25 ms."""
+    physics = {"background_pressure": 2000.0, "hyperviscosity": 4.0}
+    out = air.measure_shear_wave(32, tmp_path, physics, times=(2e-4, 4e-4))
+    print(f"\nshear wave, p_back 2000 + hyperviscosity 4, 32 across: {out}")
+    assert "failed_at_step" not in out
+    assert out["error"] < 0.03
+    assert out["nu_ratio_error"] < 0.1
+
+
+@pytest.mark.parametrize("value", [-1.0, 101.0])
+def test_hyperviscosity_out_of_range_names_the_field(tmp_path, value):
+    with pytest.raises(ConfigError, match=r"physics\.hyperviscosity"):
+        vortex(tmp_path, viscosity=0.05, hyperviscosity=value)
