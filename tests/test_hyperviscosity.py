@@ -36,9 +36,10 @@ def vortex(directory, viscosity: float, hyperviscosity: float):
     return simulation(validate_config(raw, scene_schemas()))
 
 
-def lattice_laplacian(values: list[np.ndarray]) -> list[np.ndarray]:
+def lattice_laplacian(values: list[np.ndarray], phase: np.ndarray | None = None) -> tuple:
     """laplacian_pass over an N x N periodic lattice of spacing 1 (= h), V = 1, of the
-    fields in `values` (two at a time), with the neighbour lists built by brute force."""
+    fields in `values` (two at a time), with the neighbour lists built by brute force; all
+    of phase 0 unless `phase` is given. Returns (the two Laplacians, (x, y))."""
     i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
     x, y = i.ravel().astype(float), j.ravel().astype(float)
     dx = (x[:, None] - x[None, :] + N / 2) % N - N / 2
@@ -49,10 +50,11 @@ def lattice_laplacian(values: list[np.ndarray]) -> list[np.ndarray]:
     for a in range(x.size):
         nbr[a, : nbr_count[a]] = np.flatnonzero(inside[a])
     kind = np.full(x.size, FLUID, dtype=np.int8)
+    phase = np.zeros(x.size, dtype=np.int8) if phase is None else phase
     out = [np.zeros(x.size), np.zeros(x.size)]
     laplacian_pass(
-        kind, x, y, values[0], values[1], np.ones(x.size), nbr, nbr_count, 1.0, float(N),
-        float(N), False, out[0], out[1],
+        kind, phase, x, y, values[0], values[1], np.ones(x.size), nbr, nbr_count, 1.0,
+        float(N), float(N), False, out[0], out[1],
     )  # fmt: skip
     return out, (x, y)
 
@@ -85,6 +87,20 @@ def test_triple_laplacian_of_a_sine_against_minus_k_to_the_sixth():
     print(f"\nlap^3 sin(ky) at 32 per wavelength: max error {error:.3e} of k^6")
     assert error < 0.02
     assert np.abs(f[1] + k**6 * np.cos(k * x)).max() / k**6 < 0.02
+
+
+def test_laplacian_stays_within_a_phase():
+    """Two phases in horizontal bands: the Laplacian of one does not see the other's
+    velocity (a kink of u at the interface is physics, not particle noise), so randomising
+    the upper band leaves the lower band's Laplacian unchanged, bit for bit."""
+    i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
+    phase = (j.ravel() >= N // 2).astype(np.int8)
+    u = 3.0 * j.ravel().astype(float)
+    (before, _), _ = lattice_laplacian([u, u], phase)
+    u[phase == 1] = np.random.default_rng(2).standard_normal((phase == 1).sum())
+    (after, _), _ = lattice_laplacian([u, u], phase)
+    assert np.array_equal(before[phase == 0], after[phase == 0])
+    assert not np.array_equal(before[phase == 1], after[phase == 1])
 
 
 def test_no_slip_wall_carries_minus_the_fluids_laplacian():

@@ -256,8 +256,8 @@ class Stepper:
         cells = (ns.nbr, ns.nbr_count, self.inv_h, ns.period_x, ns.period_y)
         f, g = (s[name] for name in target)
         laplacian_pass(
-            s["kind"], s["x"], s["y"], s[source[0]], s[source[1]], s["vol"], *cells, walls,
-            f, g,
+            s["kind"], s["phase"], s["x"], s["y"], s[source[0]], s[source[1]], s["vol"], *cells,
+            walls, f, g,
         )  # fmt: skip
         if walls:  # a wall's mirror reads its fluid neighbours' fresh values
             self.sync.exchange(s, target)

@@ -208,8 +208,9 @@ def make_force_pass(options: KernelOptions):
     pass writes the transport acceleration a~_a = -2 p_tv / rho_a sum_b V_b grad W_ab (every
     neighbour, walls included, as in Eq. 6) for the next drift.
 
-    With options.hyperviscosity (models.HyperViscosity) the viscous term of each pair gains
-    C h^4 times the same Morris form applied to lap(lap(u)) of the hyperviscosity stage.
+    With options.hyperviscosity (models.HyperViscosity) the viscous term of each pair of one
+    phase (or with a no-slip wall) gains C h^4 times the same Morris form applied to
+    lap(lap(u)) of the hyperviscosity stage.
 
     With shifting, the pass also accumulates the particle-concentration gradient of Lind et
     al. (2012) into gc[:, 0:2] and the velocity gradient of Eq. 13 into gc[:, 2:6] (du/dx,
@@ -343,7 +344,7 @@ def make_force_pass(options: KernelOptions):
                         vfx, vfy = viscous_morris(vb, mu_ab, F, u[i] - u[k], v[i] - v[k])
                         fx += vfx
                         fy += vfy
-                    if hyper:
+                    if hyper and (phase[k] == phase[i] or not has_fluid_state(kind[k])):
                         hfx, hfy = viscous_morris(
                             vb, hyper_h4 * mu_ab, F, bilap_u[i] - bilap_u[k],
                             bilap_v[i] - bilap_v[k],

@@ -3,11 +3,15 @@
 The force pass adds C h^4 mu_ab times the Laplacian of B = lap(lap(u)), so that the whole
 term is C h^4 mu lap^3 u: the same Morris, Fox & Zhu (1997) Laplacian as the viscous term,
 applied three times. Here are its first two applications,
-  lap(f)_a = 2 sum_b V_b F_ab (f_a - f_b)   over fluid neighbours and no-slip walls,
+  lap(f)_a = 2 sum_b V_b F_ab (f_a - f_b)   over neighbours of a's phase and no-slip walls,
 and the walls' values between them: a no-slip wall carries the mirror of the fluid's
 velocity (Adami et al. 2012, u_w = 2 u_wall - <u>), so its Laplacians are the mirror's too,
 minus the Shepard average of the fluid's: lap(f)_w = -sum_f W_wf lap(f)_f / sum_f W_wf (a
-rigid wall's own velocity has no Laplacian).
+rigid wall's own velocity has no Laplacian). Within a phase only, as the force pass's last
+Laplacian: the velocity of two phases meets with a kink (mu u' continuous, u' jumping by
+their viscosity ratio), which across the interface would count as particle noise (measured
+in `gas_over_liquid`: with all phases the resting liquid is driven to 127 % of its profile
+in 4000 steps, within the phase 22 %, as without the hyperviscosity).
 """
 
 from __future__ import annotations
@@ -25,10 +29,12 @@ from .quintic import SUPPORT_RADIUS, f_value, w_value
 
 @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
 def laplacian_pass(
-    kind, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x, period_y, has_walls, lap_f, lap_g
+    kind, phase, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x, period_y, has_walls, lap_f,
+    lap_g,
 ):  # fmt: skip
-    """lap(f), lap(g) of every particle with a fluid state (Eq. 6) into lap_f, lap_g; no-slip
-    walls take part as neighbours with their f, g (with has_walls), other particles not."""
+    """lap(f), lap(g) of every particle with a fluid state (Eq. 6) into lap_f, lap_g, over
+    the neighbours of its own phase; no-slip walls take part with their f, g (with
+    has_walls), other particles not."""
     for i in prange(x.shape[0]):
         if not has_fluid_state(kind[i]):
             continue
@@ -36,7 +42,10 @@ def laplacian_pass(
         sg = 0.0
         for j in range(nbr_count[i]):
             k = nbr[i, j]
-            if not (has_fluid_state(kind[k]) or (has_walls and exerts_shear(kind[k]))):
+            if has_fluid_state(kind[k]):
+                if phase[k] != phase[i]:
+                    continue
+            elif not (has_walls and exerts_shear(kind[k])):
                 continue
             dx = wrap_delta(x[i] - x[k], period_x)
             dy = wrap_delta(y[i] - y[k], period_y)

@@ -257,7 +257,8 @@ class ArtificialViscosity(Model):
 class HyperViscosity(Model):
     """Sixth-order hyperviscosity, not in the paper: the momentum gains
       f_a += C h^4 lap(mu lap(lap(u)))_a,  the Laplacian that of the viscous term (Morris,
-    Fox & Zhu 1997) and mu_ab of Eq. 10 in the last one (kernels/hyperviscosity.py),
+    Fox & Zhu 1997) within a phase and with no-slip walls, mu_ab of Eq. 10 in the last one
+    (kernels/hyperviscosity.py),
     so that a mode of wavenumber k decays at nu k^2 (1 + C (k h)^4) instead of nu k^2: 0.6 %
     more at 32 particles per wavelength and C = 4, while the lattice's checkerboard decays
     at 1 + 15 C times its viscous rate. An option against the particle noise that a
