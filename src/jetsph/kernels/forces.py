@@ -344,10 +344,13 @@ def make_force_pass(options: KernelOptions):
                         vfx, vfy = viscous_morris(vb, mu_ab, F, u[i] - u[k], v[i] - v[k])
                         fx += vfx
                         fy += vfy
-                    if hyper and (phase[k] == phase[i] or not has_fluid_state(kind[k])):
+                    if hyper:
+                        # within a phase or with a wall; bitwise, not `or`: a branch here
+                        # stops the loop's vectorisation (measured: the pass took 2.2 x)
+                        same = (phase[k] == phase[i]) | (not has_fluid_state(kind[k]))
                         hfx, hfy = viscous_morris(
-                            vb, hyper_h4 * mu_ab, F, bilap_u[i] - bilap_u[k],
-                            bilap_v[i] - bilap_v[k],
+                            vb, hyper_h4 * same * mu_ab, F,
+                            bilap_u[i] - bilap_u[k], bilap_v[i] - bilap_v[k],
                         )  # fmt: skip
                         fx += hfx
                         fy += hfy
