@@ -16,7 +16,7 @@ from jetsph.kernels.hyperviscosity import (
 )
 from jetsph.particles import FLUID, WALL_NO_SLIP
 from jetsph.scenes import scene_schemas, simulation
-from jetsph.time_step import TimeStepControl
+from jetsph.time_step import LATTICE_LAPLACIAN_RADIUS, TimeStepControl
 from jetsph.verify import air
 from test_conservation import momentum_imbalance, perturb
 
@@ -61,15 +61,15 @@ def lattice_laplacian(values: list[np.ndarray], phase: np.ndarray | None = None)
 
 def test_checkerboard_is_the_fastest_mode_and_its_eigenvalue_the_radius():
     """lap of the checkerboard (-1)^(i+j) on the lattice is -lambda times it (an
-    eigenvector), lambda the radius the time-step limit uses (3.84); the stripe (-1)^i
-    decays slower."""
+    eigenvector), lambda the radius the time-step limit uses (its constant, 3.84, equals
+    the kernel's computation); the stripe (-1)^i decays slower."""
     i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
     board = ((-1.0) ** (i + j)).ravel()
     stripe = ((-1.0) ** i).ravel()
     (lap_board, lap_stripe), _ = lattice_laplacian([board, stripe])
     radius = lattice_laplacian_radius()
     print(f"\nlattice radius {radius:.6f}; stripe {-lap_stripe[0] / stripe[0]:.6f}")
-    assert radius == pytest.approx(3.8427, abs=1e-4)
+    assert radius == pytest.approx(LATTICE_LAPLACIAN_RADIUS, rel=1e-12)
     assert np.abs(lap_board + radius * board).max() < 1e-12
     assert -lap_stripe[0] / stripe[0] < radius
 

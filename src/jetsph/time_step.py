@@ -22,7 +22,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .kernels.hyperviscosity import lattice_laplacian_radius
+# The largest eigenvalue of -h^2 lap on the lattice for the quintic spline at h = dx (the
+# checkerboard's), as kernels.hyperviscosity.lattice_laplacian_radius computes it (tested
+# equal): a constant here, so that planning a run (jetsph info) does not import numba.
+LATTICE_LAPLACIAN_RADIUS = 3.842752374593087
 
 
 @dataclass(frozen=True)
@@ -42,7 +45,7 @@ class TimeStepControl:
         """Each stability limit in seconds (infinite where the term is absent); nu_max, when
         given, replaces the constant one (the current viscosity of a Cross run)."""
         nu = self.nu_max if nu_max is None else nu_max
-        nu *= 1.0 + self.hyperviscosity * lattice_laplacian_radius() ** 2
+        nu *= 1.0 + self.hyperviscosity * LATTICE_LAPLACIAN_RADIUS**2
         out = {"acoustic": self.cfl * self.h / (self.c_max + u_max)}
         out["viscous"] = self.viscous_factor * self.h**2 / nu if nu > 0 else math.inf
         out["force"] = self.force_factor * math.sqrt(self.h / a_max) if a_max > 0 else math.inf
