@@ -95,6 +95,7 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "density": "summation",
         "density_diffusion": 0.1,
         "viscous_operator": "morris",
+        "interface_viscosity": "harmonic",
         "pressure_operator": "sum",
         "riemann_dissipation": "none",
         "riemann_reconstruction": False,
@@ -218,6 +219,11 @@ def test_bad_enum_value():
     assert message == (
         "output.fields[1]: 'vorticity' is not an allowed value; allowed: position, velocity, "
         "acceleration, pressure, density, volume, mass, kind, phase, gid, shear_rate, viscosity"
+    )
+
+    message = errors_of(with_change(("physics", "interface_viscosity"), "arithmetic"))
+    assert message == (
+        "physics.interface_viscosity: 'arithmetic' is not an allowed value; allowed: harmonic, eq10"
     )
 
 

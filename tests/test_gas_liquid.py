@@ -119,3 +119,61 @@ def test_droplet_measure_reports_the_liquid_in_its_own_phase(tmp_path):
     else:
         assert out["error"] == out["density_error_fast"] <= out["density_error"]
         assert out["mach"] == pytest.approx(out["speed"] / (10.0 * gl.STREAM))
+
+
+def test_harmonic_pair_viscosity_is_the_series_flux():
+    """Equal viscosities give that viscosity; an inviscid phase passes no stress; L1 on air
+    gives about twice air's (Eq. 10 would give 12 x)."""
+    from jetsph.kernels.forces import harmonic_viscosity, pair_viscosity
+
+    assert harmonic_viscosity(0.2, 0.2) == pytest.approx(0.2, rel=1e-14)
+    assert harmonic_viscosity(0.2, 0.0) == 0.0
+    assert harmonic_viscosity(0.0, 0.0) == 0.0
+    mu_l, mu_g = MU
+    assert harmonic_viscosity(mu_l, mu_g) == pytest.approx(2.0 * mu_g, rel=1e-3)
+    eq10 = pair_viscosity(RHO[0], RHO[1], mu_l, mu_g, 1.0 / sum(RHO))
+    print(f"\nL1/air pair viscosity: Eq. 10 {eq10 / mu_g:.1f} x air's, harmonic 2.0 x")
+    assert eq10 / mu_g > 10.0
+
+
+@pytest.mark.parametrize(
+    ("physics", "bound"),
+    [
+        # measured: 0.17 % in the liquid, 1.8 % in the air
+        ({}, 0.01),
+        # measured 2.7 %; before the shift's velocity gradient kept to its own phase, 1840 %
+        ({"shifting": {"enabled": True}}, 0.05),
+    ],
+)
+def test_two_layer_channel_holds_its_steady_profile(tmp_path, physics, bound):
+    """gas_over_liquid at 20 across, 4000 steps (0.25 ms): the liquid's profile (0 to
+    5.2 mm/s, set by the interface stress) against the exact one. The shear stress crosses
+    the interface through the harmonic pair viscosity; Eq. 10 is kept selectable and its
+    over-coupled interface drives the liquid's top rows 27 % fast (measured 16 % L2)."""
+    out = gl.gas_over_liquid(steps=4000, physics=physics)(20, tmp_path / "h")
+    paper = gl.gas_over_liquid(steps=4000, physics={**physics, "interface_viscosity": "eq10"})(
+        20, tmp_path / "p"
+    )
+    print(f"\n{physics}: liquid L2 {out['l2_liquid']:.4f} (Eq. 10: {paper['l2_liquid']:.4f}),"
+          f" air {out['l2_air']:.4f}")  # fmt: skip
+    assert "failure" not in out
+    assert out["l2_liquid"] < bound
+    assert out["l2_air"] < 0.03
+    assert paper["l2_liquid"] > 0.1
+
+
+def test_interface_viscosity_compiles_only_where_two_phases_meet(tmp_path, make_config):
+    """The harmonic pair viscosity is the default between phases; 'eq10' keeps Eq. 10; a
+    scene of one phase has no pair of two phases and compiles neither (the bad value's
+    error is in test_config.py)."""
+    from jetsph.scenes import SCENES, simulation
+
+    def options(physics):
+        config = gl.gas_over_liquid_config(12, tmp_path, physics)
+        config["time"]["max_steps"] = 1
+        return simulation(config, SCENES["stratified_layer"].build(config)).options
+
+    assert options({}).harmonic_interface
+    assert not options({"interface_viscosity": "eq10"}).harmonic_interface
+    one = simulation(make_config("couette", scene={"particles_across": 8}))
+    assert one.options.viscous and not one.options.harmonic_interface

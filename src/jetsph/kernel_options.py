@@ -32,6 +32,7 @@ class KernelOptions:
     has_walls: bool = False
     viscous: bool = False
     viscous_operator: str = "morris"
+    harmonic_interface: bool = False  # 2 mu_a mu_b / (mu_a + mu_b) between phases
     shifting: bool = False
     surface_tension: bool = False
     pressure_operator: str = "sum"
@@ -57,6 +58,7 @@ class KernelOptions:
             has_walls=bool(walls),
             viscous=bool(viscosity),
             viscous_operator=viscosity[0].operator if viscosity else "morris",
+            harmonic_interface=bool(viscosity) and viscosity[0].interface == "harmonic",
             shifting=any(isinstance(m, ParticleShifting) for m in models),
             surface_tension=any(isinstance(m, SurfaceTensionCSF) for m in models),
             pressure_operator=eos[0].pressure_operator if eos else "sum",

@@ -34,8 +34,11 @@ background_factor: 2.0
 # Balsara's switch (docs/numerics.md, "The atomizer"). The walls' density follows Eq. 6
 # (wall_pressure summation): with the extrapolated pressure the gas passing the end of the
 # one-spacing lip at 67 um is drawn into its end face (A stopped at 182 us, E at 450 us).
+# Between liquid and gas the paper's Eq. 10 (interface_viscosity eq10), as the paper: the
+# harmonic default couples L1 to air 5.9 x less (docs/numerics.md, "The viscosity of a pair
+# of two phases"), and its effect on cases A-E is not yet measured.
 physics: {artificial_viscosity: 0.2, artificial_viscosity_switch: balsara,
-          wall_pressure: summation}
+          wall_pressure: summation, interface_viscosity: eq10}
 
 # Particle-steps per second on one thread used for the cost estimate of `jetsph info`, per
 # particle of the layout (walls and buffers included, as the cost counts them): case E at

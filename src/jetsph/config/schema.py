@@ -356,6 +356,14 @@ RUN_SCHEMA: dict[str, Any] = {
                     "description": "SPH viscous term: 'monaghan' is the paper's Eq. 8b (K = 8),"
                     " 'morris' the form of Morris, Fox & Zhu (1997); see docs/numerics.md",
                 },
+                "interface_viscosity": {
+                    "type": "string",
+                    "enum": ["harmonic", "eq10"],
+                    "default": "harmonic",
+                    "description": "viscosity of a pair of two phases: 'harmonic' 2 mu_a mu_b /"
+                    " (mu_a + mu_b) (Hu & Adams 2006), 'eq10' the paper's Eq. 10; see"
+                    " docs/numerics.md",
+                },
                 "surface_tension": {
                     "type": "array",
                     "maxItems": 4,

@@ -144,6 +144,7 @@ class Physics:
     riemann_reconstruction: bool
     wall_pressure: str
     viscous_operator: str
+    interface_viscosity: str
     surface_tension: tuple[SurfaceTensionPair, ...]
     artificial_viscosity: float
     artificial_viscosity_switch: str

@@ -137,6 +137,15 @@ def pair_viscosity(rhoa, rhob, mua, mub, inv_rho_sum):
 
 
 @njit(inline="always", cache=True)
+def harmonic_viscosity(mua, mub):
+    """2 mu_a mu_b / (mu_a + mu_b), the pair viscosity across an interface (Hu & Adams 2006,
+    JCP 213): the flux of two layers in series, so that the shear stress is continuous.
+    Eq. 10 there is the gas density times the sum of kinematic viscosities, for L1 on air
+    5.9 x this and 12 x air's own (docs/numerics.md). Zero when either phase is inviscid."""
+    return 2.0 * mua * mub / (mua + mub + 1e-300)
+
+
+@njit(inline="always", cache=True)
 def viscous_monaghan(vb, mu_ab, du_dot_dr, r2, eta2, F):
     """Pair factor of Eq. 8b, K V_b mu_ab (u_ab . r_ab) / (r_ab^2 + eta^2) F_ab, K = 8 (2D)."""
     return VISCOUS_K_2D * vb * mu_ab * du_dot_dr / (r2 + eta2) * F
@@ -208,6 +217,9 @@ def make_force_pass(options: KernelOptions):
     pass writes the transport acceleration a~_a = -2 p_tv / rho_a sum_b V_b grad W_ab (every
     neighbour, walls included, as in Eq. 6) for the next drift.
 
+    With options.harmonic_interface a pair of two phases takes the harmonic mean of their
+    viscosities (`harmonic_viscosity`) in place of Eq. 10 (models.NewtonianViscosity).
+
     With options.hyperviscosity (models.HyperViscosity) the viscous term of each pair of one
     phase (or with a no-slip wall) gains C h^4 times the same Morris form applied to
     lap(lap(u)) of the hyperviscosity stage.
@@ -236,6 +248,7 @@ def make_force_pass(options: KernelOptions):
     transport = options.transport_velocity
     balsara = options.balsara
     hyper = options.hyperviscosity
+    harmonic = options.harmonic_interface
 
     @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
     def force_pass(
@@ -335,8 +348,13 @@ def make_force_pass(options: KernelOptions):
                     )  # fmt: skip
                 # Free-slip walls exert no shear (Adami et al. 2012).
                 if viscous and (not has_walls or exerts_shear(kind[k])):
-                    mub = (mu_p[k] if has_fluid_state(kind[k]) else mua) if cross else mu[phase[k]]
+                    # a no-slip wall mirrors the fluid particle's own velocity: its stress
+                    mub = (mu_p[k] if cross else mu[phase[k]]) if has_fluid_state(kind[k]) else mua
                     mu_ab = pair_viscosity(rhoa, rhob, mua, mub, inv_rho_sum)
+                    if harmonic:
+                        # a select, not a branch (the loop stays vectorised)
+                        across = phase[k] != phase[i]
+                        mu_ab = across * harmonic_viscosity(mua, mub) + (not across) * mu_ab
                     if monaghan:
                         du_dot_dr = (u[i] - u[k]) * dx + (v[i] - v[k]) * dy
                         s += viscous_monaghan(vb, mu_ab, du_dot_dr, r2, eta2, F)
@@ -383,8 +401,12 @@ def make_force_pass(options: KernelOptions):
                     ks += wkk
                 if shifting:
                     wr = w_value(r2**0.5 * inv_h, inv_h2) * inv_w_dx
+                    # the velocity carried with the shift sees its own phase and the walls:
+                    # across an interface the gradient jumps by the viscosity ratio (air's
+                    # shear carried into L1, measured: 18 x its own profile in 4000 steps)
+                    own = (phase[k] == phase[i]) | (not has_fluid_state(kind[k]))
                     gcx, gcy, dxx, dxy, dyx, dyy = shifting_gradients(
-                        vb, F, wr, dx, dy, u[k] - u[i], v[k] - v[i]
+                        vb, F, wr, dx, dy, own * (u[k] - u[i]), own * (v[k] - v[i])
                     )
                     conc_gx += gcx
                     conc_gy += gcy

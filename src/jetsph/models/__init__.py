@@ -76,10 +76,15 @@ class NewtonianViscosity(Model):
     2 sum V_b mu_ab F_ab u_ab. Both give
     the Laplacian for a divergence-free field in the continuum limit; see docs/numerics.md
     for why the default is 'morris' (lattice error of Eq. 8b at h = dx).
+
+    interface 'harmonic' gives a pair of two phases 2 mu_a mu_b / (mu_a + mu_b) (Hu & Adams
+    2006) in place of Eq. 10, 'eq10' keeps the paper's; a scene of one phase has no such pair
+    and takes 'eq10' (the same pass, nothing to select).
     """
 
     stages: ClassVar[tuple[str, ...]] = ("forces",)
     operator: str = "morris"
+    interface: str = "eq10"
 
 
 def ramp_factor(t: float, ramp: float) -> float:

@@ -110,7 +110,9 @@ def common_models(
             )
         models.append(ContinuityDensity(physics["density_diffusion"]))
     if any(zero_shear_viscosity(ph) > 0 for ph in config["phases"]):
-        models.append(NewtonianViscosity(physics["viscous_operator"]))
+        present = phases_present if phases_present is not None else range(len(config["phases"]))
+        interface = physics["interface_viscosity"] if len(set(present)) > 1 else "eq10"
+        models.append(NewtonianViscosity(physics["viscous_operator"], interface))
     if any(is_cross_phase(ph) for ph in config["phases"]):
         models.append(CrossViscosity())
     models.append(BodyForce(tuple(physics["body_force"]), physics["body_force_ramp"]))

@@ -16,6 +16,7 @@ physics:
   artificial_viscosity: 0.2
   artificial_viscosity_switch: balsara
   wall_pressure: summation
+  interface_viscosity: eq10
   background_pressure: 10654.48
   surface_tension:
   - phases: [liquid, gas]
