@@ -10,8 +10,9 @@ minus the Shepard average of the fluid's: lap(f)_w = -sum_f W_wf lap(f)_f / sum_
 rigid wall's own velocity has no Laplacian). Within a phase only, as the force pass's last
 Laplacian: the velocity of two phases meets with a kink (mu u' continuous, u' jumping by
 their viscosity ratio), which across the interface would count as particle noise (measured
-in `gas_over_liquid`: with all phases the resting liquid is driven to 12 700 % of its
-profile in 4000 steps, within the phase 22 %, as without the hyperviscosity).
+in `gas_over_liquid`, with Eq. 10 between the phases: with all phases the resting liquid
+is driven to 12 700 % of its profile in 4000 steps, within the phase 22 %, as without the
+hyperviscosity).
 """
 
 from __future__ import annotations
