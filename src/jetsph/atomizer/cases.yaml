@@ -36,7 +36,7 @@ background_factor: 2.0
 # one-spacing lip at 67 um is drawn into its end face (A stopped at 182 us, E at 450 us).
 # Between liquid and gas the paper's Eq. 10 (interface_viscosity eq10), as the paper: the
 # harmonic default couples L1 to air 5.9 x less (docs/numerics.md, "The viscosity of a pair
-# of two phases"), and its effect on cases A-E is not yet measured.
+# of two phases"); under alpha 0.2 case A at demo scale changed little with it.
 physics: {artificial_viscosity: 0.2, artificial_viscosity_switch: balsara,
           wall_pressure: summation, interface_viscosity: eq10}
 
