@@ -231,3 +231,25 @@ def test_shear_rate_next_to_a_no_slip_wall(make_config):
     assert err[0] < 0.03
     assert err[1] < 2e-3
     assert max(err[2:]) < 1e-9
+
+
+def test_shear_rate_stays_within_the_phase():
+    """Two phases sheared at different rates, u = a y below y = 1/2 and continuous above
+    with slope 40 a (a gas over a liquid): the gradient of each particle is its own
+    phase's, to round-off up to the interface (one-sided sums, corrected); summed over
+    both phases the liquid's rows next to the interface would read the gas's shear."""
+    store, search, dx = _block()
+    y = store["y"]
+    upper = y > 0.5
+    store["phase"][:] = upper.astype(np.int8)
+    store["u"][:] = np.where(upper, 0.5 * 300.0 + 40 * 300.0 * (y - 0.5), 300.0 * y)
+    cross = {"viscosity_model": "cross", "cross": {**L2_CROSS}, "sound_speed": 1.0, "gamma": 7.0}
+    phases = PhaseTable.from_config(
+        [{"name": "l2", "density": 1006.0, **cross}, {"name": "gas", "density": 1.2, **cross}]
+    )
+    _gradient(store, search, dx, phases, cylindrical=True)
+    inside = (store["x"] > 3 * dx) & (store["x"] < 1 - 3 * dx)
+    expected = np.where(upper, 40 * 300.0, 300.0)
+    err = np.abs(store["dudy"] / expected - 1.0)[inside]
+    print(f"\ntwo phases: largest du/dy error {err.max():.2e}")
+    assert err.max() < 1e-9

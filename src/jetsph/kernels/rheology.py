@@ -44,7 +44,13 @@ def velocity_gradient_pass(
     """Per fluid particle: the corrected velocity gradient; with `cross`, the shear rate and
     viscosity (Cross phases, Eq. 1; other phases their constant mu, without any gradient);
     with `cylindrical`, du/dy and dv/dy for the cylindrical Laplacian (Eq. 15); with `full`
-    all four components (for the reconstruction of the Riemann dissipation, forces.py)."""
+    all four components (for the reconstruction of the Riemann dissipation, forces.py).
+
+    Over the particle's own phase and the no-slip walls: across an interface the velocity
+    is continuous but its gradient jumps by the viscosity ratio, and a sum over both phases
+    gave the liquid next to the gas the gas's shear (case D at demo scale: its mean
+    viscosity 0.091 Pa s with both phases, 0.123 with its own; the paper's 0.122). The
+    moment-matrix correction keeps the one-sided sum exact for a linear field."""
     for i in prange(x.shape[0]):
         if not has_fluid_state(kind[i]):
             continue
@@ -71,7 +77,7 @@ def velocity_gradient_pass(
         va = v[i]
         for j in range(nbr_count[i]):
             k = nbr[i, j]
-            if not exerts_shear(kind[k]):
+            if not exerts_shear(kind[k]) or (has_fluid_state(kind[k]) and phase[k] != ph):
                 continue
             dx = wrap_delta(xa - x[k], period_x)
             dy = wrap_delta(ya - y[k], period_y)
