@@ -41,9 +41,10 @@ def test_fitted_viscosity_recovers_the_shear_waves_viscosity():
 def test_shear_wave_starts_on_the_exact_profile(tmp_path):
     """One step of the shear wave of air (16 x 16): u is the exact sine within 1e-4, v zero
     to the noise of one step, and the physics is the core's default, not the shipped
-    Taylor-Green config's shifting."""
+    Taylor-Green config's shifting (true for every phase)."""
     config = air.shear_wave_config(16, tmp_path)
-    assert config["physics"]["shifting"]["enabled"] is False
+    assert config["physics"]["shifting"]["enabled"] == "auto"
+    assert config["physics"]["hyperviscosity"] == "auto"
     assert config["scene"]["length"] == air.GAP and config["phases"][0]["sound_speed"] == 580.0
     out = air.measure_shear_wave(16, tmp_path, times=(1e-8,))
     print(f"\nshear wave after one step: {out}")

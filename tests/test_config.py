@@ -102,10 +102,10 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "wall_pressure": "extrapolated",
         "artificial_viscosity": 0.0,
         "artificial_viscosity_switch": "none",
-        "hyperviscosity": 0.0,
+        "hyperviscosity": "auto",
         "surface_tension": [],
         "relaxation": {"duration": 0.0, "timescale": 0.01},
-        "shifting": {"enabled": False, "coefficient": 0.5, "max_shift": 0.1},
+        "shifting": {"enabled": "auto", "coefficient": 0.5, "max_shift": 0.1},
         "transport_velocity": {"enabled": False},
         "slice_corrections": {
             "curvature": {"enabled": False},

@@ -13,6 +13,7 @@ import pytest
 
 from jetsph.config import validate_config
 from jetsph.driver import Simulation
+from jetsph.regularisation import PAPERS_METHOD
 from jetsph.scenes import scene_schemas, simulation
 
 N_ACROSS = 24
@@ -22,7 +23,9 @@ def taylor_green(directory, viscosity: float, operator: str = "morris", end: flo
     raw = {
         "scene": {"type": "taylor_green", "particles_across": N_ACROSS},
         "phases": [{"name": "fluid", "density": 1.0, "viscosity": viscosity, "sound_speed": 10.0}],
-        "physics": {"background_pressure": 1.0, "viscous_operator": operator},
+        # the paper's scheme: the default's shift of an inviscid phase (regularisation.py)
+        # moves particles without conserving momentum
+        "physics": {"background_pressure": 1.0, "viscous_operator": operator} | PAPERS_METHOD,
         "time": {"end": end},
         "output": {"directory": str(directory)},
         "run": {"progress_interval": 0},

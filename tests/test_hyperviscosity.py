@@ -16,7 +16,7 @@ from jetsph.kernels.hyperviscosity import (
 )
 from jetsph.particles import FLUID, WALL_NO_SLIP
 from jetsph.scenes import scene_schemas, simulation
-from jetsph.time_step import LATTICE_LAPLACIAN_RADIUS, TimeStepControl
+from jetsph.time_step import LATTICE_LAPLACIAN_RADIUS, TimeStepControl, hyperviscous_nu
 from jetsph.verify import air
 from test_conservation import momentum_imbalance, perturb
 
@@ -146,7 +146,9 @@ def test_hyperviscosity_conserves_momentum(tmp_path):
 
 def test_time_step_limit_scales_with_one_plus_c_lambda_squared():
     plain = TimeStepControl(h=1e-4, c_max=10.0, nu_max=1e-3)
-    hyper = TimeStepControl(h=1e-4, c_max=10.0, nu_max=1e-3, hyperviscosity=4.0)
+    hyper = TimeStepControl(
+        h=1e-4, c_max=10.0, nu_max=1e-3, hyper_nu=hyperviscous_nu([1e-3, 1e-4], [4.0, 0.0])
+    )
     ratio = plain.limits(0.0, 0.0)["viscous"] / hyper.limits(0.0, 0.0)["viscous"]
     assert ratio == pytest.approx(1.0 + 4.0 * lattice_laplacian_radius() ** 2, rel=1e-12)
     assert plain.limits(0.0, 0.0)["acoustic"] == hyper.limits(0.0, 0.0)["acoustic"]
@@ -160,10 +162,10 @@ def test_hyperviscosity_without_a_viscous_phase_is_a_config_error(tmp_path):
 def test_air_shear_wave_holds_with_background_pressure_and_hyperviscosity(tmp_path):
     """The shear wave of air at 58 m/s, 32 across (U h / nu = 193), to 0.4 ms (a strain of
     90 at the rows of largest shear, 20 000 steps): with background_pressure 2000 Pa and
-    C = 4 the profile stays within 3 % of the exact decay and the fitted viscosity within
-    10 % of air's (measured: 0.1 % and 1.00 to 2 ms, docs/numerics.md); without the
+    C = 4, no shifting, the profile stays within 3 % of the exact decay and the fitted
+    viscosity within 10 % of air's (measured: 0.1 % and 1.00 to 2 ms, docs/numerics.md); without the
     hyperviscosity the same settings are at 22 % by 0.25 ms."""
-    physics = {"background_pressure": 2000.0, "hyperviscosity": 4.0}
+    physics = {"background_pressure": 2000.0, "hyperviscosity": 4.0, "shifting": {"enabled": False}}
     out = air.measure_shear_wave(32, tmp_path, physics, times=(2e-4, 4e-4))
     print(f"\nshear wave, p_back 2000 + hyperviscosity 4, 32 across: {out}")
     assert "failed_at_step" not in out

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from jetsph.health import SimulationError
+from jetsph.regularisation import PAPERS_METHOD
 from jetsph.scenes import SCENES, simulation
 from jetsph.verify import multiphase as mp
 from jetsph.verify.cases import CASES, case_config
@@ -33,12 +34,13 @@ def test_layer_at_rest_stays_at_rest(tmp_path):
 
 
 def test_gas_layer_instability_without_artificial_viscosity_is_caught(make_config):
-    """Without the artificial viscosity the gas between the top wall and the liquid goes
-    unstable from a 1 mm/s disturbance (docs/numerics.md); the run stops with a diagnosis
-    naming the gas, before any NaN."""
+    """With the paper's method and without the artificial viscosity the gas between the top
+    wall and the liquid goes unstable from a 1 mm/s disturbance (docs/numerics.md); the run
+    stops with a diagnosis naming the gas, before any NaN."""
     config = make_config(
-        "stratified_layer", scene={"particles_across": 20}, physics={"artificial_viscosity": 0.0}
-    )
+        "stratified_layer", scene={"particles_across": 20},
+        physics={"artificial_viscosity": 0.0, **PAPERS_METHOD},
+    )  # fmt: skip
     sim = simulation(config)
     with pytest.raises(SimulationError) as failure:
         sim.advance_to(np.inf, max_steps=12000)
@@ -137,14 +139,14 @@ def test_wall_gas_layer_config_and_rungs(tmp_path):
     assert 40 in case.ladder and case.quick == ()
 
 
-def test_wall_gas_layer_measure_records_the_default_failure(tmp_path):
-    """Under today's default (no artificial viscosity) the gas leaves through the top wall
-    at 20 across after a few thousand steps: the measure records the stop, keeps the kinetic
-    energy measured before it (far above that of the start) and makes the error inf."""
-    out = stratified_layer(5000, case_config, mp.WALL_GAS_PHYSICS, "energy", samples=5)(
-        20, tmp_path
-    )
-    print(f"\nwall gas layer, 20 across, default physics: {out}")
+def test_wall_gas_layer_measure_records_the_papers_failure(tmp_path):
+    """Under the paper's method (no artificial viscosity, no regularisation) the gas leaves
+    through the top wall at 20 across after a few thousand steps: the measure records the
+    stop, keeps the kinetic energy measured before it (far above that of the start) and
+    makes the error inf."""
+    physics = {**mp.WALL_GAS_PHYSICS, **PAPERS_METHOD}
+    out = stratified_layer(5000, case_config, physics, "energy", samples=5)(20, tmp_path)
+    print(f"\nwall gas layer, 20 across, the paper's method: {out}")
     assert out["failed_at_step"] < 5000 and "phase 'gas'" in out["failure"]
     assert out["error"] == np.inf
     assert out["kinetic_energy_max_ratio"] > 1.0

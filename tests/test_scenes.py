@@ -27,7 +27,9 @@ def test_fields_follow_the_models(scene, make_config):
     assert sim.options.has_walls is walls
     assert ("u_wall" in sim.store) is walls
     assert sim.options.viscous
-    assert sim.options.shifting is (scene == "taylor_green")
+    # Taylor-Green's config shifts; the default shifts the hydrostatic water (c dx / nu 400
+    # at 8 across: regularisation.py), not the viscous channels' (0.6)
+    assert sim.options.shifting is (scene in ("taylor_green", "hydrostatic"))
     # shifting gradients exist only where the scene shifts particles
     assert sim.stepper._shift_gradients.shape[0] == (sim.store.n if sim.options.shifting else 0)
     stages = [st.name for st in sim.stepper.stages]
@@ -86,7 +88,8 @@ def test_free_slip_channel_accelerates_as_a_plug(make_config):
 @pytest.mark.parametrize(
     ("scene", "stages"),
     [
-        ("taylor_green", ["neighbours", "density", "forces"]),
+        # at 12 across Taylor-Green's c dx / nu is 83: the default's hyperviscosity
+        ("taylor_green", ["neighbours", "density", "hyperviscosity", "forces"]),
         ("poiseuille", ["neighbours", "density", "walls", "forces"]),
     ],
 )

@@ -8,6 +8,7 @@ import pytest
 import yaml
 
 from jetsph.config import ConfigError
+from jetsph.regularisation import PAPERS_METHOD
 from jetsph.stability import KNOBS, campaign_points, check_campaign, point_config, run_point
 from jetsph.stability.knobs import stiffness
 
@@ -127,10 +128,11 @@ def test_low_weber_number_is_caught_by_the_mach_detector(tmp_path):
 
 
 def test_gas_layer_without_artificial_viscosity_is_caught_leaving_the_domain(tmp_path):
-    """Ratio 1000, alpha = 0: the gas layer between the wall and the liquid goes unstable
-    (docs/numerics.md) and a gas particle goes through the wall: left_domain, with the
-    diagnosis naming the cure."""
-    r = run_point(point_config(LAYER, {"artificial_viscosity": 0.0}, str(tmp_path)))
+    """Ratio 1000, alpha = 0, the paper's method: the gas layer between the wall and the
+    liquid goes unstable (docs/numerics.md) and a gas particle goes through the wall:
+    left_domain, with the diagnosis naming the cure."""
+    papers = {**LAYER, "set": {**LAYER["set"], "physics": PAPERS_METHOD}}
+    r = run_point(point_config(papers, {"artificial_viscosity": 0.0}, str(tmp_path)))
     assert (r.outcome, r.detected_by) == ("left_domain", "solver"), r.diagnosis
     assert "physics.artificial_viscosity" in r.diagnosis and r.step < 6000
 

@@ -149,11 +149,14 @@ def test_scenes_without_an_interface_do_not_pay_for_it(make_config):
     with_pair = simulation(
         make_config("static_droplet", "e", scene={"particles_across": 16, "radius": 0.2})
     )
+    # (each has the default's hyperviscosity stage: its gas, c dx / nu of 60-80, is over
+    # the line of regularisation.py; so is the Taylor-Green fluid at 10 across)
     for sim in (plain, no_pair):
         assert "kappa" not in sim.store and "cx" not in sim.store
-        assert [st.name for st in sim.stepper.stages] == ["neighbours", "density", "forces"]
+        stages = [st.name for st in sim.stepper.stages]
+        assert stages == ["neighbours", "density", "hyperviscosity", "forces"]
     names = [st.name for st in with_pair.stepper.stages]
-    assert names == ["neighbours", "density", "interface", "curvature", "forces"]
+    assert names == ["neighbours", "density", "interface", "curvature", "hyperviscosity", "forces"]
 
 
 @pytest.mark.parametrize(

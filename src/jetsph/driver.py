@@ -205,6 +205,7 @@ class Simulation:
         self.t = 0.0
         self.step = 0
         self.u_max = 0.0
+        self._phase_speed = np.zeros(len(config["phases"]))  # max |u| per phase, each step
         self._ready = False
         self._snapshot_step = -1
         self._loop = _LapTimer(LOOP_WORK)
@@ -385,9 +386,12 @@ class Simulation:
             loop.start()
             # Cross phases: the viscous limit follows the current viscosity (Eq. 1).
             nu = max_kinematic_viscosity(s["kind"], s["mu"], s["rho"]) if cross else 0.0
-            self.u_max, a_max, nu = self.sync.max(
-                *max_speed_and_acceleration(s["kind"], s["u"], s["v"], s["ax"], s["ay"]), nu
+            speeds = self._phase_speed
+            u_max, a_max = max_speed_and_acceleration(
+                s["kind"], s["phase"], s["u"], s["v"], s["ax"], s["ay"], speeds
             )
+            self.u_max, a_max, nu, *over_ranks = self.sync.max(u_max, a_max, nu, *speeds)
+            speeds[:] = over_ranks
             dt = self.control.dt(self.u_max, a_max, nu if cross else None)
             target = min(
                 t_stop, self.snapshot_event.time, self.checkpoint_event.time, self.probe_event.time
@@ -396,7 +400,7 @@ class Simulation:
             if land:
                 dt = target - self.t
             loop.lap("time_step")
-            self.stepper.advance(self.t, dt, self.u_max)  # its own profile (Stepper.profile)
+            self.stepper.advance(self.t, dt, speeds)  # its own profile (Stepper.profile)
             self.t = target if land else self.t + dt
             self.step += 1
             loop.start()

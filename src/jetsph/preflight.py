@@ -25,8 +25,9 @@ from .config import ConfigError
 from .config.typed import RunConfig, run_config
 from .phases import PhaseTable
 from .probe_sampler import check_probe_points
+from .regularisation import hyperviscosity_coefficients
 from .scene_setup import SceneSetup
-from .time_step import TimeStepControl
+from .time_step import TimeStepControl, hyperviscous_nu
 
 log = logging.getLogger(__name__)
 
@@ -58,14 +59,16 @@ class RunPlan:
 
 
 def time_step_control(config: RunConfig, dx: float, phases: PhaseTable) -> TimeStepControl:
-    """The run's time-step limits (time_step.py) from the time block, h = dx."""
+    """The run's time-step limits (time_step.py) from the time block, h = dx, with the
+    hyperviscosity's per phase (regularisation.py)."""
     tc = config.time
+    coefficients = hyperviscosity_coefficients(config.to_dict(), phases, dx)
     return TimeStepControl(
         h=dx, c_max=phases.c_max, nu_max=phases.nu_max, cfl=tc.cfl,
         viscous_factor=tc.viscous_factor, force_factor=tc.force_factor,
         capillary_factor=tc.capillary_factor,
         capillary_pairs=tuple(phases.capillary_pairs()), fixed_dt=tc.dt,
-        hyperviscosity=config.physics.hyperviscosity,
+        hyper_nu=hyperviscous_nu(phases.mu / phases.rho0, coefficients),
     )  # fmt: skip
 
 

@@ -132,9 +132,13 @@ class Stepper:
         transport = _first(models, TransportVelocity)
         self.p_tv = transport.background_pressure if transport else 0.0
         hyper = _first(models, HyperViscosity)
-        self.hyper_h4 = hyper.coefficient * h**4 if hyper else 0.0
+        self.hyper_h4 = np.array(hyper.coefficients if hyper else (0.0,)) * h**4
         # grad C and grad u for the shift: only allocated when the scene shifts particles.
         self._shift_gradients = np.zeros((store.capacity if self.shifting else 0, 6))
+        # whether each phase is shifted (its own fastest particle scales its shift)
+        shifted = self.shifting.phases if self.shifting and self.shifting.phases else None
+        self._shifted = np.array(shifted or (True,) * len(phases.names), dtype=np.float64)
+        self._shift_coefficient = np.zeros(len(phases.names))
         self.sync = sync or SerialSync()
         sided = _first(models, SidedWalls)
         self.search = NeighbourSearch(domain, h, store.n, bodies=sided.bodies if sided else ())
@@ -299,10 +303,12 @@ class Stepper:
             self.sync.exchange(self.store, stage.halo_fields)
             stage.seconds += time.perf_counter() - t0
 
-    def advance(self, t: float, dt: float, u_max: float = 0.0) -> None:
+    def advance(self, t: float, dt: float, phase_speed: np.ndarray | None = None) -> None:
         """One kick-drift-kick step from t to t + dt (accelerations at t must be current).
 
-        u_max (the largest speed at t) scales the particle shifting, when the scene has it.
+        phase_speed[p] (the largest speed at t of phase p's particles) scales the shift of
+        that phase, when the scene has shifting (Skillen et al. 2013 take the largest speed:
+        here each phase's own, so that a fast gas does not shift a slow liquid).
         """
         s, d, e = self.store, self.domain, self._empty
         t0 = time.perf_counter()
@@ -327,9 +333,15 @@ class Stepper:
             damp_velocities(s["kind"], s["u"], s["v"], math.exp(-dt / self.damping.timescale))
         if self.shifting is not None:
             sh = self.shifting
+            # D per phase: (coefficient h) |u|_p dt, 0 where the phase is not shifted
+            coeff = self._shift_coefficient
+            coeff[:] = 0.0 if phase_speed is None else phase_speed
+            coeff *= sh.coefficient * self.h
+            coeff *= dt
+            coeff *= self._shifted
             shift_particles(
-                s["kind"], s["x"], s["y"], s["u"], s["v"], self._shift_gradients[: s.n],
-                sh.coefficient * self.h * u_max * dt,
+                s["kind"], s["phase"], coeff, s["x"], s["y"], s["u"], s["v"],
+                self._shift_gradients[: s.n],
                 sh.max_shift * self.h, d.lo[0], d.lo[1], d.period(0), d.period(1),
             )  # fmt: skip
             # The shift of a halo copy saw only part of its neighbours: take the owner's.

@@ -37,8 +37,12 @@ background_factor: 2.0
 # Between liquid and gas the paper's Eq. 10 (interface_viscosity eq10), as the paper: the
 # harmonic default couples L1 to air 5.9 x less (docs/numerics.md, "The viscosity of a pair
 # of two phases"); under alpha 0.2 case A at demo scale changed little with it.
+# Without the default's particle regularisation (hyperviscosity and shifting: auto), which
+# is measured on the issue's air cases but not yet on the atomizer: alpha 0.2 is what the
+# demo's numbers were measured with.
 physics: {artificial_viscosity: 0.2, artificial_viscosity_switch: balsara,
-          wall_pressure: summation, interface_viscosity: eq10}
+          wall_pressure: summation, interface_viscosity: eq10, hyperviscosity: 0,
+          shifting: {enabled: false}}
 
 # Particle-steps per second on one thread used for the cost estimate of `jetsph info`, per
 # particle of the layout (walls and buffers included, as the cost counts them): case E at

@@ -407,13 +407,16 @@ RUN_SCHEMA: dict[str, Any] = {
                     " shear flow); see docs/numerics.md",
                 },
                 "hyperviscosity": {
-                    "type": "number",
-                    "minimum": 0,
-                    "maximum": 100,
-                    "default": 0.0,
+                    "anyOf": [
+                        {"type": "number", "minimum": 0, "maximum": 100},
+                        {"const": "auto"},
+                    ],
+                    "default": "auto",
                     "description": "coefficient C of the sixth-order hyperviscosity"
-                    " C h^4 lap(mu lap(lap(u))), 0 <= C <= 100 (not in the paper; 0: off;"
-                    " needs a viscous phase; see docs/numerics.md)",
+                    " C h^4 lap(mu lap(lap(u))) of every viscous phase, 0 <= C <= 100 (0:"
+                    " off, the paper's Eq. 8b alone), or 'auto' (C = 2 for each phase whose"
+                    " own c dx / nu >= 61 at the default cfl, where it costs no time step;"
+                    " 0 for the others); not in the paper, see docs/numerics.md",
                 },
                 "relaxation": {
                     "type": "object",
@@ -462,7 +465,13 @@ RUN_SCHEMA: dict[str, Any] = {
                     "default": {},
                     "description": "particle shifting (Lind et al. 2012; not in the paper)",
                     "properties": {
-                        "enabled": {"type": "boolean", "default": False},
+                        "enabled": {
+                            "anyOf": [{"type": "boolean"}, {"const": "auto"}],
+                            "default": "auto",
+                            "description": "true (every phase), false (none: the paper's"
+                            " method) or 'auto' (the phases that physics.hyperviscosity"
+                            " 'auto' selects, also when it is a number)",
+                        },
                         "coefficient": {
                             "type": "number",
                             "exclusiveMinimum": 0,

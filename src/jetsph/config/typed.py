@@ -96,7 +96,7 @@ class Relaxation:
 
 @dataclass(frozen=True)
 class Shifting:
-    enabled: bool
+    enabled: bool | str  # or 'auto'
     coefficient: float
     max_shift: float
 
@@ -148,7 +148,7 @@ class Physics:
     surface_tension: tuple[SurfaceTensionPair, ...]
     artificial_viscosity: float
     artificial_viscosity_switch: str
-    hyperviscosity: float
+    hyperviscosity: float | str  # or 'auto'
     relaxation: Relaxation
     slice_corrections: SliceCorrections
     shifting: Shifting

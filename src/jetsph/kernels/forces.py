@@ -264,7 +264,8 @@ def make_force_pass(options: KernelOptions):
         factor per phase of Eq. 16's correction. With the transport
         velocity, p_tv is its background pressure, tu, tv the u~ - u of the drift, and the
         pass writes the transport acceleration into tax, tay (TransportVelocity). With the
-        hyperviscosity, hyper_h4 = C h^4 and bilap_u, bilap_v = lap(lap(u)) of its stage."""
+        hyperviscosity, hyper_h4 = C h^4 per phase and bilap_u, bilap_v = lap(lap(u)) of
+        its stage."""
         eta2 = (ETA_OVER_H / inv_h) ** 2
         eps2 = 0.01 / (inv_h * inv_h)
         inv_h2 = inv_h * inv_h
@@ -277,6 +278,7 @@ def make_force_pass(options: KernelOptions):
             mua = mu_p[i] if cross else mu[phase[i]]
             inv_va = 1.0 / vol[i]
             ca = sound_speed[phase[i]]
+            h4a = hyper_h4[phase[i]] if hyper else 0.0
             fx = 0.0
             fy = 0.0
             # the shift's concentration gradient and velocity gradient
@@ -367,7 +369,7 @@ def make_force_pass(options: KernelOptions):
                         # stops the loop's vectorisation (measured: the pass took 2.2 x)
                         same = (phase[k] == phase[i]) | (not has_fluid_state(kind[k]))
                         hfx, hfy = viscous_morris(
-                            vb, hyper_h4 * same * mu_ab, F,
+                            vb, h4a * same * mu_ab, F,
                             bilap_u[i] - bilap_u[k], bilap_v[i] - bilap_v[k],
                         )  # fmt: skip
                         fx += hfx

@@ -38,17 +38,21 @@ def kick_drift(
 
 
 @njit(cache=True)
-def shift_particles(kind, x, y, u, v, gc, coeff, max_shift, origin_x, origin_y, period_x, period_y):
-    """Particle shifting dr = -coeff grad C (Lind et al. 2012), |dr| <= max_shift, with the
-    velocity carried to the new position to first order, u += (dr . grad) u.
+def shift_particles(
+    kind, phase, coeff, x, y, u, v, gc, max_shift, origin_x, origin_y, period_x, period_y
+):  # fmt: skip
+    """Particle shifting dr = -D grad C (Lind et al. 2012), D = coeff[phase] (0: the phase
+    is not shifted), |dr| <= max_shift, with the velocity carried to the new position to
+    first order, u += (dr . grad) u.
 
     gc holds grad C in columns 0-1 and grad u (du/dx, du/dy, dv/dx, dv/dy) in columns 2-5.
     """
     for i in range(x.shape[0]):
-        if not accelerates(kind[i]):
+        d = coeff[phase[i]]
+        if not (accelerates(kind[i]) and d > 0.0):
             continue
-        sx = -coeff * gc[i, 0]
-        sy = -coeff * gc[i, 1]
+        sx = -d * gc[i, 0]
+        sy = -d * gc[i, 1]
         mag = math.sqrt(sx * sx + sy * sy)
         if mag > max_shift:
             sx *= max_shift / mag
@@ -79,16 +83,21 @@ def kick(kind, u, v, ax, ay, dt):
 
 
 @njit(cache=True)
-def max_speed_and_acceleration(kind, u, v, ax, ay):
+def max_speed_and_acceleration(kind, phase, u, v, ax, ay, phase_speed):
     """(max |u| over moving particles, max |a| over accelerated ones), for the time-step
-    limits."""
+    limits; phase_speed[p] gets the max |u| over the moving particles tagged with phase p (a
+    moving wall counts for its fluid's), which scales the shift of that phase."""
     u2 = 0.0
     a2 = 0.0
+    phase_speed[:] = 0.0
     for i in range(u.shape[0]):
         if moves(kind[i]):
-            u2 = max(u2, u[i] * u[i] + v[i] * v[i])
+            speed2 = u[i] * u[i] + v[i] * v[i]
+            u2 = max(u2, speed2)
+            phase_speed[phase[i]] = max(phase_speed[phase[i]], speed2)
         if accelerates(kind[i]):
             a2 = max(a2, ax[i] * ax[i] + ay[i] * ay[i])
+    phase_speed[:] = np.sqrt(phase_speed)
     return math.sqrt(u2), math.sqrt(a2)
 
 

@@ -182,11 +182,15 @@ class ParticleShifting(Model):
     """Particle shifting after each step, dr = -D grad C (Lind et al. 2012), with the
     diffusion coefficient D = coefficient * h * |u|_max * dt of Skillen et al. (2013) and
     |dr| <= max_shift * h. Not part of the paper's method: an option against the particle
-    disorder of standard SPH in flows with stagnation points (Taylor-Green vortex)."""
+    disorder of standard SPH in flows with stagnation points (Taylor-Green vortex), and
+    with the hyperviscosity the default's regularisation of a phase whose viscosity is small
+    at the particle scale (regularisation.py). `phases`: whether each phase is shifted
+    (empty: all)."""
 
     stages: ClassVar[tuple[str, ...]] = ("forces",)
     coefficient: float = 0.5
     max_shift: float = 0.1
+    phases: tuple[bool, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -269,10 +273,11 @@ class HyperViscosity(Model):
     at 1 + 15 C times its viscous rate. An option against the particle noise that a
     sustained shear at a particle Reynolds number U h / nu of hundreds grows into a break
     (docs/numerics.md, air at atomizer speeds); it scales with each pair's own viscosity,
-    so an inviscid phase gets none."""
+    so an inviscid phase gets none. `coefficients`: C per phase (a pair's is its phase's:
+    the terms act within a phase; 0: none), as regularisation.py chooses them."""
 
     stages: ClassVar[tuple[str, ...]] = ("hyperviscosity", "forces")
-    coefficient: float = 0.0  # C
+    coefficients: tuple[float, ...] = ()  # C per phase
 
     def fields(self) -> tuple[FieldSpec, ...]:
         return (

@@ -400,7 +400,7 @@ def build(config: Mapping) -> SceneSetup:
     m, l_c = potential_core(config, liquid, gas)
     models = [
         SliceCurvature(l_c) if isinstance(model, SliceCurvature) else model
-        for model in common_models(config, walls=True, phases_present={liquid, gas})
+        for model in common_models(config, dx, walls=True, phases_present={liquid, gas})
     ]
     return SceneSetup(
         parts, domain_of(lay), dx, [*models, *walls, *buffers],

@@ -34,7 +34,8 @@ from ..models import (
     VelocityDamping,
 )
 from ..particles import FLUID, WALL_FREE_SLIP, WALL_NO_SLIP
-from ..phases import is_cross_phase, zero_shear_viscosity
+from ..phases import PhaseTable, is_cross_phase, zero_shear_viscosity
+from ..regularisation import hyperviscosity_coefficients, shifted_phases
 
 WALL_KINDS = {"no-slip": WALL_NO_SLIP, "free-slip": WALL_FREE_SLIP}
 WALL_LAYERS = int(SUPPORT_RADIUS)  # wall depth = kernel support (h = dx)
@@ -94,12 +95,13 @@ def surface_tension_coefficient(config: Mapping, a: int, b: int) -> float:
 
 
 def common_models(
-    config: Mapping, walls: bool, phases_present: set[int] | None = None
+    config: Mapping, dx: float, walls: bool, phases_present: set[int] | None = None
 ) -> list[Model]:
     """EOS always; viscosity when a phase is viscous (Cross per particle when a phase is
     Cross); body force; walls when present; surface tension when a surface-tension pair has
     both phases in the scene; the 2D-slice corrections that physics.slice_corrections
-    enables (Eq. 14 only with an interface in the scene)."""
+    enables (Eq. 14 only with an interface in the scene); the hyperviscosity and shifting
+    of the phases that physics selects at spacing dx (regularisation.py)."""
     physics = config["physics"]
     models: list[Model] = [TaitEOS(physics["pressure_operator"], physics["riemann_dissipation"])]
     if physics["density"] == "continuity":
@@ -126,9 +128,13 @@ def common_models(
                 " limited, full"
             )
         models.append(RiemannReconstruction())
-    shifting = physics["shifting"]
-    if shifting["enabled"]:
-        models.append(ParticleShifting(shifting["coefficient"], shifting["max_shift"]))
+    table = PhaseTable.from_config(config["phases"])
+    shifted = shifted_phases(config, table, dx)
+    if shifted.any():
+        shifting = physics["shifting"]
+        models.append(
+            ParticleShifting(shifting["coefficient"], shifting["max_shift"], tuple(shifted))
+        )
     transport = physics["transport_velocity"]
     if transport["enabled"]:
         models.append(TransportVelocity(transport_pressure(config)))
@@ -141,13 +147,15 @@ def common_models(
         models.append(ArtificialViscosity(physics["artificial_viscosity"]))
         if physics["artificial_viscosity_switch"] == "balsara":
             models.append(BalsaraSwitch())
-    if physics["hyperviscosity"] > 0:
-        if not any(zero_shear_viscosity(ph) > 0 for ph in config["phases"]):
-            raise ConfigError(
-                "physics.hyperviscosity: scales with the phases' viscosity, and no phase is"
-                " viscous; set it to 0 or give a phase a viscosity > 0"
-            )
-        models.append(HyperViscosity(physics["hyperviscosity"]))
+    explicit = physics["hyperviscosity"] != "auto" and physics["hyperviscosity"] > 0
+    if explicit and not any(zero_shear_viscosity(ph) > 0 for ph in config["phases"]):
+        raise ConfigError(
+            "physics.hyperviscosity: scales with the phases' viscosity, and no phase is"
+            " viscous; set it to 0, auto or give a phase a viscosity > 0"
+        )
+    coefficients = hyperviscosity_coefficients(config, table, dx)
+    if coefficients.any():
+        models.append(HyperViscosity(tuple(coefficients)))
     relaxation = physics["relaxation"]
     if relaxation["duration"] > 0:
         models.append(VelocityDamping(relaxation["duration"], relaxation["timescale"]))

@@ -63,4 +63,4 @@ def build_channel(config: Mapping, lid_velocity: float = 0.0, y0: float = 0.0) -
     parts = box_particles(
         domain, dx, config["phases"][ip]["density"], ip, {"bottom": bottom, "top": top}
     )
-    return SceneSetup(parts, domain, dx, common_models(config, walls=True))
+    return SceneSetup(parts, domain, dx, common_models(config, dx, walls=True))

@@ -117,7 +117,8 @@ class DropletScene:
             )
             parts["m"][drop] = rho * lattice_volume(dx)
         return SceneSetup(
-            parts, domain, dx, common_models(config, walls=False, phases_present={inside, outside}),
+            parts, domain, dx,
+            common_models(config, dx, walls=False, phases_present={inside, outside}),
             info={"radius": radius, "centre": (0.5 * L, 0.5 * L), "sigma": sigma,
                   "laplace_pressure": sigma / radius, "droplet_phase": inside,
                   "droplet_particles": int(drop.sum())},

@@ -66,6 +66,6 @@ def build(config: Mapping) -> SceneSetup:
     g = abs(float(config["physics"]["body_force"][1]))
     rho0 = config["phases"][ip]["density"]
     return SceneSetup(
-        parts, domain, dx, common_models(config, walls=True),
+        parts, domain, dx, common_models(config, dx, walls=True),
         info={"delta_p_exact": rho0 * g * H, "height": H, "g": g},
     )  # fmt: skip

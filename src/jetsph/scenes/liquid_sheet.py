@@ -69,6 +69,6 @@ def build(config: Mapping) -> SceneSetup:
     parts["m"][:] = [rho0[p] * lattice_volume(dx) for p in parts["phase"]]
     sigma = surface_tension_coefficient(config, inside, outside)
     return SceneSetup(
-        parts, domain, dx, common_models(config, walls=False, phases_present={inside, outside}),
+        parts, domain, dx, common_models(config, dx, walls=False, phases_present={inside, outside}),
         info={"half_width": R, "sigma": sigma, "sheet_phase": inside, "jet_jump": sigma / R},
     )  # fmt: skip

@@ -109,7 +109,7 @@ def build(config: Mapping) -> SceneSetup:
     volume = lattice_volume(dx)
     p_in = p_out + G * L
     rho_in = float(density([p_in])[0])
-    models = common_models(config, walls=True)
+    models = common_models(config, dx, walls=True)
     common = {"width": H, "depth": depth, "spacing": dx, "phase": ip}
     inlet = InflowBuffer(
         index=0, origin=(0.0, 0.0), normal=(1.0, 0.0), profile=inflow["profile"],

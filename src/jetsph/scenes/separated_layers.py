@@ -129,7 +129,7 @@ def build(config: Mapping) -> SceneSetup:
         "x": x, "y": y, "u": u, "v": np.zeros(n_total), "m": m, "kind": kind, "phase": phase,
         "body": body, "side": side, "u_wall": np.zeros(n_total), "v_wall": np.zeros(n_total),
     }  # fmt: skip
-    models = [*common_models(config, walls=True), SidedWalls((lip_body,))]
+    models = [*common_models(config, dx, walls=True), SidedWalls((lip_body,))]
     return SceneSetup(
         parts, domain, dx, models,
         info={"separator": (ys, ys + e), "height": top, "g": g,

@@ -113,7 +113,7 @@ def build(config: Mapping) -> SceneSetup:
     sigma = surface_tension_coefficient(config, inner, outer)
     r1, r2 = rho0[inner], rho0[outer]
     return SceneSetup(
-        parts, domain, dx, common_models(config, walls=False, phases_present={inner, outer}),
+        parts, domain, dx, common_models(config, dx, walls=False, phases_present={inner, outer}),
         info={"wavenumber": k, "interfaces": interfaces, "sigma": sigma,
               "mean_velocity": mean,
               "growth_rate": kelvin_helmholtz_growth_rate(k, r1, r2, du, sigma),

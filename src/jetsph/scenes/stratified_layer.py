@@ -95,6 +95,6 @@ def build(config: Mapping) -> SceneSetup:
     parts["v"] = np.where(fluid, amp * rng.standard_normal(len(y)), 0.0)
     return SceneSetup(
         parts, domain, dx,
-        common_models(config, walls=True, phases_present={lower, upper}),
+        common_models(config, dx, walls=True, phases_present={lower, upper}),
         info={"interface": yi, "height": H, "g": g, "lower_phase": lower, "upper_phase": upper},
     )  # fmt: skip

@@ -79,6 +79,6 @@ def build(config: Mapping) -> SceneSetup:
         return -amp * np.cos(k * x) * np.sin(k * y), amp * np.sin(k * x) * np.cos(k * y)
 
     return SceneSetup(
-        parts, domain, dx, common_models(config, walls=False), exact,
+        parts, domain, dx, common_models(config, dx, walls=False), exact,
         info={"reynolds": U * L / nu if nu > 0 else math.inf, "decay_rate": decay, "U": U},
     )  # fmt: skip

@@ -17,6 +17,8 @@ physics:
   artificial_viscosity_switch: balsara
   wall_pressure: summation
   interface_viscosity: eq10
+  hyperviscosity: 0
+  shifting: {enabled: false}
   background_pressure: 10654.48
   surface_tension:
   - phases: [liquid, gas]
