@@ -134,6 +134,22 @@ campaigns:
         set: {scene: {particles_across: 24}}
         steps: 3000
         end: 2.0
+      kh_air:    # Kelvin-Helmholtz at ratio 1000 (verify's kelvin_helmholtz_ratio1000): a
+                 # liquid band under gas, lambda 1 mm, c_gas 300 m/s, one Tait stiffness,
+                 # sigma 0.0716 N/m (sigma_c / 2 at dU = 30 m/s), p_back rho_g (30 m/s)^2 / 2
+        scene: shear_layer
+        heavy_phase: lower
+        set:
+          scene: {particles_across: 32, wavelength: 1.0e-3, velocity_difference: 30.0,
+                  amplitude: 1.0e-3, layer_phase: lower, ambient_phase: upper}
+          phases:
+            - {name: upper, density: 1.0, viscosity: 1.0e-7, sound_speed: 300.0}
+            - {name: lower, density: 1000.0, viscosity: 1.0e-4, sound_speed: 9.4868}
+          physics:
+            background_pressure: 450.0
+            surface_tension: [{phases: [upper, lower], coefficient: 0.0716}]
+        steps: 3000
+        end: 1.0
       sheet:     # liquid sheet around the axis of the 2D slice, ratio 1000, 24 across
         scene: liquid_sheet
         heavy_phase: liquid
@@ -150,6 +166,9 @@ campaigns:
       capillary_factor:     {smoke: [1.0], demo: [0.25, 0.5, 1.0], full: [0.125, 0.25, 0.5, 1.0]}
       viscosity_ratio:      {smoke: [0.001], demo: [0.001, 0.1, 1], full: [0.0001, 0.001, 0.01, 0.1, 1]}
       artificial_viscosity: {smoke: [0.2], demo: [0, 0.05, 0.2], full: [0, 0.05, 0.1, 0.2, 0.5]}
+      resolution:           {smoke: [16], demo: [16, 24, 32], full: [16, 24, 32, 48, 64]}
+      gas_speed:            {smoke: [60], demo: [30, 60, 80], full: [10, 20, 30, 45, 60, 70, 80]}
+      regularisation:       {smoke: [auto], demo: [auto, none], full: [auto, none]}
       slice_corrections:    {smoke: [all], demo: [none, curvature, cylindrical_viscosity, radial_velocity, all], full: [none, curvature, cylindrical_viscosity, radial_velocity, all]}
     maps:        # pairs of knobs on a base; the other knobs at the base's values or `fixed`
       kh_ratio_weber:       {base: kh, knobs: [density_ratio, weber]}
@@ -159,3 +178,9 @@ campaigns:
       layer_background_sound: {base: layer, knobs: [background_pressure, sound_speed_factor]}
       droplet_viscosity:    {base: droplet, knobs: [viscosity_ratio, viscous_factor]}
       sheet_slice_ratio:    {base: sheet, knobs: [slice_corrections, density_ratio]}
+      # issue 14: the default's regularisation against the paper's method, alpha 0, over
+      # the resolution (the gas between a wall and the liquid); the gas speed of a KH layer
+      # at ratio 1000 over the resolution, under the default
+      layer_regularisation_resolution: {base: layer, knobs: [regularisation, resolution],
+                                        fixed: {artificial_viscosity: 0.0}}
+      kh_air_speed_resolution: {base: kh_air, knobs: [gas_speed, resolution]}

@@ -88,9 +88,9 @@ properties:
               scene: {description: a built-in scene name or a run config file, type: string, minLength: 1}
               heavy_phase: {description: the reference (liquid) phase; default the first, type: string}
               set:
-                description: config blocks merged over the scene's config
+                description: config blocks merged over the scene's config (a phases list replaces the scene's)
                 type: object
-                additionalProperties: {type: object}
+                additionalProperties: {type: [object, array]}
               steps: {description: step budget of a point, type: integer, minimum: 1}
               end: {description: simulated-time budget of a point in s, type: number, exclusiveMinimum: 0}
         knobs:

@@ -15,6 +15,7 @@ from jetsph.kernels.hyperviscosity import (
     wall_mirror_pass,
 )
 from jetsph.particles import FLUID, WALL_NO_SLIP
+from jetsph.phases import PhaseTable
 from jetsph.scenes import scene_schemas, simulation
 from jetsph.time_step import LATTICE_LAPLACIAN_RADIUS, TimeStepControl, hyperviscous_nu
 from jetsph.verify import air
@@ -36,7 +37,9 @@ def vortex(directory, viscosity: float, hyperviscosity: float):
     return simulation(validate_config(raw, scene_schemas()))
 
 
-def lattice_laplacian(values: list[np.ndarray], phase: np.ndarray | None = None) -> tuple:
+def lattice_laplacian(
+    values: list[np.ndarray], phase: np.ndarray | None = None, group=(0, 1)
+) -> tuple:
     """laplacian_pass over an N x N periodic lattice of spacing 1 (= h), V = 1, of the
     fields in `values` (two at a time), with the neighbour lists built by brute force; all
     of phase 0 unless `phase` is given. Returns (the two Laplacians, (x, y))."""
@@ -53,7 +56,8 @@ def lattice_laplacian(values: list[np.ndarray], phase: np.ndarray | None = None)
     phase = np.zeros(x.size, dtype=np.int8) if phase is None else phase
     out = [np.zeros(x.size), np.zeros(x.size)]
     laplacian_pass(
-        kind, phase, x, y, values[0], values[1], np.ones(x.size), nbr, nbr_count, 1.0,
+        kind, phase, np.array(group, dtype=np.int64), x, y, values[0], values[1],
+        np.ones(x.size), nbr, nbr_count, 1.0,
         float(N), float(N), False, out[0], out[1],
     )  # fmt: skip
     return out, (x, y)
@@ -101,6 +105,33 @@ def test_laplacian_stays_within_a_phase():
     (after, _), _ = lattice_laplacian([u, u], phase)
     assert np.array_equal(before[phase == 0], after[phase == 0])
     assert not np.array_equal(before[phase == 1], after[phase == 1])
+
+
+def test_laplacian_crosses_an_interface_of_one_viscosity():
+    """Two phases of one viscosity group (the oscillating droplet's at density ratio 1): the
+    Laplacian of a smooth wave across their interfaces is that of one phase, bit for bit;
+    with a group each, the rows next to the interfaces are off by the one-sided sum."""
+    i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
+    phase = (j.ravel() >= N // 2).astype(np.int8)
+    u = np.sin(2.0 * np.pi * j.ravel() / N)
+    (one, _), _ = lattice_laplacian([u, u])
+    (grouped, _), _ = lattice_laplacian([u, u], phase, group=(0, 0))
+    (apart, _), _ = lattice_laplacian([u, u], phase, group=(0, 1))
+    assert np.array_equal(grouped, one)
+    off = np.abs(apart - one).max() / np.abs(one).max()
+    print(f"\none-sided Laplacian at the interface: largest error {off:.2f} of max |lap u|")
+    assert off > 0.5
+
+
+def test_viscosity_groups_join_phases_of_one_viscosity():
+    table = PhaseTable.from_config(
+        [
+            {"name": "a", "density": 1.0, "viscosity": 0.1, "sound_speed": 1.0, "gamma": 7},
+            {"name": "b", "density": 1000.0, "viscosity": 0.1, "sound_speed": 1.0, "gamma": 7},
+            {"name": "c", "density": 1.0, "viscosity": 0.2, "sound_speed": 1.0, "gamma": 7},
+        ]
+    )
+    assert table.viscosity_groups().tolist() == [0, 0, 2]
 
 
 def test_no_slip_wall_carries_minus_the_fluids_laplacian():

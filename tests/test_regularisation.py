@@ -14,6 +14,8 @@ from jetsph.particles import FLUID
 from jetsph.phases import PhaseTable
 from jetsph.regularisation import (
     AUTO_HYPERVISCOSITY,
+    PAPERS_METHOD,
+    REYNOLDS_ON,
     regularisation_threshold,
     regularised_phases,
 )
@@ -88,37 +90,42 @@ def test_viscous_channel_and_the_papers_method_get_neither(make_config):
     assert not models_of(paper, HyperViscosity) and not models_of(paper, ParticleShifting)
 
 
-def test_square_droplet_regularises_its_gas_only(make_config):
+@pytest.mark.parametrize("speed", [0.01, 1.0])
+def test_square_droplet_regularises_its_gas_only_when_it_is_fast(make_config, speed):
     """The square droplet's liquid (10 Pa s, c 1.67 m/s: c h / nu 4.2 at 40 across) is
-    left alone, its gas (c h / nu 132) gets both; in the first evaluation the liquid's
-    accelerations are those of the run without any regularisation, bit for bit, and the
-    gas's are not."""
+    never selected, its gas (c h / nu 132) is; with random velocities of `speed` the gas's
+    particle Reynolds number u_max h / nu is 0.1 (below REYNOLDS_ON: its accelerations are
+    those of the paper's method, bit for bit) or 10 (the hyperviscosity acts on it). The
+    liquid's are the paper's in both."""
     auto = simulation(make_config("square_droplet", "auto", scene={"particles_across": 40}))
     plain = simulation(
         make_config(
-            "square_droplet", "plain", scene={"particles_across": 40},
-            physics={"hyperviscosity": 0, "shifting": {"enabled": False}},
+            "square_droplet", "plain", scene={"particles_across": 40}, physics=PAPERS_METHOD
         )
-    )  # fmt: skip
+    )
     (hyper,) = models_of(auto.setup, HyperViscosity)
     (shift,) = models_of(auto.setup, ParticleShifting)
     assert hyper.coefficients == (0.0, AUTO_HYPERVISCOSITY) and shift.phases == (False, True)
-    # a velocity field with particle-scale content, so that the hyperviscosity acts
+    assert hyper.reynolds_switch and shift.reynolds_switch
     for sim in (auto, plain):
         s = sim.store
         rng = np.random.default_rng(3)
         fluid = s["kind"] == FLUID
-        s["u"][fluid] = 0.01 * rng.standard_normal(fluid.sum())
-        s["v"][fluid] = 0.01 * rng.standard_normal(fluid.sum())
+        s["u"][fluid] = speed * rng.standard_normal(fluid.sum())
+        s["v"][fluid] = speed * rng.standard_normal(fluid.sum())
         sim.initialise()
     a, b = auto.store, plain.store
     liquid = (a["kind"] == FLUID) & (a["phase"] == 0)
     gas = (a["kind"] == FLUID) & (a["phase"] == 1)
+    reynolds = auto._phase_speed[1] * auto.setup.dx / 0.01
     assert np.array_equal(a["ax"][liquid], b["ax"][liquid])
     assert np.array_equal(a["ay"][liquid], b["ay"][liquid])
     changed = np.abs(a["ax"][gas] - b["ax"][gas]).max() / np.abs(b["ax"][gas]).max()
-    print(f"\ngas: largest change of a_x by the hyperviscosity / largest a_x = {changed:.3g}")
-    assert changed > 1e-3
+    print(f"\ngas at Re_p {reynolds:.2f}: largest change of a_x / largest a_x = {changed:.3g}")
+    if reynolds < REYNOLDS_ON:
+        assert changed == 0.0
+    else:
+        assert changed > 1e-3
 
 
 def test_shift_moves_only_the_chosen_phases():

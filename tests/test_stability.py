@@ -48,8 +48,12 @@ def test_unknown_knob_is_an_error_naming_the_allowed_knobs():
         (lambda b: b["maps"]["m"].update(knobs=["density_ratio"]),
          "maps.m.knobs: ['density_ratio']; allowed: two different knobs"),
         (lambda b: b["maps"]["m"].update(base="nope"), "maps.m.base: 'nope'; allowed: ['kh']"),
+        (lambda b: b["knobs"].update(resolution={"smoke": [20.5], "demo": [], "full": []}),
+         "knobs.resolution.smoke: 20.5 is not allowed; allowed: an integer 4 <= value <= 4096"),
+        (lambda b: b["knobs"].update(regularisation={"smoke": ["on"], "demo": [], "full": []}),
+         "knobs.regularisation.smoke: 'on' is not allowed; allowed: one of ['auto', 'none']"),
     ],
-    ids=["range", "schema-range", "one-knob", "unknown-base"],
+    ids=["range", "schema-range", "one-knob", "unknown-base", "integer", "choices"],
 )  # fmt: skip
 def test_bad_campaign_blocks_name_the_field_and_what_is_allowed(edit, message):
     block = campaign()
@@ -127,6 +131,26 @@ def test_low_weber_number_is_caught_by_the_mach_detector(tmp_path):
     assert 300 < r.step < 700
 
 
+def test_resolution_gas_speed_and_regularisation_knobs_set_the_point(tmp_path):
+    """The issue-14 knobs: particles across, the KH layer's velocity jump, and the default's
+    regularisation against the paper's method (each phase's models follow)."""
+    from jetsph.models import HyperViscosity, ParticleShifting
+    from jetsph.scenes import preflight
+
+    settings = {"resolution": 24, "gas_speed": 8.0, "regularisation": "none"}
+    config = point_config(KH, settings, str(tmp_path))
+    assert config["scene"]["particles_across"] == 24
+    assert config["scene"]["velocity_difference"] == 8.0
+    assert config["physics"]["hyperviscosity"] == 0.0
+    assert config["physics"]["shifting"]["enabled"] is False
+    models = preflight(config).models
+    assert not any(isinstance(m, HyperViscosity | ParticleShifting) for m in models)
+    auto = point_config(KH, {**settings, "regularisation": "auto"}, str(tmp_path))
+    assert any(isinstance(m, HyperViscosity) for m in preflight(auto).models)
+    with pytest.raises(ConfigError, match="stability knob 'gas_speed': needs scene type"):
+        point_config(LAYER, {"gas_speed": 8.0}, str(tmp_path))
+
+
 def test_gas_layer_without_artificial_viscosity_is_caught_leaving_the_domain(tmp_path):
     """Ratio 1000, alpha = 0, the paper's method: the gas layer between the wall and the
     liquid goes unstable (docs/numerics.md) and a gas particle goes through the wall:
@@ -183,4 +207,4 @@ def test_workflow_config_error_for_an_unknown_knob(tmp_path):
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0
     assert "campaigns.stability.maps.kh_ratio_weber.knobs: unknown knob 'ratio'" in out
-    assert "allowed knobs: density_ratio, viscosity_ratio" in out
+    assert "allowed knobs: resolution, density_ratio, viscosity_ratio" in out

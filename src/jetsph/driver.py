@@ -237,8 +237,21 @@ class Simulation:
     def initialise(self) -> None:
         """Evaluate the accelerations of the initial state (once, before the first step)."""
         if not self._ready:
+            self._maxima(0.0)
             self.stepper.evaluate(self.t)
             self._ready = True
+
+    def _maxima(self, nu: float) -> tuple[float, float, float]:
+        """(largest speed, largest acceleration, nu) over the ranks, the largest speed per
+        phase into _phase_speed, and the regularisation switched by it (one reduction)."""
+        s, speeds = self.store, self._phase_speed
+        u_max, a_max = max_speed_and_acceleration(
+            s["kind"], s["phase"], s["u"], s["v"], s["ax"], s["ay"], speeds
+        )
+        u_max, a_max, nu, *over_ranks = self.sync.max(u_max, a_max, nu, *speeds)
+        speeds[:] = over_ranks
+        self.stepper.regularise(speeds)
+        return u_max, a_max, nu
 
     def restore(self, path: str | Path) -> None:
         """Continue from a checkpoint: same particles, time, step and output counters."""
@@ -386,12 +399,7 @@ class Simulation:
             loop.start()
             # Cross phases: the viscous limit follows the current viscosity (Eq. 1).
             nu = max_kinematic_viscosity(s["kind"], s["mu"], s["rho"]) if cross else 0.0
-            speeds = self._phase_speed
-            u_max, a_max = max_speed_and_acceleration(
-                s["kind"], s["phase"], s["u"], s["v"], s["ax"], s["ay"], speeds
-            )
-            self.u_max, a_max, nu, *over_ranks = self.sync.max(u_max, a_max, nu, *speeds)
-            speeds[:] = over_ranks
+            self.u_max, a_max, nu = self._maxima(nu)
             dt = self.control.dt(self.u_max, a_max, nu if cross else None)
             target = min(
                 t_stop, self.snapshot_event.time, self.checkpoint_event.time, self.probe_event.time
@@ -400,7 +408,8 @@ class Simulation:
             if land:
                 dt = target - self.t
             loop.lap("time_step")
-            self.stepper.advance(self.t, dt, speeds)  # its own profile (Stepper.profile)
+            # its own profile (Stepper.profile)
+            self.stepper.advance(self.t, dt, self._phase_speed)
             self.t = target if land else self.t + dt
             self.step += 1
             loop.start()

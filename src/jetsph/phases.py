@@ -78,6 +78,14 @@ class PhaseTable:
         """Tait stiffness rho0 c^2 / gamma per phase [Pa] (Eq. 9)."""
         return self.rho0 * self.sound_speed**2 / self.gamma
 
+    def viscosity_groups(self) -> np.ndarray:
+        """A group number per phase, equal for phases of one viscosity (the same Newtonian
+        mu, or the same Cross constants): across their interface the velocity is smooth."""
+        keys = list(
+            zip(self.is_cross, self.mu, self.mu0, self.mu_inf, self.tau, self.m, strict=True)
+        )
+        return np.array([keys.index(key) for key in keys], dtype=np.int64)
+
     def capillary_pairs(self) -> list[tuple[float, float]]:
         """(sigma, mean reference density) of each surface-tension pair."""
         return [

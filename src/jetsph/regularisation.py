@@ -34,6 +34,13 @@ import numpy as np
 from .phases import PhaseTable
 from .time_step import LATTICE_LAPLACIAN_RADIUS
 
+#: The particle Reynolds number U_max,p dx / nu_p from which a phase selected by the line
+#: is regularised, step by step: lambda = 3.84, the largest eigenvalue of -h^2 lap on the
+#: lattice, where the viscous decay of the particle-scale mode (rate nu lambda / dx^2) is as
+#: fast as the advection across a spacing (U / dx). Below it the viscosity smooths the
+#: particle scale faster than the flow disorders it.
+REYNOLDS_ON = LATTICE_LAPLACIAN_RADIUS
+
 #: The physics overlay that turns the regularisation off: the paper's Eq. 8a/8b alone.
 PAPERS_METHOD = {"hyperviscosity": 0.0, "shifting": {"enabled": False}}
 
@@ -74,3 +81,9 @@ def shifted_phases(config: Mapping, phases: PhaseTable, dx: float) -> np.ndarray
     if setting == "auto":
         return regularised_phases(phases, dx, config["time"])
     return np.full(len(phases.names), bool(setting))
+
+
+def particle_scale_is_inertial(phase_speed: np.ndarray, dx: float, nu: np.ndarray) -> np.ndarray:
+    """1.0 per phase whose particle Reynolds number phase_speed dx / nu reaches REYNOLDS_ON
+    (an inviscid phase: always), else 0.0."""
+    return (phase_speed * dx >= REYNOLDS_ON * nu).astype(np.float64)

@@ -51,6 +51,7 @@ from .open_boundaries import OpenBoundaries
 from .parallel import SerialSync
 from .particles import ParticleStore
 from .phases import PhaseTable
+from .regularisation import particle_scale_is_inertial
 
 # Stages that write state (kinds, the particle set, buffer velocities, accelerations): the
 # evaluation of a restart, whose state is the checkpoint's, skips them.
@@ -131,14 +132,24 @@ class Stepper:
         self._fresh = True
         transport = _first(models, TransportVelocity)
         self.p_tv = transport.background_pressure if transport else 0.0
+        n_phases = len(phases.names)
         hyper = _first(models, HyperViscosity)
-        self.hyper_h4 = np.array(hyper.coefficients if hyper else (0.0,)) * h**4
+        self._hyper_h4 = np.array(hyper.coefficients if hyper else (0.0,) * n_phases) * h**4
+        self.hyper_h4 = self._hyper_h4.copy()  # C h^4 per phase while it is switched on
+        self.viscosity_group = phases.viscosity_groups()
         # grad C and grad u for the shift: only allocated when the scene shifts particles.
         self._shift_gradients = np.zeros((store.capacity if self.shifting else 0, 6))
         # whether each phase is shifted (its own fastest particle scales its shift)
         shifted = self.shifting.phases if self.shifting and self.shifting.phases else None
-        self._shifted = np.array(shifted or (True,) * len(phases.names), dtype=np.float64)
-        self._shift_coefficient = np.zeros(len(phases.names))
+        self._shifted = np.array(shifted or (True,) * n_phases, dtype=np.float64)
+        self._shift_on = np.ones(n_phases)  # 0 while its Reynolds switch holds it off
+        self._shift_coefficient = np.zeros(n_phases)
+        # the switches of the default's regularisation (regularisation.py)
+        self._switched = (
+            bool(hyper and hyper.reynolds_switch),
+            bool(self.shifting and self.shifting.reynolds_switch),
+        )
+        self._nu = phases.mu / phases.rho0
         self.sync = sync or SerialSync()
         sided = _first(models, SidedWalls)
         self.search = NeighbourSearch(domain, h, store.n, bodies=sided.bodies if sided else ())
@@ -246,7 +257,21 @@ class Stepper:
             ns.period_x, ns.period_y, self.phases.partner, s["nx"], s["ny"], s["kappa"],
         )  # fmt: skip
 
+    def regularise(self, phase_speed: np.ndarray) -> None:
+        """Switch the hyperviscosity and the shift of each phase on or off by its particle
+        Reynolds number phase_speed[p] h / nu_p (regularisation.particle_scale_is_inertial),
+        where the models ask for it; phase_speed the same on every rank."""
+        if not any(self._switched):
+            return
+        on = particle_scale_is_inertial(phase_speed, self.h, self._nu)
+        if self._switched[0]:
+            np.multiply(self._hyper_h4, on, out=self.hyper_h4)
+        if self._switched[1]:
+            self._shift_on[:] = on
+
     def _hyperviscosity(self, t: float) -> None:
+        if not self.hyper_h4.any():  # switched off in every phase: the force pass adds 0
+            return
         # The second Laplacian reads the neighbours' first: halo copies refreshed between
         # (the stage's own sync point refreshes the second).
         self._laplacian(("u", "v"), ("lap_u", "lap_v"))
@@ -260,8 +285,8 @@ class Stepper:
         cells = (ns.nbr, ns.nbr_count, self.inv_h, ns.period_x, ns.period_y)
         f, g = (s[name] for name in target)
         laplacian_pass(
-            s["kind"], s["phase"], s["x"], s["y"], s[source[0]], s[source[1]], s["vol"], *cells,
-            walls, f, g,
+            s["kind"], s["phase"], self.viscosity_group, s["x"], s["y"], s[source[0]],
+            s[source[1]], s["vol"], *cells, walls, f, g,
         )  # fmt: skip
         if walls:  # a wall's mirror reads its fluid neighbours' fresh values
             self.sync.exchange(s, target)
@@ -287,6 +312,7 @@ class Stepper:
             dvdx=s.get("dvdx", e), p_tv=self.p_tv, tu=s.get("tu", e), tv=s.get("tv", e),
             tax=s.get("tax", e), tay=s.get("tay", e), radial_weight=self.radial_weight,
             bilap_u=s.get("bilap_u", e), bilap_v=s.get("bilap_v", e), hyper_h4=self.hyper_h4,
+            viscosity_group=self.viscosity_group,
         )  # fmt: skip
 
     # -- the step -------------------------------------------------------------------------
@@ -339,6 +365,7 @@ class Stepper:
             coeff *= sh.coefficient * self.h
             coeff *= dt
             coeff *= self._shifted
+            coeff *= self._shift_on
             shift_particles(
                 s["kind"], s["phase"], coeff, s["x"], s["y"], s["u"], s["v"],
                 self._shift_gradients[: s.n],

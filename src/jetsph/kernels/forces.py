@@ -255,7 +255,7 @@ def make_force_pass(options: KernelOptions):
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
         gx, gy, mu, ax, ay, gc, partner, sigma, colour_gx, colour_gy, nx, ny, kappa, alpha,
         sound_speed, mu_p, dudy, dvdy, inv_lc, rho0, p_back, dudx, dvdx, p_tv, tu, tv, tax,
-        tay, radial_weight, bilap_u, bilap_v, hyper_h4,
+        tay, radial_weight, bilap_u, bilap_v, hyper_h4, viscosity_group,
     ):  # fmt: skip
         """Acceleration of every fluid particle; mu is the dynamic viscosity per phase (mu_p
         per particle with `cross`), partner and sigma the surface-tension partner phase and
@@ -264,8 +264,9 @@ def make_force_pass(options: KernelOptions):
         factor per phase of Eq. 16's correction. With the transport
         velocity, p_tv is its background pressure, tu, tv the u~ - u of the drift, and the
         pass writes the transport acceleration into tax, tay (TransportVelocity). With the
-        hyperviscosity, hyper_h4 = C h^4 per phase and bilap_u, bilap_v = lap(lap(u)) of
-        its stage."""
+        hyperviscosity, hyper_h4 = C h^4 per phase, viscosity_group the phases' groups of one
+        viscosity (its pairs act within one) and bilap_u, bilap_v = lap(lap(u)) of its
+        stage."""
         eta2 = (ETA_OVER_H / inv_h) ** 2
         eps2 = 0.01 / (inv_h * inv_h)
         inv_h2 = inv_h * inv_h
@@ -367,9 +368,15 @@ def make_force_pass(options: KernelOptions):
                     if hyper:
                         # within a phase or with a wall; bitwise, not `or`: a branch here
                         # stops the loop's vectorisation (measured: the pass took 2.2 x)
-                        same = (phase[k] == phase[i]) | (not has_fluid_state(kind[k]))
+                        fluid_k = has_fluid_state(kind[k])
+                        same = (viscosity_group[phase[k]] == viscosity_group[phase[i]]) | (
+                            not fluid_k
+                        )
+                        # C h^4 of a fluid pair the mean of its phases' (antisymmetric),
+                        # of a wall pair the fluid's
+                        h4 = 0.5 * (h4a + fluid_k * hyper_h4[phase[k]] + (not fluid_k) * h4a)
                         hfx, hfy = viscous_morris(
-                            vb, h4a * same * mu_ab, F,
+                            vb, h4 * same * mu_ab, F,
                             bilap_u[i] - bilap_u[k], bilap_v[i] - bilap_v[k],
                         )  # fmt: skip
                         fx += hfx
@@ -403,10 +410,13 @@ def make_force_pass(options: KernelOptions):
                     ks += wkk
                 if shifting:
                     wr = w_value(r2**0.5 * inv_h, inv_h2) * inv_w_dx
-                    # the velocity carried with the shift sees its own phase and the walls:
-                    # across an interface the gradient jumps by the viscosity ratio (air's
-                    # shear carried into L1, measured: 18 x its own profile in 4000 steps)
-                    own = (phase[k] == phase[i]) | (not has_fluid_state(kind[k]))
+                    # the velocity carried with the shift sees its viscosity group and the
+                    # walls: across an interface of two viscosities the gradient jumps by
+                    # their ratio (air's shear carried into L1, measured: 18 x its own
+                    # profile in 4000 steps); across one of one viscosity it is smooth
+                    own = (viscosity_group[phase[k]] == viscosity_group[phase[i]]) | (
+                        not has_fluid_state(kind[k])
+                    )
                     gcx, gcy, dxx, dxy, dyx, dyy = shifting_gradients(
                         vb, F, wr, dx, dy, own * (u[k] - u[i]), own * (v[k] - v[i])
                     )

@@ -7,12 +7,15 @@ applied three times. Here are its first two applications,
 and the walls' values between them: a no-slip wall carries the mirror of the fluid's
 velocity (Adami et al. 2012, u_w = 2 u_wall - <u>), so its Laplacians are the mirror's too,
 minus the Shepard average of the fluid's: lap(f)_w = -sum_f W_wf lap(f)_f / sum_f W_wf (a
-rigid wall's own velocity has no Laplacian). Within a phase only, as the force pass's last
-Laplacian: the velocity of two phases meets with a kink (mu u' continuous, u' jumping by
+rigid wall's own velocity has no Laplacian). Within a viscosity group only (phases of one
+viscosity: PhaseTable.viscosity_groups), as the force pass's last Laplacian: the velocity
+of two phases of different viscosities meets with a kink (mu u' continuous, u' jumping by
 their viscosity ratio), which across the interface would count as particle noise (measured
 in `gas_over_liquid`, with Eq. 10 between the phases: with all phases the resting liquid
 is driven to 12 700 % of its profile in 4000 steps, within the phase 22 %, as without the
-hyperviscosity).
+hyperviscosity); across an interface of one viscosity the velocity is smooth, and a sum
+that stopped there would read its shear as noise (the oscillating droplet of density
+ratio 1).
 """
 
 from __future__ import annotations
@@ -30,12 +33,12 @@ from .quintic import SUPPORT_RADIUS, f_value, w_value
 
 @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
 def laplacian_pass(
-    kind, phase, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x, period_y, has_walls, lap_f,
-    lap_g,
+    kind, phase, group, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x, period_y, has_walls,
+    lap_f, lap_g,
 ):  # fmt: skip
     """lap(f), lap(g) of every particle with a fluid state (Eq. 6) into lap_f, lap_g, over
-    the neighbours of its own phase; no-slip walls take part with their f, g (with
-    has_walls), other particles not."""
+    the neighbours whose phase is in its phase's viscosity group (group[phase]); no-slip
+    walls take part with their f, g (with has_walls), other particles not."""
     for i in prange(x.shape[0]):
         if not has_fluid_state(kind[i]):
             continue
@@ -45,7 +48,7 @@ def laplacian_pass(
             k = nbr[i, j]
             # bitwise, not branches: the loop stays vectorised (measured: 1.5 x faster)
             fluid = has_fluid_state(kind[k])
-            takes_part = (fluid & (phase[k] == phase[i])) | (
+            takes_part = (fluid & (group[phase[k]] == group[phase[i]])) | (
                 (not fluid) & has_walls & exerts_shear(kind[k])
             )
             dx = wrap_delta(x[i] - x[k], period_x)

@@ -185,12 +185,14 @@ class ParticleShifting(Model):
     disorder of standard SPH in flows with stagnation points (Taylor-Green vortex), and
     with the hyperviscosity the default's regularisation of a phase whose viscosity is small
     at the particle scale (regularisation.py). `phases`: whether each phase is shifted
-    (empty: all)."""
+    (empty: all); with `reynolds_switch`, a phase only while its particle Reynolds number
+    reaches regularisation.REYNOLDS_ON."""
 
     stages: ClassVar[tuple[str, ...]] = ("forces",)
     coefficient: float = 0.5
     max_shift: float = 0.1
     phases: tuple[bool, ...] = ()
+    reynolds_switch: bool = False
 
 
 @dataclass(frozen=True)
@@ -274,10 +276,13 @@ class HyperViscosity(Model):
     sustained shear at a particle Reynolds number U h / nu of hundreds grows into a break
     (docs/numerics.md, air at atomizer speeds); it scales with each pair's own viscosity,
     so an inviscid phase gets none. `coefficients`: C per phase (a pair's is its phase's:
-    the terms act within a phase; 0: none), as regularisation.py chooses them."""
+    the terms act within a phase; 0: none), as regularisation.py chooses them; with
+    `reynolds_switch`, a phase's C acts only while its particle Reynolds number reaches
+    regularisation.REYNOLDS_ON."""
 
     stages: ClassVar[tuple[str, ...]] = ("hyperviscosity", "forces")
     coefficients: tuple[float, ...] = ()  # C per phase
+    reynolds_switch: bool = False
 
     def fields(self) -> tuple[FieldSpec, ...]:
         return (

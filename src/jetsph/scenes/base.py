@@ -133,8 +133,11 @@ def common_models(
     if shifted.any():
         shifting = physics["shifting"]
         models.append(
-            ParticleShifting(shifting["coefficient"], shifting["max_shift"], tuple(shifted))
-        )
+            ParticleShifting(
+                shifting["coefficient"], shifting["max_shift"], tuple(shifted),
+                reynolds_switch=shifting["enabled"] == "auto",
+            )
+        )  # fmt: skip
     transport = physics["transport_velocity"]
     if transport["enabled"]:
         models.append(TransportVelocity(transport_pressure(config)))
@@ -155,7 +158,9 @@ def common_models(
         )
     coefficients = hyperviscosity_coefficients(config, table, dx)
     if coefficients.any():
-        models.append(HyperViscosity(tuple(coefficients)))
+        models.append(
+            HyperViscosity(tuple(coefficients), reynolds_switch=physics["hyperviscosity"] == "auto")
+        )
     relaxation = physics["relaxation"]
     if relaxation["duration"] > 0:
         models.append(VelocityDamping(relaxation["duration"], relaxation["timescale"]))

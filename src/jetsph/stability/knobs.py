@@ -16,6 +16,11 @@ from typing import Any
 
 from ..config import ConfigError
 from ..config.schema import RUN_SCHEMA
+from ..exact_solutions import kelvin_helmholtz_wave_velocity
+
+# The regularisation knob: the default's per-phase hyperviscosity and shifting, or none
+# (the paper's method, regularisation.PAPERS_METHOD).
+REGULARISATION_SETTINGS = ("auto", "none")
 
 # The slice_corrections knob: which of the 2D-slice corrections (Eq. 14, 15a-b, 16) is on.
 SLICE_CORRECTIONS = ("curvature", "cylindrical_viscosity", "radial_velocity")
@@ -32,6 +37,7 @@ class Knob:
     maximum: float | None = None
     exclusive_minimum: bool = False
     choices: tuple[str, ...] = ()
+    integer: bool = False
 
     def check(self, value: object) -> str | None:
         """Why `value` is not a value of this knob (None when it is)."""
@@ -44,7 +50,10 @@ class Knob:
             v <= self.minimum if self.exclusive_minimum else v < self.minimum
         )
         high_bad = self.maximum is not None and v > self.maximum
-        return f"a number {self.range_text()}" if (low_bad or high_bad or math.isnan(v)) else None
+        what = "an integer" if self.integer else "a number"
+        fraction = self.integer and not v.is_integer()
+        bad = low_bad or high_bad or math.isnan(v) or fraction
+        return f"{what} {self.range_text()}" if bad else None
 
     def range_text(self) -> str:
         if self.choices:
@@ -93,11 +102,7 @@ def _background_pressure(config: dict, value: float, heavy: int, light: int) -> 
 def _weber(config: dict, weber: float, heavy: int, light: int) -> None:
     """Kelvin-Helmholtz layer: sigma = rho_light dU^2 lambda / We (the gas Weber number of the
     atomisation literature; the mode is stable below We_c = 2 pi (1 + rho_light/rho_heavy))."""
-    if config["scene"]["type"] != "shear_layer":
-        raise ConfigError(
-            f"stability knob 'weber': needs scene type shear_layer, not {config['scene']['type']!r}"
-        )
-    sc, names = config["scene"], [p["name"] for p in config["phases"]]
+    sc, names = _shear_layer(config, "weber"), [p["name"] for p in config["phases"]]
     sigma = config["phases"][light]["density"] * sc["velocity_difference"] ** 2
     sigma *= sc["wavelength"] / weber
     pair = {names[heavy], names[light]}
@@ -108,6 +113,46 @@ def _weber(config: dict, weber: float, heavy: int, light: int) -> None:
     config["physics"]["surface_tension"].append(
         {"phases": [names[heavy], names[light]], "coefficient": sigma}
     )
+
+
+def _shear_layer(config: dict, knob: str) -> dict:
+    """The scene block of a shear_layer config, or a ConfigError naming the knob."""
+    if config["scene"]["type"] != "shear_layer":
+        raise ConfigError(
+            f"stability knob {knob!r}: needs scene type shear_layer, not"
+            f" {config['scene']['type']!r}"
+        )
+    return config["scene"]
+
+
+def _gas_speed(config: dict, speed: float, heavy: int, light: int) -> None:
+    """Kelvin-Helmholtz layer: the velocity jump dU (m/s) across the interface, in the
+    frame of the wave (the zero-momentum frame: mean_velocity minus the density-weighted
+    mean of +-dU/2, so that at a density ratio of 1000 the gas moves at about dU and the
+    liquid stands). The sound speeds are kept, so the gas's Mach number grows with dU; the
+    surface tension stays (a Weber knob, applied after this one, sets it for the new dU)."""
+    sc = _shear_layer(config, "gas_speed")
+    names = [p["name"] for p in config["phases"]]
+    band = names.index(sc.get("layer_phase") or names[0])
+    ambient = names.index(sc.get("ambient_phase") or names[1])
+    rho = [p["density"] for p in config["phases"]]
+    du = float(speed)
+    sc["velocity_difference"] = du
+    sc["mean_velocity"] = -kelvin_helmholtz_wave_velocity(rho[band], du / 2, rho[ambient], -du / 2)
+
+
+def _resolution(config: dict, across: float, heavy: int, light: int) -> None:
+    """scene.particles_across of the base (its own unit: across the box, the layer or per
+    wavelength)."""
+    config["scene"]["particles_across"] = int(across)
+
+
+def _regularisation(config: dict, which: str, heavy: int, light: int) -> None:
+    """auto: the default's per-phase hyperviscosity and shifting (regularisation.py); none:
+    neither, the paper's Eq. 8a/8b."""
+    physics = config["physics"]
+    physics["hyperviscosity"] = "auto" if which == "auto" else 0.0
+    physics.setdefault("shifting", {})["enabled"] = "auto" if which == "auto" else False
 
 
 def _slice_corrections(config: dict, which: str, heavy: int, light: int) -> None:
@@ -139,6 +184,10 @@ def _schema_knob(block: str, key: str, doc: str) -> Knob:
 
 #: name -> knob, in the order they are applied.
 KNOBS: dict[str, Knob] = {
+    "resolution": Knob(
+        "scene.particles_across of the base", _resolution, minimum=4.0, maximum=4096.0,
+        integer=True,
+    ),
     "density_ratio": Knob(
         "rho_heavy / rho_light; the light phase's sound speed keeps one Tait stiffness",
         _density_ratio, minimum=1.0, maximum=1.0e4,
@@ -155,6 +204,10 @@ KNOBS: dict[str, Knob] = {
         "physics.background_pressure in units of the Tait stiffness B = rho0 c^2 / gamma",
         _background_pressure, minimum=0.0,
     ),
+    "gas_speed": Knob(
+        "Kelvin-Helmholtz layer: the velocity jump dU in m/s (sound speeds kept)", _gas_speed,
+        minimum=0.0, maximum=1000.0,
+    ),
     "weber": Knob(
         "Kelvin-Helmholtz layer: We = rho_light dU^2 lambda / sigma", _weber, minimum=0.0,
         exclusive_minimum=True,
@@ -164,6 +217,10 @@ KNOBS: dict[str, Knob] = {
     "capillary_factor": _schema_knob("time", "capillary_factor", "capillary time-step factor"),
     "artificial_viscosity": _schema_knob(
         "physics", "artificial_viscosity", "Monaghan alpha (the cure of docs/numerics.md)"
+    ),
+    "regularisation": Knob(
+        "physics.hyperviscosity and physics.shifting.enabled: auto (the default) or none (the"
+        " paper's method)", _regularisation, choices=REGULARISATION_SETTINGS,
     ),
     "slice_corrections": Knob(
         "which 2D-slice correction is on (Eq. 14 curvature, Eq. 15 cylindrical_viscosity,"
