@@ -90,12 +90,12 @@ def test_viscous_channel_and_the_papers_method_get_neither(make_config):
     assert not models_of(paper, HyperViscosity) and not models_of(paper, ParticleShifting)
 
 
-@pytest.mark.parametrize("speed", [0.01, 1.0])
+@pytest.mark.parametrize("speed", [0.01, 3.0])
 def test_square_droplet_regularises_its_gas_only_when_it_is_fast(make_config, speed):
     """The square droplet's liquid (10 Pa s, c 1.67 m/s: c h / nu 4.2 at 40 across) is
     never selected, its gas (c h / nu 132) is; with random velocities of `speed` the gas's
-    particle Reynolds number u_max h / nu is 0.1 (below REYNOLDS_ON: its accelerations are
-    those of the paper's method, bit for bit) or 10 (the hyperviscosity acts on it). The
+    particle Reynolds number u_rms h / nu is 0.035 (below REYNOLDS_ON: its accelerations are
+    those of the paper's method, bit for bit) or 10.6 (the hyperviscosity acts on it). The
     liquid's are the paper's in both."""
     auto = simulation(make_config("square_droplet", "auto", scene={"particles_across": 40}))
     plain = simulation(
@@ -117,7 +117,8 @@ def test_square_droplet_regularises_its_gas_only_when_it_is_fast(make_config, sp
     a, b = auto.store, plain.store
     liquid = (a["kind"] == FLUID) & (a["phase"] == 0)
     gas = (a["kind"] == FLUID) & (a["phase"] == 1)
-    reynolds = auto._phase_speed[1] * auto.setup.dx / 0.01
+    u_rms = np.sqrt(np.mean(a["u"][gas] ** 2 + a["v"][gas] ** 2))
+    reynolds = u_rms * auto.setup.dx / 0.01
     assert np.array_equal(a["ax"][liquid], b["ax"][liquid])
     assert np.array_equal(a["ay"][liquid], b["ay"][liquid])
     changed = np.abs(a["ax"][gas] - b["ax"][gas]).max() / np.abs(b["ax"][gas]).max()

@@ -73,6 +73,7 @@ OUTPUT_NAMES = r"(checkpoint|snapshot|failure)_\d+\.h5|(snapshot|failure)\.xdmf|
     r"run_profile\.json|failure\.txt"
 )
 # The rank that owns a particle: only MPI runs have it, and it is never written out.
+NO_OWNER = np.zeros(0, dtype=np.int32)  # serial runs: every particle is the rank's own
 OWNER = FieldSpec("owner", "int32", state=True, doc="rank that owns the particle (MPI runs)")
 
 
@@ -205,7 +206,9 @@ class Simulation:
         self.t = 0.0
         self.step = 0
         self.u_max = 0.0
-        self._phase_speed = np.zeros(len(config["phases"]))  # max |u| per phase, each step
+        n_phases = len(config["phases"])
+        self._phase_speed = np.zeros(n_phases)  # max |u| per phase, each step
+        self._phase_sums = np.zeros(2 * n_phases)  # sum |u|^2 and count per phase
         self._ready = False
         self._snapshot_step = -1
         self._loop = _LapTimer(LOOP_WORK)
@@ -243,14 +246,18 @@ class Simulation:
 
     def _maxima(self, nu: float) -> tuple[float, float, float]:
         """(largest speed, largest acceleration, nu) over the ranks, the largest speed per
-        phase into _phase_speed, and the regularisation switched by it (one reduction)."""
-        s, speeds = self.store, self._phase_speed
+        phase into _phase_speed, and the regularisation switched by each phase's rms speed
+        (a maximum and a sum over the ranks)."""
+        s, speeds, sums = self.store, self._phase_speed, self._phase_sums
         u_max, a_max = max_speed_and_acceleration(
-            s["kind"], s["phase"], s["u"], s["v"], s["ax"], s["ay"], speeds
-        )
+            s["kind"], s["phase"], s["u"], s["v"], s["ax"], s["ay"], s.get("owner", NO_OWNER),
+            self.sync.rank, speeds, sums,
+        )  # fmt: skip
         u_max, a_max, nu, *over_ranks = self.sync.max(u_max, a_max, nu, *speeds)
         speeds[:] = over_ranks
-        self.stepper.regularise(speeds)
+        self.sync.sum_array(sums)
+        n = speeds.size
+        self.stepper.regularise(np.sqrt(sums[:n] / np.maximum(sums[n:], 1.0)))
         return u_max, a_max, nu
 
     def restore(self, path: str | Path) -> None:

@@ -34,11 +34,12 @@ import numpy as np
 from .phases import PhaseTable
 from .time_step import LATTICE_LAPLACIAN_RADIUS
 
-#: The particle Reynolds number U_max,p dx / nu_p from which a phase selected by the line
-#: is regularised, step by step: lambda = 3.84, the largest eigenvalue of -h^2 lap on the
-#: lattice, where the viscous decay of the particle-scale mode (rate nu lambda / dx^2) is as
-#: fast as the advection across a spacing (U / dx). Below it the viscosity smooths the
-#: particle scale faster than the flow disorders it.
+#: The particle Reynolds number U_p dx / nu_p (U_p the phase's rms speed: the largest is
+#: set by a few fast particles, e.g. the parasitic currents of an interface) from which a
+#: phase selected by the line is regularised, step by step: lambda = 3.84, the largest
+#: eigenvalue of -h^2 lap on the lattice, where the viscous decay of the particle-scale mode
+#: (rate nu lambda / dx^2) is as fast as the advection across a spacing (U / dx). Below it
+#: the viscosity smooths the particle scale faster than the flow disorders it.
 REYNOLDS_ON = LATTICE_LAPLACIAN_RADIUS
 
 #: The physics overlay that turns the regularisation off: the paper's Eq. 8a/8b alone.

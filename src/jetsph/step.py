@@ -259,8 +259,9 @@ class Stepper:
 
     def regularise(self, phase_speed: np.ndarray) -> None:
         """Switch the hyperviscosity and the shift of each phase on or off by its particle
-        Reynolds number phase_speed[p] h / nu_p (regularisation.particle_scale_is_inertial),
-        where the models ask for it; phase_speed the same on every rank."""
+        Reynolds number phase_speed[p] h / nu_p (regularisation.particle_scale_is_inertial;
+        phase_speed the rms speed of the phase, the same on every rank), where the models
+        ask for it."""
         if not any(self._switched):
             return
         on = particle_scale_is_inertial(phase_speed, self.h, self._nu)

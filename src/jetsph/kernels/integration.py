@@ -83,18 +83,26 @@ def kick(kind, u, v, ax, ay, dt):
 
 
 @njit(cache=True)
-def max_speed_and_acceleration(kind, phase, u, v, ax, ay, phase_speed):
+def max_speed_and_acceleration(kind, phase, u, v, ax, ay, owner, rank, phase_speed, phase_sums):
     """(max |u| over moving particles, max |a| over accelerated ones), for the time-step
-    limits; phase_speed[p] gets the max |u| over the moving particles tagged with phase p (a
-    moving wall counts for its fluid's), which scales the shift of that phase."""
+    limits; over the moving particles tagged with phase p (a moving wall counts for its
+    fluid's), phase_speed[p] gets their max |u|, which scales the shift of that phase, and
+    phase_sums[p], phase_sums[P + p] the sum of |u|^2 and the count of those the rank owns
+    (owner[i] == rank; owner empty: all), for their rms speed over the ranks."""
     u2 = 0.0
     a2 = 0.0
+    n_phases = phase_speed.shape[0]
     phase_speed[:] = 0.0
+    phase_sums[:] = 0.0
+    every = owner.shape[0] == 0
     for i in range(u.shape[0]):
         if moves(kind[i]):
             speed2 = u[i] * u[i] + v[i] * v[i]
             u2 = max(u2, speed2)
             phase_speed[phase[i]] = max(phase_speed[phase[i]], speed2)
+            if every or owner[i] == rank:
+                phase_sums[phase[i]] += speed2
+                phase_sums[n_phases + phase[i]] += 1.0
         if accelerates(kind[i]):
             a2 = max(a2, ax[i] * ax[i] + ay[i] * ay[i])
     phase_speed[:] = np.sqrt(phase_speed)
