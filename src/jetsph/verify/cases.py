@@ -183,9 +183,10 @@ CASES = {
         Case("kelvin_helmholtz_stable", "growth of the KH mode amplitude, sigma = 2 sigma_c",
              0.5, 32, (32, 64), (32,), mp.kelvin_helmholtz(2.0, 0.05, case_config)),
         # Ratio 1000 (issue 14): water-like liquid under gas at 30 m/s, lambda = 1 mm, the
-        # default of physics (no artificial viscosity); no quick rung (minutes at 32).
+        # default of physics (its regularisation, no artificial viscosity); the quick rung
+        # at 32 (4.2 %, 33 s here), the claimed one at 64 (7.0 %, 5.5 min).
         Case("kelvin_helmholtz_ratio1000", "relative error of the KH growth rate at density"
-             " ratio 1000, sigma = sigma_c / 2 (4211 1/s)", 0.15, 64, (32, 64), (),
+             " ratio 1000, sigma = sigma_c / 2 (4211 1/s)", 0.15, 64, (32, 64), (32,),
              mp.kelvin_helmholtz(0.5, mp.KH_RATIO1000_AMPLITUDE, case_config, ratio=1000)),
         Case("layer_at_rest", "largest crossing of the interface in dx over 20 000 steps",
              0.0, 40, (40,), (), mp.stratified_layer(mp.LAYER_STEPS, case_config)),
