@@ -26,23 +26,25 @@ gas:
 sound_speed_factor: 10.0
 background_factor: 2.0
 
-# Physics settings of every case beyond the scene's own (merged into its physics block).
-# The core's default formulation (no artificial viscosity) does not carry the atomizer's
-# gas: at demo scale its particle-scale noise in the cavity (+-30 m/s, +-30 kPa against a
-# dynamic pressure of 2 kPa) rarefied the co-flow's entry by 25 % at 217 us of case A.
-# Until issue 14's formulation lands, the gas gets Monaghan's artificial viscosity with
-# Balsara's switch (docs/numerics.md, "The atomizer"). The walls' density follows Eq. 6
-# (wall_pressure summation): with the extrapolated pressure the gas passing the end of the
-# one-spacing lip at 67 um is drawn into its end face (A stopped at 182 us, E at 450 us).
-# Between liquid and gas the paper's Eq. 10 (interface_viscosity eq10), as the paper: the
-# harmonic default couples L1 to air 5.9 x less (docs/numerics.md, "The viscosity of a pair
-# of two phases"); under alpha 0.2 case A at demo scale changed little with it.
-# Without the default's particle regularisation (hyperviscosity and shifting: auto), which
-# is measured on the issue's air cases but not yet on the atomizer: alpha 0.2 is what the
-# demo's numbers were measured with.
-physics: {artificial_viscosity: 0.2, artificial_viscosity_switch: balsara,
-          wall_pressure: summation, interface_viscosity: eq10, hyperviscosity: 0,
-          shifting: {enabled: false}}
+# Physics settings of every case beyond the scene's own (merged into its physics block):
+# the core's default formulation (no artificial viscosity; the per-phase regularisation
+# acts on the gas, hyperviscosity and shifting: auto) with three choices of the scene's
+# (docs/numerics.md, "The atomizer"):
+# - the acoustic Riemann solver's pressure dissipation in compression only, limited, on the
+#   reconstructed velocities (riemann_dissipation limited, riemann_reconstruction): without
+#   it case C at demo scale stopped at 951 us, a liquid particle torn off by the gas struck
+#   the jet's tip at 58 m/s (Mach 0.85 in the liquid) and compressed its neighbour by 20 %;
+#   A, B, D, E and E at 67 um ran to 1 ms without it. Until issue 14's regularisation the
+#   cases carried alpha 0.2 with Balsara's switch instead (4.4 x air's viscosity in the air
+#   Poiseuille start-up at 2 ms).
+# - the walls' density follows Eq. 6 (wall_pressure summation): with the extrapolated
+#   pressure the gas passing the end of the one-spacing lip at 67 um is drawn into its end
+#   face (A stopped at 182 us, E at 450 us).
+# - between liquid and gas the paper's Eq. 10 (interface_viscosity eq10), as the paper: the
+#   harmonic default couples L1 to air 5.9 x less (docs/numerics.md, "The viscosity of a
+#   pair of two phases").
+physics: {riemann_dissipation: limited, riemann_reconstruction: true,
+          wall_pressure: summation, interface_viscosity: eq10}
 
 # Particle-steps per second on one thread used for the cost estimate of `jetsph info`, per
 # particle of the layout (walls and buffers included, as the cost counts them): case E at
