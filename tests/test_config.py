@@ -110,7 +110,7 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "slice_corrections": {
             "curvature": {"enabled": False},
             "cylindrical_viscosity": {"enabled": False},
-            "radial_velocity": {"enabled": False},
+            "radial_velocity": {"enabled": False, "converging": False},
         },
     }
     assert config["time"] == {

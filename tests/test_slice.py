@@ -114,6 +114,29 @@ def test_radial_flux_is_not_restored_without_eq16(tmp_path):
     assert np.isfinite(with_eq16["path_error"]) and with_eq16["path_error"] < 1e-3
 
 
+def test_the_default_radial_velocity_correction_acts_only_away_from_the_axis(tmp_path):
+    """Eq. 16 by default (`converging: false`): a tracer moving away from the axis keeps
+    y v (decelerated as the paper's term does), one moving towards it keeps its velocity,
+    where the paper's term would accelerate it as y v = const, without bound on the axis
+    (what stopped the atomizer's cases C and E: a lone liquid particle focused onto it)."""
+    from jetsph.driver import Simulation
+    from jetsph.verify.slice import _tracers
+
+    setup, config = _tracers(4, True, tmp_path)
+    sim = Simulation(config, setup)
+    x0, y0, v0 = (setup.particles[k].copy() for k in ("x", "y", "v"))
+    sim.advance_to(config["time"]["end"])
+    order, first = np.argsort(sim.store["x"]), np.argsort(x0)
+    y, v = sim.store["y"][order], sim.store["v"][order]
+    y0, v0 = y0[first], v0[first]
+    away = y0 * v0 > 0
+    flux = np.max(np.abs(y[away] * v[away] / (y0[away] * v0[away]) - 1.0))
+    speed = np.max(np.abs(v[~away] / v0[~away] - 1.0))
+    print(f"\naway: change of y v {flux:.2e}; towards: change of v {speed:.2e}")
+    assert away.sum() == (~away).sum() == 4
+    assert flux < 2e-3 and speed < 1e-12
+
+
 def test_the_radial_velocity_correction_acts_on_the_phases_named(make_config):
     """Eq. 16 on the phases listed (the atomizer: the liquid only), a factor of 0 or 1 per
     phase in the force pass; all phases without a list; an unknown name is refused."""

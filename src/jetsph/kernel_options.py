@@ -41,6 +41,7 @@ class KernelOptions:
     cylindrical_viscosity: bool = False  # Eq. 15a, b
     slice_curvature: bool = False  # Eq. 14
     radial_velocity: bool = False  # Eq. 16
+    radial_converging: bool = False  # Eq. 16 also on motion towards the axis
     riemann: str = "none"  # pressure dissipation of the acoustic Riemann solver
     riemann_reconstruction: bool = False  # its states linearly reconstructed (all of grad u)
     wall_pressure: str = "extrapolated"  # or 'mirrored', 'summation' (kernels/walls.py)
@@ -67,6 +68,9 @@ class KernelOptions:
             cylindrical_viscosity=any(isinstance(m, CylindricalViscosity) for m in models),
             slice_curvature=any(isinstance(m, SliceCurvature) for m in models),
             radial_velocity=any(isinstance(m, RadialVelocityCorrection) for m in models),
+            radial_converging=any(
+                isinstance(m, RadialVelocityCorrection) and m.converging for m in models
+            ),
             riemann=eos[0].riemann if eos else "none",
             riemann_reconstruction=any(isinstance(m, RiemannReconstruction) for m in models),
             wall_pressure=walls[0].pressure if walls else "extrapolated",

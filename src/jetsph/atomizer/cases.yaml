@@ -28,23 +28,18 @@ background_factor: 2.0
 
 # Physics settings of every case beyond the scene's own (merged into its physics block):
 # the core's default formulation (no artificial viscosity; the per-phase regularisation
-# acts on the gas, hyperviscosity and shifting: auto) with three choices of the scene's
-# (docs/numerics.md, "The atomizer"):
-# - the acoustic Riemann solver's pressure dissipation in compression only, limited, on the
-#   reconstructed velocities (riemann_dissipation limited, riemann_reconstruction): without
-#   it case C at demo scale stopped at 951 us, a liquid particle torn off by the gas struck
-#   the jet's tip at 58 m/s (Mach 0.85 in the liquid) and compressed its neighbour by 20 %;
-#   A, B, D, E and E at 67 um ran to 1 ms without it. Until issue 14's regularisation the
-#   cases carried alpha 0.2 with Balsara's switch instead (4.4 x air's viscosity in the air
-#   Poiseuille start-up at 2 ms).
+# acts on the gas, hyperviscosity and shifting: auto; Eq. 16 only away from the axis) with
+# two choices of the scene's (docs/numerics.md, "The atomizer"):
 # - the walls' density follows Eq. 6 (wall_pressure summation): with the extrapolated
 #   pressure the gas passing the end of the one-spacing lip at 67 um is drawn into its end
 #   face (A stopped at 182 us, E at 450 us).
 # - between liquid and gas the paper's Eq. 10 (interface_viscosity eq10), as the paper: the
 #   harmonic default couples L1 to air 5.9 x less (docs/numerics.md, "The viscosity of a
 #   pair of two phases").
-physics: {riemann_dissipation: limited, riemann_reconstruction: true,
-          wall_pressure: summation, interface_viscosity: eq10}
+# Until 2026-12-24 the cases carried alpha 0.2 with Balsara's switch (4.4 x air's viscosity
+# in the air Poiseuille start-up at 2 ms), without which the paper's method stopped case A
+# at 217 us on the gas's particle noise.
+physics: {wall_pressure: summation, interface_viscosity: eq10}
 
 # Particle-steps per second on one thread used for the cost estimate of `jetsph info`, per
 # particle of the layout (walls and buffers included, as the cost counts them): case E at

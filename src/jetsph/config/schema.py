@@ -132,6 +132,15 @@ _SLICE_CORRECTIONS: dict[str, Any] = {
                     "uniqueItems": True,
                     "description": "names of the phases it acts on (absent: all phases)",
                 },
+                "converging": {
+                    "type": "boolean",
+                    "default": False,
+                    "description": "also where the particle moves towards the axis (v y < 0;"
+                    " the paper's Eq. 16 in both directions): there it accelerates the"
+                    " particle as y v = const, without bound on the axis, as the 2D slice has"
+                    " no 3D pressure to stop a converging flow; false: only where it moves"
+                    " away (v y > 0), where it decelerates it; see docs/numerics.md",
+                },
             },
         },
     },

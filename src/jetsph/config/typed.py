@@ -122,6 +122,7 @@ class Curvature:
 @dataclass(frozen=True)
 class RadialVelocity:
     enabled: bool
+    converging: bool = False
     phases: tuple[str, ...] | None = None
 
 

@@ -34,7 +34,8 @@ Corrections of a 2D slice of a round jet, axis y = 0, eps_y = 1 - exp(-y^2/h^2):
   Eq. 14      kappa~_a += eps_x eps_y sign(n_y y) / |y| in Eq. 8c, i.e.
               f_curv = -eps_x eps_y sigma_a sign(n_y y)/|y| grad C_a,
               eps_x = (1 - x/L_c)^0.2 on 0 < x < L_c, 1 for x <= 0, 0 for x >= L_c
-  Eq. 16      dv_a/dt += -eps_y v_a^2 / y_a   (U_r(y + dy) = U_y (1 - dy/y) along the path)
+  Eq. 16      dv_a/dt += -eps_y v_a^2 / y_a   (U_r(y + dy) = U_y (1 - dy/y) along the path),
+              by default only where v_a y_a > 0 (moving away from the axis; `converging`)
 The sign(n_y y) of Eq. 14 (n the outward normal of a's phase) makes it the azimuthal
 curvature of a's own phase: +1/|y| for the jet, -1/|y| for the gas around it, so that both
 sides of the interface push the same way, as the two sides of Eq. 8c do. It is taken at
@@ -193,10 +194,13 @@ def cylindrical_viscosity(mua, y, v, dudy, dvdy, inv_h):
 
 
 @njit(inline="always", cache=True)
-def radial_velocity(y, v, inv_h):
+def radial_velocity(y, v, inv_h, converging):
     """eps_y v_a^2 / y_a, which Eq. 16 subtracts from dv_a/dt (U_r(y + dy) = U_y (1 - dy/y)
-    along the path)."""
+    along the path); without `converging` 0 where a moves towards the axis (v y < 0), where
+    the term would accelerate it as y v = const, without bound on the axis."""
     ey, _ = eps_y_over_y(y, inv_h)
+    if not converging and v * y < 0.0:
+        return 0.0
     return ey * v * v
 
 
@@ -241,6 +245,7 @@ def make_force_pass(options: KernelOptions):
     cylindrical = options.cylindrical_viscosity
     slice_curvature = options.slice_curvature
     radial = options.radial_velocity
+    radial_converging = options.radial_converging
     dissipative = options.riemann != "none"
     limited = options.riemann == "limited"
     reconstruction = options.riemann_reconstruction
@@ -440,7 +445,9 @@ def make_force_pass(options: KernelOptions):
             ax[i] = fx / rhoa + gx
             ay[i] = fy / rhoa + gy
             if radial:
-                ay[i] -= radial_weight[phase[i]] * radial_velocity(y[i], v[i], inv_h)
+                ay[i] -= radial_weight[phase[i]] * radial_velocity(
+                    y[i], v[i], inv_h, radial_converging
+                )
             if transport:
                 tax[i] = -2.0 * p_tv * tgx / rhoa
                 tay[i] = -2.0 * p_tv * tgy / rhoa

@@ -383,10 +383,13 @@ class RadialVelocityCorrection(Model):
     """Radial-velocity correction of Eq. 16, U_r(y + dy) = U_y(y + dy) (1 - dy/y): along a
     particle path dv/dt = -eps_y v^2 / y, which keeps y v (the radial mass flux of an
     axisymmetric source flow) constant; eps_y of Eq. 14 guards the axis. `phases`: the
-    phase indices it acts on (None: all)."""
+    phase indices it acts on (None: all). `converging`: also on a particle moving towards
+    the axis (v y < 0), where y v = const accelerates it without bound (the paper's form);
+    False: only on one moving away, which it decelerates (docs/numerics.md, "The atomizer")."""
 
     stages: ClassVar[tuple[str, ...]] = ("forces",)
     phases: tuple[int, ...] | None = None
+    converging: bool = False
 
     def weights(self, n_phases: int) -> np.ndarray:
         """1 for each phase it acts on, else 0 (the force pass's factor per phase)."""

@@ -197,8 +197,9 @@ def slice_models(block: Mapping, interface: bool, names: Sequence[str]) -> list[
         models.append(CylindricalViscosity())
     radial = block["radial_velocity"]
     if radial["enabled"]:
+        converging = radial["converging"]
         if "phases" not in radial:
-            models.append(RadialVelocityCorrection())
+            models.append(RadialVelocityCorrection(converging=converging))
         else:
             unknown = sorted(set(radial["phases"]) - set(names))
             if unknown:
@@ -206,7 +207,8 @@ def slice_models(block: Mapping, interface: bool, names: Sequence[str]) -> list[
                     f"physics.slice_corrections.radial_velocity.phases: unknown phase(s)"
                     f" {unknown}; allowed: {list(names)}"
                 )
-            models.append(RadialVelocityCorrection(tuple(names.index(n) for n in radial["phases"])))
+            phases = tuple(names.index(n) for n in radial["phases"])
+            models.append(RadialVelocityCorrection(phases, converging))
     return models
 
 

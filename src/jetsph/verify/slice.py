@@ -154,10 +154,12 @@ def radial_flux(corrected: bool, case_config=None) -> Callable[[int, Path], dict
     of it), for 1 s; resolution = tracers per side. The error is the largest relative
     change of the radial mass flux per unit density and angle, y v, from y0 v0 (0 for
     axisymmetric continuity); also the largest error of y(t) against
-    sqrt(y0^2 + 2 y0 v0 t). `case_config` is unused (the tracers need no built-in scene)."""
+    sqrt(y0^2 + 2 y0 v0 t). Eq. 16 acts in both directions here (`converging`), as the
+    paper writes it: the default acts only away from the axis. `case_config` is unused (the
+    tracers need no built-in scene)."""
 
     def run(resolution: int, directory: Path) -> dict:
-        setup, config = _tracers(resolution, corrected, directory)
+        setup, config = _tracers(resolution, corrected, directory, converging=True)
         sim = Simulation(config, setup)
         y0, v0 = setup.particles["y"].copy(), setup.particles["v"].copy()
         t0 = time.perf_counter()
@@ -181,7 +183,9 @@ TRACER_H = 0.1  # m
 TRACER_END = 1.0  # s
 
 
-def _tracers(per_side: int, corrected: bool, directory: Path) -> tuple[SceneSetup, dict]:
+def _tracers(
+    per_side: int, corrected: bool, directory: Path, converging: bool = False
+) -> tuple[SceneSetup, dict]:
     """A periodic box with tracers at x = 4 h k; the k-th starts at y0 = +-(10 + 10 k /
     count) h, on both sides of the axis, moving away from it (even k, 1 m/s) or towards it
     (odd k, 0.2 m/s)."""
@@ -200,7 +204,7 @@ def _tracers(per_side: int, corrected: bool, directory: Path) -> tuple[SceneSetu
         "m": np.full(count, mass), "kind": np.full(count, FLUID, dtype=np.int8),
         "phase": np.zeros(count, dtype=np.int8),
     }  # fmt: skip
-    models = [TaitEOS(), *([RadialVelocityCorrection()] if corrected else [])]
+    models = [TaitEOS(), *([RadialVelocityCorrection(converging=converging)] if corrected else [])]
     config = copy.deepcopy(_TRACER_CONFIG)
     config["output"]["directory"] = str(directory)
     config = validate_config(config, scene_schemas())

@@ -13,8 +13,6 @@ phases:
 - {name: liquid, density: 1233.0, viscosity: 0.2, sound_speed: 20.786}
 - {name: gas, density: 1.2, viscosity: 1.8e-05, sound_speed: 666.286}
 physics:
-  riemann_dissipation: limited
-  riemann_reconstruction: true
   wall_pressure: summation
   interface_viscosity: eq10
   background_pressure: 10654.48
