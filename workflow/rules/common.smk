@@ -1,7 +1,6 @@
 """Config validation, the run table (what runs, from config only) and every path pattern."""
 
 import os
-import shutil
 import sys
 
 from snakemake.exceptions import WorkflowError
@@ -9,10 +8,10 @@ from snakemake.utils import validate
 
 validate(config, workflow.source_path("../../config/schema.yaml"))
 
-# The jobs call `jetsph` from PATH. Where the environment that runs Snakemake is not
-# activated (.venv/bin/snakemake), its bin directory goes first on the jobs' PATH.
-if shutil.which("jetsph") is None:
-    shell.prefix(f"set -euo pipefail; export PATH={os.path.dirname(sys.executable)}:$PATH; ")
+# The jobs call `jetsph` from PATH, with the bin directory of the environment that runs
+# Snakemake first on it: `.venv/bin/snakemake` runs its own package's jobs even where another
+# environment with a `jetsph` is activated (a demo once ran an older checkout's solver so).
+shell.prefix(f"set -euo pipefail; export PATH={os.path.dirname(sys.executable)}:$PATH; ")
 
 # Every path of the campaign, in one place. {campaign}, {case} and {resolution} are
 # wildcards; a run is one case at one resolution.
