@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 
 from jetsph.exact_solutions import two_layer_channel
+from jetsph.particles import fluid_mask
+from jetsph.scenes import SCENES, simulation
 from jetsph.verify import gas_liquid as gl
 from jetsph.verify.cases import CASES
 
@@ -91,7 +93,7 @@ def test_gas_over_liquid_config_and_rungs(tmp_path):
     assert gl.gas_over_liquid_steps(gl.CLAIMED_ACROSS) == 100_000
     assert gl.gas_over_liquid_steps(16) == gl.SCREEN_STEPS
     case = CASES["gas_over_liquid"]
-    assert case.claimed_from == 40 and 40 in case.ladder and 40 not in case.quick
+    assert case.claimed_from == 40 and 40 in case.ladder and case.quick == (16,)
     assert dict(case.also)["crossing_dx"] == 1.0
 
 
@@ -105,6 +107,31 @@ def test_gas_over_liquid_measure_starts_on_the_exact_profile(tmp_path):
     assert out["crossing_dx"] == 0.0
     assert out["mach"] < 0.01
     assert out["error"] == max(out["l2_liquid"], out["l2_air"])
+
+
+def test_air_next_to_the_liquid_stays_on_the_two_layer_profile(tmp_path):
+    """20 across, 1000 steps from the steady profile under the default (the air's
+    hyperviscosity on): the first row of air over the interface stays on its exact speed.
+    With the one-sided Laplacian, which read the air's shear at the interface as particle
+    noise, that row ran 12.7 % fast by step 1000 and 27 % by 4000 (the liquid under it
+    dragged 1.8 % fast), measured before the fix."""
+    config = gl.gas_over_liquid_config(20, tmp_path)
+    setup = SCENES["stratified_layer"].build(config)
+    p, info = setup.particles, setup.info
+    fluid = fluid_mask(p["kind"])
+    p["u"] = np.where(fluid, gl.two_layer_profile(p["y"], info, config), 0.0)
+    p["u_wall"] = np.where(p["y"] > info["height"], gl.LID, p["u_wall"])
+    config["time"]["max_steps"] = 1000
+    sim = simulation(config, setup)
+    sim.advance_to(math.inf, max_steps=1000)
+    s = sim.store
+    f = fluid_mask(s["kind"])
+    row = f & (s["y"] > info["interface"]) & (s["y"] < info["interface"] + setup.dx)
+    exact = gl.two_layer_profile(s["y"][row], info, config)
+    error = s["u"][row].mean() / exact.mean() - 1.0
+    print(f"\nfirst air row after 1000 steps: {s['u'][row].mean():.4f} against {exact.mean():.4f}"
+          f" m/s ({error:+.2%})")  # fmt: skip
+    assert abs(error) < 0.02
 
 
 def test_droplet_measure_reports_the_liquid_in_its_own_phase(tmp_path):

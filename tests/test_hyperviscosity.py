@@ -14,6 +14,7 @@ from jetsph.kernels.hyperviscosity import (
     lattice_laplacian_radius,
     wall_mirror_pass,
 )
+from jetsph.kernels.quintic import f_value
 from jetsph.particles import FLUID, WALL_NO_SLIP
 from jetsph.phases import PhaseTable
 from jetsph.scenes import scene_schemas, simulation
@@ -110,7 +111,8 @@ def test_laplacian_stays_within_a_phase():
 def test_laplacian_crosses_an_interface_of_one_viscosity():
     """Two phases of one viscosity group (the oscillating droplet's at density ratio 1): the
     Laplacian of a smooth wave across their interfaces is that of one phase, bit for bit;
-    with a group each, the rows next to the interfaces are off by the one-sided sum."""
+    with a group each, the rows within the support of the interfaces see a one-sided sum
+    (its linear part removed, its curvature part one-sided), the rows beyond it are exact."""
     i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
     phase = (j.ravel() >= N // 2).astype(np.int8)
     u = np.sin(2.0 * np.pi * j.ravel() / N)
@@ -118,9 +120,34 @@ def test_laplacian_crosses_an_interface_of_one_viscosity():
     (grouped, _), _ = lattice_laplacian([u, u], phase, group=(0, 0))
     (apart, _), _ = lattice_laplacian([u, u], phase, group=(0, 1))
     assert np.array_equal(grouped, one)
-    off = np.abs(apart - one).max() / np.abs(one).max()
+    near = np.minimum(j.ravel() % (N // 2), N // 2 - 1 - j.ravel() % (N // 2)) < 3
+    off = np.abs(apart - one)[near].max() / np.abs(one).max()
     print(f"\none-sided Laplacian at the interface: largest error {off:.2f} of max |lap u|")
-    assert off > 0.5
+    assert off > 0.1
+    assert np.array_equal(apart[~near], one[~near])
+
+
+def test_laplacian_of_a_two_layer_shear_is_zero_at_its_kink():
+    """The steady two-layer Couette profile, u = G_phase (y - y_i) with the shear jumping by
+    the viscosity ratio (here 300) at the interface y_i: no particle noise, so its
+    Laplacian within each phase is zero up to round-off on both sides, the rows next to
+    the interface included. The one-sided sum alone would read the shear as noise:
+    -G sum_b 2 V_b F_ab (y_b - y_a) over the upper half of a support, 0.93 G / h at the
+    first row (the hyperviscosity drove the air of `gas_over_liquid` 28 % fast there)."""
+    i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
+    phase = (j.ravel() >= N // 2).astype(np.int8)
+    y = j.ravel() + 0.5 - N // 2
+    shear = np.where(phase == 1, 3.0, 0.01)
+    u = shear * y
+    (lap_u, lap_v), _ = lattice_laplacian([u, u], phase)
+    band = np.abs(y) < 8  # away from the periodic images of the interface
+    one_sided = -(2.0 * np.array([f_value(np.hypot(a, b), 1.0) * b
+                                 for a in range(-2, 3) for b in range(1, 3)
+                                 if np.hypot(a, b) < 3.0])).sum()  # fmt: skip
+    print(f"\nlap u at the kink: largest {np.abs(lap_u[band]).max():.2e} (shear 3 / h);"
+          f" the one-sided sum alone {one_sided * 3.0:.2f}")  # fmt: skip
+    assert np.abs(lap_u[band]).max() < 1e-12 * 3.0
+    assert np.array_equal(lap_u, lap_v)
 
 
 def test_viscosity_groups_join_phases_of_one_viscosity():

@@ -16,6 +16,13 @@ is driven to 12 700 % of its profile in 4000 steps, within the phase 22 %, as wi
 hyperviscosity); across an interface of one viscosity the velocity is smooth, and a sum
 that stopped there would read its shear as noise (the oscillating droplet of density
 ratio 1).
+
+Between viscosity groups the sum stops at the interface, and a one-sided sum reads the
+velocity's own gradient there as noise: for a shear G, -G sum_b 2 V_b F_ab (y_b - y_a) =
+0.93 G / h at the first row, which drove the first air row of `gas_over_liquid` 28 % fast
+and its liquid 5.9 % off in 1e5 steps. So where another group cuts a particle's support
+its sum loses the part that a linear field gives it (`cut_support_correction`): the
+steady two-layer profile has no Laplacian on either side (tested), as on one phase.
 """
 
 from __future__ import annotations
@@ -31,6 +38,56 @@ from .cells import wrap_delta
 from .quintic import SUPPORT_RADIUS, f_value, w_value
 
 
+@njit(inline="always", cache=True)
+def cut_support_correction(
+    kind, phase, group, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x, period_y,
+    has_walls, i,
+):  # fmt: skip
+    """(l_f, l_g, scale) for a particle whose support another viscosity group cuts: its
+    Laplacian is (sum - l) * scale. l = grad f_a . M_a is what a linear field contributes to
+    the one-sided sum, M_a = 2 sum_b V_b F_ab r_ab over the neighbours that take part (0 on
+    a full support), grad f_a their renormalised gradient -B^-1 sum_b V_b (f_b - f_a) F_ab
+    r_ab with B = sum_b V_b F_ab r_ab (x) r_ab (exact for a linear field); scale =
+    -2 / tr B (1 on a full support, about 2 on half of one) gives the remaining sum the
+    weight of a full support on particle noise. (0, 0, 1) where B is near singular (a
+    particle almost alone in its group: no linear part to tell from noise)."""
+    mx = 0.0
+    my = 0.0
+    bxx = 0.0
+    bxy = 0.0
+    byy = 0.0
+    gfx = 0.0
+    gfy = 0.0
+    ggx = 0.0
+    ggy = 0.0
+    for j in range(nbr_count[i]):
+        k = nbr[i, j]
+        fluid = has_fluid_state(kind[k])
+        takes_part = (fluid & (group[phase[k]] == group[phase[i]])) | (
+            (not fluid) & has_walls & exerts_shear(kind[k])
+        )
+        dx = wrap_delta(x[i] - x[k], period_x)
+        dy = wrap_delta(y[i] - y[k], period_y)
+        vf = vol[k] * takes_part * f_value((dx * dx + dy * dy) ** 0.5, inv_h)
+        mx += 2.0 * vf * dx
+        my += 2.0 * vf * dy
+        bxx += vf * dx * dx
+        bxy += vf * dx * dy
+        byy += vf * dy * dy
+        df = f[k] - f[i]
+        dg = g[k] - g[i]
+        gfx += vf * df * dx
+        gfy += vf * df * dy
+        ggx += vf * dg * dx
+        ggy += vf * dg * dy
+    det = bxx * byy - bxy * bxy
+    if det <= 0.1 * 0.25 * (bxx + byy) ** 2:
+        return 0.0, 0.0, 1.0
+    # grad f . M = -(B^-1 sum) . M = sum . (-B^-1 M), B symmetric
+    ix, iy = -(byy * mx - bxy * my) / det, -(bxx * my - bxy * mx) / det
+    return gfx * ix + gfy * iy, ggx * ix + ggy * iy, -2.0 / (bxx + byy)
+
+
 @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
 def laplacian_pass(
     kind, phase, group, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x, period_y, has_walls,
@@ -38,24 +95,34 @@ def laplacian_pass(
 ):  # fmt: skip
     """lap(f), lap(g) of every particle with a fluid state (Eq. 6) into lap_f, lap_g, over
     the neighbours whose phase is in its phase's viscosity group (group[phase]); no-slip
-    walls take part with their f, g (with has_walls), other particles not."""
+    walls take part with their f, g (with has_walls), other particles not. Where another
+    group's fluid cuts the support, `cut_support_correction` removes the sum's linear part
+    and restores its weight (a support cut only by walls or a free surface is left as is)."""
     for i in prange(x.shape[0]):
         if not has_fluid_state(kind[i]):
             continue
         sf = 0.0
         sg = 0.0
+        cut = False
         for j in range(nbr_count[i]):
             k = nbr[i, j]
             # bitwise, not branches: the loop stays vectorised (measured: 1.5 x faster)
             fluid = has_fluid_state(kind[k])
-            takes_part = (fluid & (group[phase[k]] == group[phase[i]])) | (
-                (not fluid) & has_walls & exerts_shear(kind[k])
-            )
+            same = group[phase[k]] == group[phase[i]]
+            takes_part = (fluid & same) | ((not fluid) & has_walls & exerts_shear(kind[k]))
+            cut |= fluid & (not same)
             dx = wrap_delta(x[i] - x[k], period_x)
             dy = wrap_delta(y[i] - y[k], period_y)
             m = 2.0 * vol[k] * takes_part * f_value((dx * dx + dy * dy) ** 0.5, inv_h)
             sf += m * (f[i] - f[k])
             sg += m * (g[i] - g[k])
+        if cut:
+            lf, lg, scale = cut_support_correction(
+                kind, phase, group, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x,
+                period_y, has_walls, i,
+            )  # fmt: skip
+            sf = (sf - lf) * scale
+            sg = (sg - lg) * scale
         lap_f[i] = sf
         lap_g[i] = sg
 

@@ -247,10 +247,10 @@ CASES = {
         Case("droplet_in_stream_own_range", "same with the liquid's sound speed 10 x 58 m/s",
              gl.DENSITY_TOLERANCE, 96, (96,), (), gl.droplet_in_stream("own_range")),
         # Two-layer channel, lid at 58 m/s: resolution = particles across both layers; 1e5
-        # steps at 40 across (the claim), 4000 below (the screen).
+        # steps at 40 across (the claim), 4000 below (the screen, the quick rung).
         Case("gas_over_liquid", "max relative L2 error of u(y) in either layer against the"
              " steady two-layer profile; interface crossing <= 1 dx beside",
-             0.03, gl.CLAIMED_ACROSS, (16, gl.CLAIMED_ACROSS), (), gl.gas_over_liquid(),
+             0.03, gl.CLAIMED_ACROSS, (16, gl.CLAIMED_ACROSS), (16,), gl.gas_over_liquid(),
              (("crossing_dx", 1.0),)),
         # Open boundaries: a plane channel with a parabolic inflow and an outflow at fixed
         # pressure; the four errors of verify/open_channel.py over their tolerances.
