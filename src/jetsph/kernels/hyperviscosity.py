@@ -48,9 +48,10 @@ def cut_support_correction(
     the one-sided sum, M_a = 2 sum_b V_b F_ab r_ab over the neighbours that take part (0 on
     a full support), grad f_a their renormalised gradient -B^-1 sum_b V_b (f_b - f_a) F_ab
     r_ab with B = sum_b V_b F_ab r_ab (x) r_ab (exact for a linear field); scale =
-    -2 / tr B (1 on a full support, about 2 on half of one) gives the remaining sum the
-    weight of a full support on particle noise. (0, 0, 1) where B is near singular (a
-    particle almost alone in its group: no linear part to tell from noise)."""
+    min(-2 / tr B, 2) (1 on a full support, about 2 on half of one) gives the remaining
+    sum the weight of a full support on particle noise, up to that of half a support.
+    (0, 0, 1) where B is near singular (a particle almost alone in its group: no linear
+    part to tell from noise)."""
     mx = 0.0
     my = 0.0
     bxx = 0.0
@@ -85,7 +86,9 @@ def cut_support_correction(
         return 0.0, 0.0, 1.0
     # grad f . M = -(B^-1 sum) . M = sum . (-B^-1 M), B symmetric
     ix, iy = -(byy * mx - bxy * my) / det, -(bxx * my - bxy * mx) / det
-    return gfx * ix + gfy * iy, ggx * ix + ggy * iy, -2.0 / (bxx + byy)
+    # at most a half support's weight: a particle with fewer of its own neighbours would
+    # have its noise damped (and the time step's hyperviscous limit exceeded) many-fold
+    return gfx * ix + gfy * iy, ggx * ix + ggy * iy, min(-2.0 / (bxx + byy), 2.0)
 
 
 @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
