@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from jetsph.config import ConfigError, validate_config
+from jetsph.exact_solutions import relative_l2
 from jetsph.kernels.hyperviscosity import (
     laplacian_pass,
     lattice_laplacian_radius,
@@ -20,6 +21,7 @@ from jetsph.phases import PhaseTable
 from jetsph.scenes import scene_schemas, simulation
 from jetsph.time_step import LATTICE_LAPLACIAN_RADIUS, TimeStepControl, hyperviscous_nu
 from jetsph.verify import air
+from jetsph.verify.cases import MORRIS_TIMES, case_config
 from test_conservation import momentum_imbalance, perturb
 
 N = 32  # lattice points per period
@@ -161,11 +163,12 @@ def test_viscosity_groups_join_phases_of_one_viscosity():
     assert table.viscosity_groups().tolist() == [0, 0, 2]
 
 
-def test_no_slip_wall_carries_minus_the_fluids_laplacian():
-    """A wall particle's lap is minus the Shepard average of its fluid neighbours' (the
-    mirror of the fluid's velocity, Adami et al. 2012): for a fluid lap of 2 and -3 the
-    wall's is -2 and 3 whatever the weights (to round-off); a wall with no fluid neighbour
-    gets 0."""
+@pytest.mark.parametrize("parity", [1.0, -1.0])
+def test_no_slip_wall_continues_or_mirrors_the_fluids_laplacian(parity):
+    """A wall particle's Laplacian is parity times the Shepard average of its fluid
+    neighbours' (continued for lap u, mirrored for lap lap u): for a fluid value of 2 and
+    -3 the wall's is 2 parity and -3 parity whatever the weights (to round-off); a wall
+    with no fluid neighbour gets 0."""
     x = np.array([0.0, 0.5, 1.2, 0.3, 10.0])
     y = np.array([0.0, 0.9, 1.1, -0.8, 10.0])
     kind = np.array([WALL_NO_SLIP, FLUID, FLUID, WALL_NO_SLIP, WALL_NO_SLIP], dtype=np.int8)
@@ -173,9 +176,31 @@ def test_no_slip_wall_carries_minus_the_fluids_laplacian():
     nbr_count = np.array([3, 3, 3, 3, 0], dtype=np.int64)
     lf = np.array([7.0, 2.0, 2.0, 7.0, 7.0])
     lg = np.array([7.0, -3.0, -3.0, 7.0, 7.0])
-    wall_mirror_pass(kind, x, y, nbr, nbr_count, 1.0, 0.0, 0.0, lf, lg)
-    assert lf == pytest.approx([-2.0, 2.0, 2.0, -2.0, 0.0], abs=1e-14)
-    assert lg == pytest.approx([3.0, -3.0, -3.0, 3.0, 0.0], abs=1e-14)
+    wall_mirror_pass(kind, x, y, nbr, nbr_count, 1.0, 0.0, 0.0, parity, lf, lg)
+    assert lf == pytest.approx([2 * parity, 2.0, 2.0, 2 * parity, 0.0], abs=1e-14)
+    assert lg == pytest.approx([-3 * parity, -3.0, -3.0, -3 * parity, 0.0], abs=1e-14)
+
+
+def test_hyperviscosity_leaves_a_poiseuille_start_up_as_accurate_as_without_it(tmp_path):
+    """The water Poiseuille start-up at 20 across (Morris et al. 1997) at its first time,
+    t = 0.0225 s, where the layers at the walls are thinnest: with the hyperviscosity
+    switched on (C = 2) its relative L2 error against the series solution is no larger
+    than without it (measured 0.48 % against 0.94 %). With the first Laplacian mirrored at
+    the walls like the velocity, lap u = 0 there against nu lap u = -g of the exact
+    profile, the hyperviscosity gave 1.79 %."""
+    errors = {}
+    for c in (0.0, 2.0):
+        config = case_config("poiseuille", 20, tmp_path / str(c))
+        config["physics"]["hyperviscosity"] = c
+        sim = simulation(config)
+        sim.advance_to(MORRIS_TIMES[0])
+        s, f = sim.store, sim.fluid
+        exact = sim.setup.exact(s["x"][f], s["y"][f], sim.t)
+        errors[c] = relative_l2(s["u"][f], exact)
+        assert sim.stepper.hyper_h4.any() == (c > 0)
+    print(f"\nPoiseuille at t = {MORRIS_TIMES[0]} s: L2 {errors[2.0]:.3%} with the"
+          f" hyperviscosity, {errors[0.0]:.3%} without")  # fmt: skip
+    assert errors[2.0] <= errors[0.0]
 
 
 def test_hyperviscosity_conserves_momentum(tmp_path):

@@ -275,12 +275,13 @@ class Stepper:
             return
         # The second Laplacian reads the neighbours' first: halo copies refreshed between
         # (the stage's own sync point refreshes the second).
-        self._laplacian(("u", "v"), ("lap_u", "lap_v"))
+        self._laplacian(("u", "v"), ("lap_u", "lap_v"), parity=1.0)
         self.sync.exchange(self.store, ("lap_u", "lap_v"))
-        self._laplacian(("lap_u", "lap_v"), ("bilap_u", "bilap_v"))
+        self._laplacian(("lap_u", "lap_v"), ("bilap_u", "bilap_v"), parity=-1.0)
 
-    def _laplacian(self, source: tuple[str, str], target: tuple[str, str]) -> None:
-        """lap of the fields `source` into `target`, the no-slip walls' by their mirror."""
+    def _laplacian(self, source: tuple[str, str], target: tuple[str, str], parity: float) -> None:
+        """lap of the fields `source` into `target`, the no-slip walls' the fluid's
+        continued (parity 1) or mirrored (-1): kernels/hyperviscosity.py."""
         s, ns = self.store, self.search
         walls = self.options.has_walls
         cells = (ns.nbr, ns.nbr_count, self.inv_h, ns.period_x, ns.period_y)
@@ -291,7 +292,7 @@ class Stepper:
         )  # fmt: skip
         if walls:  # a wall's mirror reads its fluid neighbours' fresh values
             self.sync.exchange(s, target)
-            wall_mirror_pass(s["kind"], s["x"], s["y"], *cells, f, g)
+            wall_mirror_pass(s["kind"], s["x"], s["y"], *cells, parity, f, g)
 
     def _forces(self, t: float) -> None:
         s, ns, ph, e = self.store, self.search, self.phases, self._empty

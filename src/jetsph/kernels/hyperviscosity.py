@@ -4,10 +4,19 @@ The force pass adds C h^4 mu_ab times the Laplacian of B = lap(lap(u)), so that 
 term is C h^4 mu lap^3 u: the same Morris, Fox & Zhu (1997) Laplacian as the viscous term,
 applied three times. Here are its first two applications,
   lap(f)_a = 2 sum_b V_b F_ab (f_a - f_b)   over neighbours of a's phase and no-slip walls,
-and the walls' values between them: a no-slip wall carries the mirror of the fluid's
-velocity (Adami et al. 2012, u_w = 2 u_wall - <u>), so its Laplacians are the mirror's too,
-minus the Shepard average of the fluid's: lap(f)_w = -sum_f W_wf lap(f)_f / sum_f W_wf (a
-rigid wall's own velocity has no Laplacian). Within a viscosity group only (phases of one
+and the walls' values between them. A no-slip wall carries the mirror of the fluid's
+velocity (Adami et al. 2012, u_w = 2 u_wall - <u>); its Laplacians continue the fluid's,
+with <f>_w = sum_f W_wf f_f / sum_f W_wf the Shepard average of its fluid neighbours':
+  lap(u)_w = +<lap(u)>_w,   lap(lap(u))_w = -<lap(lap(u))>_w.
+At a wall at rest the momentum equation gives nu lap(u) = grad p / rho - g, not zero where
+a pressure gradient or a body force drives the flow along it (a channel, the nozzle's gas
+annulus), and constant in time where that forcing is, so that lap(lap(u)) = 0 there: the
+even continuation of lap(u) and the mirror of lap(lap(u)) hold in every steady
+unidirectional flow (lap(u) constant across a Poiseuille profile). Mirroring lap(u) too, as
+the velocity, would set it to zero at the wall: its jump there made the hyperviscous
+force at the first rows of a steady Poiseuille profile several times the viscous one at
+any resolution, and the air Poiseuille start-up at 0.5 ms had nu_fit 1.22 x air's (0.99 x
+with the continuation; docs/numerics.md). Within a viscosity group only (phases of one
 viscosity: PhaseTable.viscosity_groups), as the force pass's last Laplacian: the velocity
 of two phases of different viscosities meets with a kink (mu u' continuous, u' jumping by
 their viscosity ratio), which across the interface would count as particle noise (measured
@@ -131,9 +140,12 @@ def laplacian_pass(
 
 
 @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
-def wall_mirror_pass(kind, x, y, nbr, nbr_count, inv_h, period_x, period_y, lap_f, lap_g):
-    """lap_f, lap_g of each no-slip wall particle: minus the Shepard average of its fluid
-    neighbours' (0 where it has none)."""
+def wall_mirror_pass(
+    kind, x, y, nbr, nbr_count, inv_h, period_x, period_y, parity, lap_f, lap_g
+):  # fmt: skip
+    """lap_f, lap_g of each no-slip wall particle: `parity` (+1: continued, the first
+    Laplacian; -1: mirrored, the second) times the Shepard average of its fluid neighbours'
+    (0 where it has none)."""
     inv_h2 = inv_h * inv_h
     for i in prange(x.shape[0]):
         if has_fluid_state(kind[i]) or not exerts_shear(kind[i]):
@@ -151,8 +163,8 @@ def wall_mirror_pass(kind, x, y, nbr, nbr_count, inv_h, period_x, period_y, lap_
             sf += w * lap_f[k]
             sg += w * lap_g[k]
             ws += w
-        lap_f[i] = -sf / ws if ws > 0.0 else 0.0
-        lap_g[i] = -sg / ws if ws > 0.0 else 0.0
+        lap_f[i] = parity * sf / ws if ws > 0.0 else 0.0
+        lap_g[i] = parity * sg / ws if ws > 0.0 else 0.0
 
 
 @cache
