@@ -52,7 +52,8 @@ def _gradient(store, search, dx, phases, cylindrical=False):
         s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["vol"], search.nbr,
         search.nbr_count, 1.0 / dx, search.period_x, search.period_y, phases.is_cross,
         phases.mu, phases.mu0, phases.mu_inf, phases.tau, phases.m, True, cylindrical, False,
-        s["shear_rate"], s["mu"], np.zeros(0), s["dudy"], np.zeros(0), s["dvdy"],
+        s["shear_rate"], s["mu"], np.zeros(0), s["dudy"], np.zeros(0), s["dvdy"], False,
+        np.zeros(1, dtype=np.int64), False, np.zeros(0), np.zeros(0),
     )  # fmt: skip
 
 

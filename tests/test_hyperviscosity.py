@@ -16,6 +16,7 @@ from jetsph.kernels.hyperviscosity import (
     wall_mirror_pass,
 )
 from jetsph.kernels.quintic import f_value
+from jetsph.kernels.rheology import velocity_gradient_pass
 from jetsph.particles import FLUID, WALL_NO_SLIP
 from jetsph.phases import PhaseTable
 from jetsph.scenes import scene_schemas, simulation
@@ -150,6 +151,45 @@ def test_laplacian_of_a_two_layer_shear_is_zero_at_its_kink():
           f" the one-sided sum alone {one_sided * 3.0:.2f}")  # fmt: skip
     assert np.abs(lap_u[band]).max() < 1e-12 * 3.0
     assert np.array_equal(lap_u, lap_v)
+
+
+def test_velocity_gradient_pass_gives_the_first_laplacian_of_laplacian_pass():
+    """The first Laplacian fused into the velocity-gradient pass (one loop over the
+    neighbours) equals laplacian_pass's to round-off on a disordered cloud of two viscosity
+    groups (so the cut support's correction acts) beside a no-slip wall."""
+    rng = np.random.default_rng(5)
+    i, j = np.meshgrid(np.arange(16), np.arange(16), indexing="ij")
+    x = i.ravel() + 0.2 * rng.standard_normal(i.size)
+    y = j.ravel() - 3.0 + 0.2 * rng.standard_normal(i.size)
+    kind = np.where(y < 0.0, WALL_NO_SLIP, FLUID).astype(np.int8)
+    phase = (y > 6.0).astype(np.int8)
+    u, v = rng.standard_normal(x.size), rng.standard_normal(x.size)
+    vol = 1.0 + 0.1 * rng.random(x.size)
+    r = np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :])
+    inside = (r < 3.0) & (r > 0.0)
+    nbr_count = inside.sum(axis=1).astype(np.int64)
+    nbr = np.zeros((x.size, nbr_count.max()), dtype=np.int64)
+    for a in range(x.size):
+        nbr[a, : nbr_count[a]] = np.flatnonzero(inside[a])
+    group = np.array([0, 1], dtype=np.int64)
+    alone = [np.zeros(x.size), np.zeros(x.size)]
+    laplacian_pass(
+        kind, phase, group, x, y, u, v, vol, nbr, nbr_count, 1.0, 0.0, 0.0, True, *alone
+    )  # fmt: skip
+    fused = [np.zeros(x.size), np.zeros(x.size)]
+    n, e = x.size, np.zeros(0)
+    table = np.ones(2)
+    velocity_gradient_pass(
+        kind, phase, x, y, u, v, vol, nbr, nbr_count, 1.0, 0.0, 0.0, np.zeros(2, np.bool_),
+        table, table, table, table, table, False, True, False, e, e, e, np.zeros(n), e,
+        np.zeros(n), True, group, True, *fused,
+    )  # fmt: skip
+    fluid = kind == FLUID
+    scale = np.abs(alone[0][fluid]).max()
+    off = max(np.abs(fused[k] - alone[k])[fluid].max() for k in (0, 1)) / scale
+    print(f"\nfused against alone: largest difference {off:.1e} of max |lap u|")
+    assert off < 1e-12
+    assert np.abs(alone[0][fluid]).min() > 0.0  # every fluid particle has a Laplacian
 
 
 def test_viscosity_groups_join_phases_of_one_viscosity():

@@ -85,7 +85,8 @@ HALO_FIELDS = {
     "density": ("rho", "p", "vol", "drho"),
     "buffers": ("rho", "p", "vol", "u", "v"),
     "walls": ("rho", "p", "vol", "u", "v"),
-    "velocity_gradient": ("shear_rate", "mu", "dudx", "dudy", "dvdx", "dvdy"),
+    # lap_u, lap_v: the hyperviscosity's first Laplacian, computed there when both run
+    "velocity_gradient": ("shear_rate", "mu", "dudx", "dudy", "dvdx", "dvdy", "lap_u", "lap_v"),
     "interface": ("cx", "cy", "nx", "ny"),
     "curvature": ("kappa",),
     "hyperviscosity": ("lap_u", "lap_v", "bilap_u", "bilap_v"),
@@ -172,6 +173,9 @@ class Stepper:
             for name in STAGE_ORDER
             if name in asked or name in ALWAYS
         ]
+        # The hyperviscosity's first Laplacian rides in the velocity-gradient pass when the
+        # scene has both: the two read the same neighbours (one loop saved per step).
+        self._fused_laplacian = {"velocity_gradient", "hyperviscosity"} <= asked
         self.kick_seconds = 0.0
 
     def _halo_fields(self, name: str) -> tuple[str, ...]:
@@ -239,7 +243,8 @@ class Stepper:
             ph.mu_inf, ph.tau, ph.m, self.options.cross, self.options.cylindrical_viscosity,
             self.options.riemann_reconstruction or self.options.balsara,
             s.get("shear_rate", e), s.get("mu", e), s.get("dudx", e), s.get("dudy", e),
-            s.get("dvdx", e), s.get("dvdy", e),
+            s.get("dvdx", e), s.get("dvdy", e), self._fused_laplacian and self.hyper_h4.any(),
+            self.viscosity_group, self.options.has_walls, s.get("lap_u", e), s.get("lap_v", e),
         )  # fmt: skip
 
     def _interface(self, t: float) -> None:
@@ -274,25 +279,35 @@ class Stepper:
         if not self.hyper_h4.any():  # switched off in every phase: the force pass adds 0
             return
         # The second Laplacian reads the neighbours' first: halo copies refreshed between
-        # (the stage's own sync point refreshes the second).
-        self._laplacian(("u", "v"), ("lap_u", "lap_v"), parity=1.0)
-        self.sync.exchange(self.store, ("lap_u", "lap_v"))
-        self._laplacian(("lap_u", "lap_v"), ("bilap_u", "bilap_v"), parity=-1.0)
+        # (the stage's own sync point refreshes the second). The first is the
+        # velocity-gradient stage's where that stage runs (its sync point refreshed it).
+        first = ("lap_u", "lap_v")
+        if not self._fused_laplacian:
+            self._laplacian(("u", "v"), first)
+        self._wall_laplacian(first, parity=1.0)
+        self.sync.exchange(self.store, first)
+        self._laplacian(first, ("bilap_u", "bilap_v"))
+        self._wall_laplacian(("bilap_u", "bilap_v"), parity=-1.0)
 
-    def _laplacian(self, source: tuple[str, str], target: tuple[str, str], parity: float) -> None:
-        """lap of the fields `source` into `target`, the no-slip walls' the fluid's
-        continued (parity 1) or mirrored (-1): kernels/hyperviscosity.py."""
+    def _laplacian(self, source: tuple[str, str], target: tuple[str, str]) -> None:
+        """lap of the fields `source` into `target` (kernels/hyperviscosity.py)."""
         s, ns = self.store, self.search
-        walls = self.options.has_walls
-        cells = (ns.nbr, ns.nbr_count, self.inv_h, ns.period_x, ns.period_y)
-        f, g = (s[name] for name in target)
         laplacian_pass(
             s["kind"], s["phase"], self.viscosity_group, s["x"], s["y"], s[source[0]],
-            s[source[1]], s["vol"], *cells, walls, f, g,
+            s[source[1]], s["vol"], ns.nbr, ns.nbr_count, self.inv_h, ns.period_x,
+            ns.period_y, self.options.has_walls, *(s[name] for name in target),
         )  # fmt: skip
-        if walls:  # a wall's mirror reads its fluid neighbours' fresh values
-            self.sync.exchange(s, target)
-            wall_mirror_pass(s["kind"], s["x"], s["y"], *cells, parity, f, g)
+
+    def _wall_laplacian(self, target: tuple[str, str], parity: float) -> None:
+        """The no-slip walls' `target`: the fluid's continued (parity 1) or mirrored (-1)."""
+        if not self.options.has_walls:
+            return
+        s, ns = self.store, self.search
+        self.sync.exchange(s, target)  # a wall's value reads its fluid neighbours' fresh ones
+        wall_mirror_pass(
+            s["kind"], s["x"], s["y"], ns.nbr, ns.nbr_count, self.inv_h, ns.period_x,
+            ns.period_y, parity, *(s[name] for name in target),
+        )  # fmt: skip
 
     def _forces(self, t: float) -> None:
         s, ns, ph, e = self.store, self.search, self.phases, self._empty

@@ -24,6 +24,7 @@ from numba import njit, prange
 from . import FASTMATH
 from .capabilities import exerts_shear, has_fluid_state
 from .cells import wrap_delta
+from .hyperviscosity import cut_support_correction
 from .quintic import f_value
 from .surface_tension import CONDITION  # det M / tr(M)^2 below which M is not inverted
 
@@ -40,11 +41,16 @@ def velocity_gradient_pass(
     kind, phase, x, y, u, v, vol, nbr, nbr_count, inv_h, period_x, period_y,
     is_cross, mu_phase, mu0, mu_inf, tau, m, cross, cylindrical, full,
     shear_rate, mu, dudx, dudy, dvdx, dvdy,
+    laplacian, group, has_walls, lap_u, lap_v,
 ):  # fmt: skip
     """Per fluid particle: the corrected velocity gradient; with `cross`, the shear rate and
     viscosity (Cross phases, Eq. 1; other phases their constant mu, without any gradient);
     with `cylindrical`, du/dy and dv/dy for the cylindrical Laplacian (Eq. 15); with `full`
     all four components (for the reconstruction of the Riemann dissipation, forces.py).
+    With `laplacian`, also the hyperviscosity's first Laplacian of (u, v) into lap_u, lap_v,
+    as hyperviscosity.laplacian_pass computes it (over the viscosity group[phase] and, with
+    has_walls, the no-slip walls): one loop over the neighbours instead of two (measured in
+    docs/performance.md).
 
     Over the particle's own phase and the no-slip walls: across an interface the velocity
     is continuous but its gradient jumps by the viscosity ratio, and a sum over both phases
@@ -59,7 +65,7 @@ def velocity_gradient_pass(
         if cross:
             mu[i] = mu_phase[ph]
             shear_rate[i] = 0.0
-        if not need:
+        if not (need or laplacian):
             continue
         # G = sum V F (u_b - u_a) r_ba^T and M = sum V F r_ba r_ba^T (grad W_ab = -F r_ba).
         mxx = 0.0
@@ -75,16 +81,28 @@ def velocity_gradient_pass(
         ya = y[i]
         ua = u[i]
         va = v[i]
+        sf = 0.0
+        sg = 0.0
+        cut = False
         for j in range(nbr_count[i]):
             k = nbr[i, j]
             # a weight, not a branch: the loop stays vectorised (measured: with the branch
             # the pass took 2.1 x as long)
-            takes_part = exerts_shear(kind[k]) & ((not has_fluid_state(kind[k])) | (phase[k] == ph))
+            fluid = has_fluid_state(kind[k])
+            takes_part = exerts_shear(kind[k]) & ((not fluid) | (phase[k] == ph))
             dx = wrap_delta(xa - x[k], period_x)
             dy = wrap_delta(ya - y[k], period_y)
-            w = takes_part * vol[k] * f_value((dx * dx + dy * dy) ** 0.5, inv_h)
+            vf = vol[k] * f_value((dx * dx + dy * dy) ** 0.5, inv_h)
+            w = takes_part * vf
             du = u[k] - ua
             dv = v[k] - va
+            if laplacian:  # the same for every particle: hoisted out of the loop
+                same = group[phase[k]] == group[ph]
+                lap_part = (fluid & same) | ((not fluid) & has_walls & exerts_shear(kind[k]))
+                cut |= fluid & (not same)
+                ml = 2.0 * vf * lap_part
+                sf += ml * (ua - u[k])
+                sg += ml * (va - v[k])
             # grad W_ab = F r_ab with r_ab = r_a - r_b = (dx, dy)
             gxx += w * du * dx
             gxy += w * du * dy
@@ -93,6 +111,18 @@ def velocity_gradient_pass(
             mxx -= w * dx * dx
             mxy -= w * dx * dy
             myy -= w * dy * dy
+        if laplacian:
+            if cut:
+                lf, lg, scale = cut_support_correction(
+                    kind, phase, group, x, y, u, v, vol, nbr, nbr_count, inv_h, period_x,
+                    period_y, has_walls, i,
+                )  # fmt: skip
+                sf = (sf - lf) * scale
+                sg = (sg - lg) * scale
+            lap_u[i] = sf
+            lap_v[i] = sg
+        if not need:
+            continue
         # U = G M^-1 (U_ij = du_i/dx_j), with M symmetric; plain Eq. 13 where M is singular.
         trace = mxx + myy
         det = mxx * myy - mxy * mxy
