@@ -100,6 +100,23 @@ def cut_support_correction(
     return gfx * ix + gfy * iy, ggx * ix + ggy * iy, min(-2.0 / (bxx + byy), 2.0)
 
 
+@njit(inline="always", cache=True)
+def finish_laplacian(
+    sf, sg, cut, kind, phase, group, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x,
+    period_y, has_walls, i,
+):  # fmt: skip
+    """The Laplacian of particle i from its sums (sf, sg) over its group and no-slip walls:
+    as they are, or where another group's fluid cuts the support (`cut`) corrected by
+    `cut_support_correction`."""
+    if not cut:
+        return sf, sg
+    lf, lg, scale = cut_support_correction(
+        kind, phase, group, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x, period_y,
+        has_walls, i,
+    )  # fmt: skip
+    return (sf - lf) * scale, (sg - lg) * scale
+
+
 @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
 def laplacian_pass(
     kind, phase, group, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x, period_y, has_walls,
@@ -128,15 +145,10 @@ def laplacian_pass(
             m = 2.0 * vol[k] * takes_part * f_value((dx * dx + dy * dy) ** 0.5, inv_h)
             sf += m * (f[i] - f[k])
             sg += m * (g[i] - g[k])
-        if cut:
-            lf, lg, scale = cut_support_correction(
-                kind, phase, group, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x,
-                period_y, has_walls, i,
-            )  # fmt: skip
-            sf = (sf - lf) * scale
-            sg = (sg - lg) * scale
-        lap_f[i] = sf
-        lap_g[i] = sg
+        lap_f[i], lap_g[i] = finish_laplacian(
+            sf, sg, cut, kind, phase, group, x, y, f, g, vol, nbr, nbr_count, inv_h,
+            period_x, period_y, has_walls, i,
+        )  # fmt: skip
 
 
 @njit(parallel=True, fastmath=set(FASTMATH), cache=True)

@@ -24,7 +24,7 @@ from numba import njit, prange
 from . import FASTMATH
 from .capabilities import exerts_shear, has_fluid_state
 from .cells import wrap_delta
-from .hyperviscosity import cut_support_correction
+from .hyperviscosity import finish_laplacian
 from .quintic import f_value
 from .surface_tension import CONDITION  # det M / tr(M)^2 below which M is not inverted
 
@@ -112,15 +112,10 @@ def velocity_gradient_pass(
             mxy -= w * dx * dy
             myy -= w * dy * dy
         if laplacian:
-            if cut:
-                lf, lg, scale = cut_support_correction(
-                    kind, phase, group, x, y, u, v, vol, nbr, nbr_count, inv_h, period_x,
-                    period_y, has_walls, i,
-                )  # fmt: skip
-                sf = (sf - lf) * scale
-                sg = (sg - lg) * scale
-            lap_u[i] = sf
-            lap_v[i] = sg
+            lap_u[i], lap_v[i] = finish_laplacian(
+                sf, sg, cut, kind, phase, group, x, y, u, v, vol, nbr, nbr_count, inv_h,
+                period_x, period_y, has_walls, i,
+            )  # fmt: skip
         if not need:
             continue
         # U = G M^-1 (U_ij = du_i/dx_j), with M symmetric; plain Eq. 13 where M is singular.
