@@ -113,6 +113,13 @@ def runs(request, tmp_path_factory):
     and slip walls, surface tension, the slice corrections and the probes at once)."""
     scene = request.param
     across = {"taylor_green": 24, "square_droplet": 20, "open_channel": 10}.get(scene)
+    # Two steps first, so that every run below loads the kernels from the disk cache: a
+    # force pass compiled in the process differs from the cached one in the last bits
+    # (measured on square_droplet: 3e-13 m/s after 500 steps; docs/numerics.md, "The
+    # step's structure"), and on a cold cache the 1-rank run would be the only one to
+    # compile it.
+    warm = tmp_path_factory.mktemp(f"{scene}-warm")
+    run(1, "run", str(write_config(warm, scene, across, 2, **blocks_of(scene))))
     out = {}
     for ranks in (1, 2, 3):
         directory = tmp_path_factory.mktemp(f"{scene}-{ranks}")
