@@ -135,17 +135,17 @@ def test_air_next_to_the_liquid_stays_on_the_two_layer_profile(tmp_path):
 
 
 def test_droplet_measure_reports_the_liquid_in_its_own_phase(tmp_path):
-    """A few steps of the droplet (40 across, R = 5 dx): the liquid starts at rest with
-    its Laplace pressure, so its density error and Mach number start small; the error is the
-    density error of its fastest tenth (or inf after a health stop)."""
-    out = gl.droplet_in_stream("own_range", steps=10)(40, tmp_path)
+    """A few steps of the droplet (40 across, R = 5 dx) at one stiffness: the liquid starts
+    at rest with its Laplace pressure on the ring start, so its density error and Mach
+    number start small; the error is the density error of its fastest tenth, beside the
+    error over all of it and over its interior."""
+    out = gl.droplet_in_stream("one_stiffness", steps=10)(40, tmp_path)
     print(f"\ndroplet_in_stream 40 across, 10 steps: {out}")
     assert out["radius_over_dx"] == pytest.approx(5.0)
-    if "failure" in out:
-        assert out["error"] == math.inf
-    else:
-        assert out["error"] == out["density_error_fast"] <= out["density_error"]
-        assert out["mach"] == pytest.approx(out["speed"] / (10.0 * gl.STREAM))
+    assert "failure" not in out and out["steps"] == 10
+    assert out["error"] == out["density_error_fast"] <= out["density_error"] < 0.05
+    assert out["density_error_interior"] <= out["density_error"]
+    assert out["mach"] == pytest.approx(out["speed"] / gl.ONE_STIFFNESS)
 
 
 def test_harmonic_pair_viscosity_is_the_series_flux():

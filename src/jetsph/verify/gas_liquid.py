@@ -1,11 +1,13 @@
 """Liquid L1 in an air stream at atomizer speeds (issue 14), measured under the default of
-`physics` (no formulation for the stream is chosen yet):
+`physics`:
 
 - droplet_in_stream: a 2D droplet of L1 (rho 1233, mu 0.2, sigma 0.0636 against air) at
-  rest in a periodic box of air moving at 58 m/s. Judged: the liquid's density error
-  |rho/rho0 - 1| where it moves fastest (within 1 %); reported beside it the liquid's Mach
-  number in its own phase, under one Tait stiffness for all phases (c_l = c_g
-  sqrt(rho_g/rho_l), the default rule) or a liquid sound speed from its own speed range.
+  rest in a periodic box of air moving at 58 m/s, the particles on rings about it and the
+  air in the potential flow's Bernoulli pressure (droplet_start.py), the default pressure
+  force (Eq. 8a). Judged: the liquid's density error |rho/rho0 - 1| where it moves fastest
+  (within 1 %); reported beside it the error in its interior and its Mach number in its own
+  phase, under one Tait stiffness for all phases (c_l = c_g sqrt(rho_g/rho_l), the default
+  rule) or a liquid sound speed from its own speed range.
 - gas_over_liquid: a plane two-layer channel, L1 below and air above, between no-slip
   walls, the upper wall moving at 58 m/s, started from the exact steady two-layer profile
   (`exact_solutions.two_layer_channel`): the relative L2 error of u(y) in each layer, worst
@@ -27,6 +29,7 @@ from ..health import SimulationError
 from ..particles import fluid_mask
 from ..scenes import SCENES, simulation
 from .air import AIR, GAP, LID
+from .droplet_start import bernoulli_masses, ring_start
 
 L1 = {"name": "L1", "density": 1233.0, "viscosity": 0.2}
 SIGMA = 0.0636  # N/m, L1 against air
@@ -46,6 +49,9 @@ DROPLET_RADIUS = 0.5e-3  # m
 # r = 4 R) is 6 % of the stream.
 BOX_RADII = 8.0
 DROPLET_STEPS = 3000
+# the interior of the droplet: its particles more than this many spacings inside the outline
+# (the support's reach, so that no air particle is in their Eq. 6 sum at the start)
+INTERIOR_DX = 3.0
 # gas_over_liquid: the issue's claim is at 40 across over 1e5 steps; a smaller rung is the
 # quick screen of a few thousand steps.
 CLAIMED_ACROSS = 40
@@ -77,25 +83,34 @@ def droplet_config(
     config["physics"]["surface_tension"] = [{"phases": ["L1", "air"], "coefficient": SIGMA}]
     config["physics"]["background_pressure"] = BACKGROUND_PRESSURE
     config["physics"]["artificial_viscosity"] = 0.0
+    # the default of physics' pressure force (Eq. 8a, as the atomizer runs), not the static
+    # droplet's density-weighted one: that one hides the liquid's suction from the air, and
+    # a gap opened at the droplet's rear (docs/numerics.md, "Liquid L1 in air at 58 m/s")
+    config["physics"]["pressure_operator"] = "sum"
     config["physics"] = overlay(config["physics"], physics or {})
     # bounded by its step count, not by a time (the run budget needs one of them)
     config["time"]["end"] = 1.0e9
     return config
 
 
-def _liquid_state(sim, liquid: int, phase: Mapping) -> dict:
+def _liquid_state(sim, liquid: int, phase: Mapping, interior: Callable | None = None) -> dict:
     """Density error where the liquid moves fastest (the fastest tenth of its particles)
-    and over all of it, and its largest Mach number in its own phase."""
+    and over all of it, and its largest Mach number in its own phase; with `interior`
+    (x, y -> mask) also the error over the particles it selects."""
     s = sim.store
     m = (s["phase"] == liquid) & fluid_mask(s["kind"])
     rho0, c = phase["density"], phase["sound_speed"]
     speed = np.hypot(s["u"][m], s["v"][m])
     err = np.abs(s["rho"][m] / rho0 - 1.0)
     fast = speed >= np.quantile(speed, 0.9)
-    return {
+    out = {
         "density_error_fast": float(err[fast].max()), "density_error": float(err.max()),
         "mach": float(speed.max() / c), "speed": float(speed.max()),
     }  # fmt: skip
+    if interior is not None:
+        inner = interior(s["x"][m], s["y"][m])
+        out["density_error_interior"] = float(err[inner].max()) if inner.any() else math.nan
+    return out
 
 
 def _run_steps(sim, steps: int, measure: Callable[[], dict]) -> tuple[dict, list]:
@@ -138,25 +153,41 @@ def droplet_in_stream(
     physics: Mapping | None = None, start: str = "potential",
 ) -> Callable[[int, Path], dict]:  # fmt: skip
     """Verification case: the largest density error of the liquid where it moves fastest
-    over the run (inf after a health stop); the Mach number of the liquid beside it. The
-    air starts by `stream_start` (`start`); the droplet at rest."""
+    over the run (inf after a health stop); beside it the largest in its interior (more
+    than INTERIOR_DX spacings inside the outline: the liquid's own compression, without the
+    outline's mixed Eq. 6 volume) and the liquid's Mach number. The particles start on
+    rings (`droplet_start.ring_start`), the air by `stream_start` (`start`) in its Bernoulli
+    pressure (potential start only), the droplet at rest."""
 
     def run(resolution: int, directory: Path) -> dict:
         config = droplet_config(resolution, directory, sound_speed_rule, physics)
         setup = SCENES["static_droplet"].build(config)
+        ring_start(setup, config)
         p, info = setup.particles, setup.info
-        gas = p["phase"] != info["droplet_phase"]
+        liquid = info["droplet_phase"]
+        gas = p["phase"] != liquid
         (cx, cy), radius = info["centre"], info["radius"]
         u, v = stream_start(p["x"] - cx, p["y"] - cy, radius, start)
         p["u"], p["v"] = np.where(gas, u, 0.0), np.where(gas, v, 0.0)
+        if start == "potential":
+            air = config["phases"][1 - liquid]
+            p["m"][gas] = bernoulli_masses(
+                p["m"][gas], u[gas] ** 2 + v[gas] ** 2, STREAM, air,
+                config["physics"]["background_pressure"],
+            )  # fmt: skip
         config["time"]["max_steps"] = steps
         sim = simulation(config, setup)
-        liquid = setup.info["droplet_phase"]
+        depth = radius - INTERIOR_DX * setup.dx
+
+        def interior(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+            return np.hypot(x - cx, y - cy) < depth  # the droplet moves < 0.1 dx in the run
+
         out, series = _run_steps(
-            sim, steps, lambda: _liquid_state(sim, liquid, config["phases"][liquid])
+            sim, steps, lambda: _liquid_state(sim, liquid, config["phases"][liquid], interior)
         )
         out["radius_over_dx"] = setup.info["radius"] / setup.dx
-        for key in ("density_error_fast", "density_error", "mach", "speed"):
+        for key in ("density_error_fast", "density_error", "density_error_interior", "mach",
+                    "speed"):  # fmt: skip
             out[key] = max((m[key] for m in series), default=math.nan)
         out["error"] = out["density_error_fast"] if "failure" not in out else math.inf
         return out
