@@ -5,7 +5,9 @@ steps) run with `jetsph verify --case air_poiseuille air_couette air_shear_wave`
 import numpy as np
 import pytest
 
+from jetsph.config import ConfigError
 from jetsph.exact_solutions import couette_startup, poiseuille_startup, shear_wave
+from jetsph.scenes import SCENES
 from jetsph.verify import air
 
 NU_AIR = air.AIR["viscosity"] / air.AIR["density"]
@@ -39,18 +41,43 @@ def test_fitted_viscosity_recovers_the_shear_waves_viscosity():
 
 
 def test_shear_wave_starts_on_the_exact_profile(tmp_path):
-    """One step of the shear wave of air (16 x 16): u is the exact sine within 1e-4, v zero
-    to the noise of one step, and the physics is the core's default, not the shipped
-    Taylor-Green config's shifting (true for every phase)."""
+    """One step of the shear wave of air (16 per wavelength, the box its least width of 9
+    spacings): u is the exact sine within 1e-4, v zero to the noise of one step, and the
+    physics is the core's default (true for every phase)."""
     config = air.shear_wave_config(16, tmp_path)
     assert config["physics"]["shifting"]["enabled"] == "auto"
     assert config["physics"]["hyperviscosity"] == "auto"
     assert config["scene"]["length"] == air.GAP and config["phases"][0]["sound_speed"] == 580.0
     out = air.measure_shear_wave(16, tmp_path, times=(1e-8,))
     print(f"\nshear wave after one step: {out}")
-    assert out["particles"] == 256
+    assert out["particles"] == 16 * 9
     assert out["l2_t1e-05ms"] < 1e-4
     assert out["v_rms_t1e-05ms"] < 1e-3 * air.LID
+
+
+def test_shear_wave_scene_is_half_a_wavelength_wide_and_decays_exactly(tmp_path):
+    """The scene shear_wave: a periodic box L high and L / 2 wide by default (no partner
+    mode sin(k x) of the wave's wavenumber fits in it), at least 9 spacings, or `width`
+    wide; its exact solution decays by exp(-nu k^2 t)."""
+    setup = SCENES["shear_wave"].build(air.shear_wave_config(32, tmp_path))
+    L, dx = air.GAP, air.GAP / 32
+    assert setup.domain.hi == pytest.approx((0.5 * L, L))
+    assert len(setup.particles["x"]) == 32 * 16
+    np.testing.assert_allclose(
+        setup.particles["u"], air.LID * np.sin(2 * np.pi * setup.particles["y"] / L), atol=1e-12
+    )
+    t = 1e-3
+    u, v = setup.exact(np.zeros(3), np.array([0.25 * L, 0.5 * L, 0.75 * L]), t)
+    decay = np.exp(-NU_AIR * (2 * np.pi / L) ** 2 * t)
+    np.testing.assert_allclose(u, air.LID * decay * np.array([1.0, 0.0, -1.0]), atol=1e-9)
+    assert not v.any()
+    coarse = SCENES["shear_wave"].build(air.shear_wave_config(16, tmp_path))
+    assert coarse.domain.hi == pytest.approx((9 * L / 16, L))
+    square = SCENES["shear_wave"].build(air.shear_wave_config(32, tmp_path, width=L))
+    assert len(square.particles["x"]) == 32 * 32
+    for width in (8 * dx, 12.5 * dx):  # under three kernel supports; not whole spacings
+        with pytest.raises(ConfigError, match=r"scene\.width"):
+            SCENES["shear_wave"].build(air.shear_wave_config(32, tmp_path, width=width))
 
 
 def test_artificial_viscosity_thickens_the_air(tmp_path):

@@ -23,6 +23,7 @@ from . import (
     poiseuille,
     separated_layers,
     shear_layer,
+    shear_wave,
     stratified_layer,
     taylor_green,
 )
@@ -37,6 +38,7 @@ SCENES: dict[str, Any] = {
     "poiseuille": poiseuille,
     "separated_layers": separated_layers,
     "shear_layer": shear_layer,
+    "shear_wave": shear_wave,
     "square_droplet": square_droplet,
     "static_droplet": static_droplet,
     "stratified_layer": stratified_layer,

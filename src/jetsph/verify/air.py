@@ -1,8 +1,9 @@
 """Air at atomizer speeds along no-slip walls (issue 14): the start-up of a body-force-driven
 Poiseuille flow and of a Couette flow in the gas annulus of the paper's nozzle
 (H_g = 1.6 mm, air rho 1.2 kg/m^3, mu 1.8e-5 Pa s), driven to about 60 m/s; and the same
-air sheared without walls, a decaying shear wave of 58 m/s in a periodic square of side H_g
-(it tells the sheared particles' failure from the wall's: docs/numerics.md).
+air sheared without walls, a decaying shear wave of 58 m/s of wavelength H_g in a periodic
+box H_g / 2 wide (scene shear_wave: it tells the sheared particles' failure from the wall's;
+docs/numerics.md).
 
 Two measures per run, at several times of the start-up:
 - the relative L2 error of u(y) against the series solution (Morris, Fox & Zhu 1997);
@@ -26,7 +27,7 @@ from ..config import overlay
 from ..config.validation import validate_config
 from ..exact_solutions import couette_startup, poiseuille_startup, relative_l2, shear_wave
 from ..health import SimulationError
-from ..scenes import scene_schemas, simulation, taylor_green
+from ..scenes import scene_schemas, simulation
 
 AIR = {"name": "air", "density": 1.2, "viscosity": 1.8e-5, "sound_speed": 580.0}
 GAP = 1.6e-3  # m: the gas annulus H_g of the nozzle (SPEC.md)
@@ -96,16 +97,15 @@ def measure(
 
 
 def shear_wave_config(
-    resolution: int, directory: Path, physics: Mapping | None = None, end: float = TIMES[-1]
-) -> dict:
-    """The taylor_green scene's periodic square of side GAP filled with air at uniform
-    pressure, with the core's default physics (not that scene's shipped shifting) and
-    `physics` over it; its velocity is replaced by the shear wave in `measure_shear_wave`."""
+    resolution: int, directory: Path, physics: Mapping | None = None, end: float = TIMES[-1],
+    width: float | None = None,
+) -> dict:  # fmt: skip
+    """The shear_wave scene of wavelength GAP filled with air at LID, with the core's default
+    physics and `physics` over it; `width` the box's (None: the scene's GAP / 2)."""
     from .cases import case_config  # the cases module imports this one
 
-    config = case_config(
-        "taylor_green", resolution, directory, length=GAP, velocity=LID, initial_pressure="uniform"
-    )
+    extra = {} if width is None else {"width": width}
+    config = case_config("shear_wave", resolution, directory, length=GAP, velocity=LID, **extra)
     config["phases"] = [{**config["phases"][0], **AIR}]
     config["time"]["end"] = end
     # the physics block validated on its own defaults (the case's output block, with its
@@ -117,15 +117,12 @@ def shear_wave_config(
 
 def measure_shear_wave(
     resolution: int, directory: Path, physics: Mapping | None = None,
-    times: tuple[float, ...] = TIMES,
+    times: tuple[float, ...] = TIMES, width: float | None = None,
 ) -> dict:  # fmt: skip
     """Run the shear wave u = LID sin(k y) e^{-nu k^2 t}, v = 0 (exact_solutions.shear_wave)
-    from the square lattice to each time; per time the relative L2 error of u, the fitted
-    viscosity ratio and the rms of v (zero in the exact flow). A health stop ends the run."""
-    config = shear_wave_config(resolution, directory, physics, end=times[-1])
-    setup = taylor_green.build(config)
-    setup.particles["u"] = shear_wave(setup.particles["y"], 0.0, GAP, 0.0, LID)
-    setup.particles["v"] = np.zeros_like(setup.particles["u"])
+    from the lattice to each time; per time the relative L2 error of u, the fitted viscosity
+    ratio and the rms of v (zero in the exact flow). A health stop ends the run."""
+    config = shear_wave_config(resolution, directory, physics, times[-1], width)
 
     def sample(t: float, y: np.ndarray, u: np.ndarray, v: np.ndarray) -> tuple:
         return (
@@ -133,7 +130,7 @@ def measure_shear_wave(
             {"v_rms": float(np.sqrt(np.mean(v**2)))},
         )
 
-    return _measured(simulation(config, setup), times, sample)
+    return _measured(simulation(config), times, sample)
 
 
 def _measured(sim, times: tuple[float, ...], sample: Callable) -> dict:

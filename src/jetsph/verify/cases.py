@@ -235,7 +235,8 @@ CASES = {
              " Couette start-up (lid 58 m/s, 1e5 steps at 32); |nu_fit/nu_air - 1| <= 0.1",
              0.03, 32, (16, 32), (), air.air_channel("couette"), (("nu_ratio_error", 0.10),)),
         Case("air_shear_wave", "max relative L2 error of u(y) at t = 0.5, 1, 1.5, 2 ms of a"
-             " decaying shear wave of air without walls (58 m/s, periodic square of 1.6 mm);"
+             " decaying shear wave of air without walls (58 m/s, wavelength 1.6 mm, periodic"
+             " box 0.8 mm wide: scene shear_wave);"
              " |nu_fit/nu_air - 1| <= 0.1 beside", 0.03, 32, (16, 32), (), air.air_shear_wave(),
              (("nu_ratio_error", 0.10),)),
         # Liquid L1 in air at 58 m/s (issue 14), under the default of physics. The droplet:
