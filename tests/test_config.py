@@ -124,6 +124,7 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
     assert config["output"]["fields"] == ["position", "velocity", "pressure", "density", "kind"]
     assert config["run"] == {
         "threads": 1,
+        "neighbour_skin": 0.5,
         "decomposition": {"method": "rcb", "rebalance_interval": 100, "imbalance": 0.05},
         "progress_interval": 2.0,
         "max_density_deviation": 0.2,

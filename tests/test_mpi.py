@@ -60,11 +60,12 @@ def write_config(directory: Path, name: str, across: int | None, steps: int, **b
         config["scene"]["particles_across"] = across
     config["time"]["max_steps"] = steps
     config["output"] = {"directory": str(directory / "out"), "checkpoint_interval": 1.0e3}
-    # Re-cut often (every 50 steps at 1 % imbalance) so that rebalancing is exercised too.
+    # Re-cut often (checked every 5 builds of the neighbour lists, at 1 % imbalance) so that
+    # rebalancing is exercised too.
     config = overlay(
         config,
         {"run": {"progress_interval": 0}},
-        {"run": {"decomposition": {"rebalance_interval": 50, "imbalance": 0.01}}},
+        {"run": {"decomposition": {"rebalance_interval": 5, "imbalance": 0.01}}},
         blocks,
     )
     path = directory / "config.yaml"

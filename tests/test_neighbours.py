@@ -6,14 +6,18 @@ positions; the field m carries each particle's original index through the permut
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
+from jetsph.bench import bench_config
 from jetsph.domain import CellGrid, Domain
 from jetsph.kernels.cells import CELL_REACH
 from jetsph.kernels.quintic import SUPPORT_RADIUS
-from jetsph.neighbours import INITIAL_CAPACITY, NeighbourSearch
+from jetsph.neighbours import INITIAL_CAPACITY, REFERENCE_FIELDS, NeighbourSearch
 from jetsph.particles import CORE_FIELDS, ParticleStore
+from jetsph.scenes import simulation
 
 H = 0.031  # support 0.093: cells of 0.0933 (periodic x, L = 1.4), 0.1 (L = 0.8), 0.093
 
@@ -253,3 +257,84 @@ def test_a_particle_with_exactly_a_full_stride(extra):
         got = np.sort(search.nbr[i, : search.nbr_count[i]])
         np.testing.assert_array_equal(got, want)
     assert search.nbr.shape[1] > search.nbr_count.max()
+
+
+SKIN = 0.5 * H  # the default's skin in particle spacings (h = dx) times h
+
+
+def reference_store(x: np.ndarray, y: np.ndarray) -> ParticleStore:
+    store = ParticleStore(len(x), (*CORE_FIELDS, *REFERENCE_FIELDS))
+    store.load({"x": x, "y": y, "x_ref": x, "y_ref": y, "gid": np.arange(len(x))})
+    return store
+
+
+@pytest.mark.parametrize(("name", "seed", "cluster"), CASES)
+def test_lists_kept_across_steps_equal_brute_force(name, seed, cluster):
+    """With a skin: after moves of up to half of it the lists, filtered from the last
+    build's candidates, are the pairs within the support now, in the candidates' order;
+    a larger move makes a build due."""
+    domain = domains()[name]
+    grid = CellGrid.for_domain(domain, SUPPORT_RADIUS * H)
+    x0, y0 = particle_set(domain, grid, seed, cluster)
+    n = len(x0)
+    search = NeighbourSearch(domain, H, n, skin=SKIN)
+    store = reference_store(x0, y0)
+    assert search.build_due(store)  # nothing built yet
+    search.update(store)
+    rng = np.random.default_rng(seed + 10)
+    lo = np.array(grid.origin)
+    hi = lo + np.array(grid.shape) * np.array(grid.cell)
+    for move in range(3):
+        # every particle moves by up to half the skin (kept in the grid; periodic: wrapped)
+        r = 0.5 * SKIN * (1.0 - 1e-3) * np.sqrt(rng.uniform(0.0, 1.0, n))
+        a = rng.uniform(0.0, 2.0 * np.pi, n)
+        x = store["x_ref"] + r * np.cos(a)
+        y = store["y_ref"] + r * np.sin(a)
+        for axis, c in ((0, x), (1, y)):
+            if domain.periodic[axis]:
+                c[:] = domain.lo[axis] + np.mod(c - domain.lo[axis], domain.period(axis))
+            else:
+                c[:] = np.clip(c, lo[axis], np.nextafter(hi[axis], lo[axis]))
+        store["x"][:], store["y"][:] = x, y
+        assert not search.build_due(store), "a build is due after moves of under half the skin"
+        search.refresh(store)
+        expected = brute_force(x, y, search.period_x, search.period_y, search.support)
+        wrong = 0
+        for i in range(n):
+            got = search.nbr[i, : search.nbr_count[i]]
+            cand = list(search.candidates[i, : search.candidate_count[i]])
+            in_order = np.all(np.diff([cand.index(k) for k in got]) > 0)
+            wrong += not (np.array_equal(np.sort(got), expected[i]) and in_order)
+        print(f"{name}, seed {seed}, move {move}: {wrong} of {n} lists wrong")
+        assert wrong == 0
+    store["x"][0] = store["x_ref"][0] + 0.51 * SKIN  # one particle past half the skin
+    assert search.build_due(store)
+
+
+@pytest.mark.parametrize(("scene", "steps"), [("square_droplet", 300), ("taylor_green", 100)])
+def test_lists_kept_across_steps_change_a_run_by_round_off_only(scene, steps, tmp_path):
+    """The same run with lists built every step and with the default skin: the same pairs
+    in another order, so the states differ by round-off alone (the droplet at rest builds
+    once; the vortex rebuilds every few steps, and is compared before its particle noise
+    amplifies round-off: by e every ~4 steps after step ~100 at 60 across)."""
+    states, builds = [], []
+    for skin in (0.0, 0.5):
+
+        def edit(config, skin=skin):
+            config["run"]["neighbour_skin"] = skin
+            return config
+
+        sim = simulation(bench_config(scene, 20, 1, str(tmp_path / f"s{skin}"), edit))
+        sim.advance_to(math.inf, max_steps=steps)
+        order = np.argsort(sim.store["gid"])
+        states.append({k: sim.store[k][order].copy() for k in ("x", "y", "u", "v", "p")})
+        builds.append(sim.stepper.search.builds)
+        stiffness = float(np.max(sim.phases.rho0 * sim.phases.sound_speed**2))
+    a, b = states
+    speed = np.hypot(a["u"], a["v"]).max()
+    scale = {"x": np.abs(a["x"]).max(), "y": np.abs(a["y"]).max(), "u": speed, "v": speed}
+    scale["p"] = stiffness  # rho0 c^2: the pressure of a unit density error
+    worst = {k: np.abs(b[k] - a[k]).max() / scale[k] for k in a}
+    print(f"{scene}: builds {builds[0]} and {builds[1]} in {steps} steps; differences", worst)
+    assert builds[1] < builds[0]
+    assert max(worst.values()) < 1e-9

@@ -68,6 +68,13 @@ def test_restart_is_bit_identical(scene, make_config):
     resumed = simulation(second)
     resumed.run(restart=True)
 
+    # Closed scenes keep their neighbour lists across steps: a restart between two builds
+    # must rebuild them at the saved reference positions to continue bit for bit.
+    saved = load_checkpoint(resumed_from).arrays
+    if "x_ref" in saved:
+        moved = np.hypot(saved["x"] - saved["x_ref"], saved["y"] - saved["y_ref"]).max()
+        print(f"{scene}: the restart is {moved:.3g} m from the last build's positions")
+        assert moved > 0.0, "the restart fell on a build: the references were not tested"
     a = load_checkpoint(latest_checkpoint(whole["output"]["directory"]))
     b = load_checkpoint(latest_checkpoint(second["output"]["directory"]))
     assert a.step == b.step and a.time == b.time

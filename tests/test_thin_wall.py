@@ -139,7 +139,8 @@ def test_no_pair_across_the_lip(config):
     sides = side_of(setup, s["y"], s["body"], s["side"])
     hidden = crossing_pairs(search, sides)
     # The same particles without the visibility rule: the lip hides that many pairs.
-    plain = NeighbourSearch(setup.domain, setup.dx, s.n)
+    # (with the same skin: the same cells, so its sort leaves the store as it was)
+    plain = NeighbourSearch(setup.domain, setup.dx, s.n, skin=search.skin)
     plain.update(s)
     seen = crossing_pairs(plain, sides)
     near = search.near_cell

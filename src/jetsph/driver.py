@@ -38,6 +38,7 @@ from .kernels.integration import max_speed_and_acceleration
 from .kernels.quintic import SUPPORT_RADIUS
 from .kernels.rheology import max_kinematic_viscosity
 from .models import OpenBoundary
+from .neighbours import REFERENCE_FIELDS, REFERENCE_POSITIONS, fitting_skin
 from .open_boundaries import HALO_SUPPORTS, MASS_BALANCE_FILE, MassBalance, OpenBoundaries
 from .parallel import make_sync, threads_per_rank
 from .particles import CORE_FIELDS, FLUID, FieldSpec, GlobalIds, ParticleStore, fluid_mask
@@ -157,11 +158,26 @@ class Simulation:
                 " particles they create and convert have no integrated density); allowed"
                 " here: summation"
             )
-        reach = SUPPORT_RADIUS * self.setup.dx * (HALO_SUPPORTS if is_open else 1)
+        # The open boundaries' passes find the particles by the cells of the last sort
+        # (buffers, ghost points): their scenes sort and build the lists every step.
+        skin = 0.0 if is_open else run.neighbour_skin * self.setup.dx
+        if is_open and run.neighbour_skin > 0.0:
+            log.info("open boundaries: the neighbour lists are built every step (no skin)")
+        fitted = fitting_skin(self.setup.domain, SUPPORT_RADIUS * self.setup.dx, skin)
+        if fitted < skin:
+            log.info(
+                "run.neighbour_skin: %.3g spacings fit the periodic box (%.3g asked)",
+                fitted / self.setup.dx, run.neighbour_skin,
+            )  # fmt: skip
+            skin = fitted
+        reach = SUPPORT_RADIUS * self.setup.dx * (HALO_SUPPORTS if is_open else 1) + skin
+        positions = REFERENCE_POSITIONS if skin > 0.0 else ("x", "y")
         self.sync = make_sync(
-            self.setup.domain, reach, plain["run"]["decomposition"], run.collective_timeout
-        )
+            self.setup.domain, reach, plain["run"]["decomposition"], run.collective_timeout,
+            positions,
+        )  # fmt: skip
         specs = list(CORE_FIELDS) + ([OWNER] if self.sync.size > 1 else [])
+        specs += list(REFERENCE_FIELDS) if skin > 0.0 else []
         core = {f.name: k for k, f in enumerate(CORE_FIELDS)}
         for model in models:
             for f in model.fields():
@@ -173,6 +189,8 @@ class Simulation:
         particles.setdefault("gid", np.arange(len(particles["x"]), dtype=np.int64))
         self.ids = GlobalIds(int(particles["gid"].max(initial=-1)) + 1)
         self.n_initial = len(particles["x"])
+        if skin > 0.0:  # ranks are cut by the references: the scene's positions
+            particles["x_ref"], particles["y_ref"] = particles["x"], particles["y"]
         particles = self.sync.distribute(particles)
         self.store = ParticleStore(len(particles["x"]), specs)
         self.store.load(particles)
@@ -181,7 +199,7 @@ class Simulation:
         self.mass_balance = MassBalance(self.open, self.config.time.end) if is_open else None
         self.stepper = Stepper(
             self.store, self.setup.domain, self.setup.dx, self.phases, models,
-            self.config.physics.background_pressure, self.sync, self.open or None,
+            self.config.physics.background_pressure, self.sync, self.open or None, skin,
         )  # fmt: skip
         self.options = self.stepper.options
         self.control = time_step_control(self.config, self.setup.dx, self.phases)
@@ -271,7 +289,10 @@ class Simulation:
                     f"{block}: differs from the checkpoint {path}; a restart may only change"
                     f" the time, output and run blocks"
                 )
-        arrays = self.sync.distribute({k: ck.arrays[k] for k in ck.arrays if k in self.store})
+        arrays = {k: ck.arrays[k] for k in ck.arrays if k in self.store}
+        if "x_ref" in self.store and "x_ref" not in arrays:  # saved without a skin
+            arrays["x_ref"], arrays["y_ref"] = arrays["x"], arrays["y"]
+        arrays = self.sync.distribute(arrays)
         self.store.resize(len(arrays["x"]))
         self.store.load(arrays)
         self.t, self.step = ck.time, ck.step
@@ -285,8 +306,10 @@ class Simulation:
         if self.probes is not None:
             self.probe_event.k = int(ck.scalars.get("next_probe", 1))
             self.probes.recorder.resume(ck.time)
-        # Sorting is by (cell, global id), a function of the positions alone, so refreshing
-        # the derived fields without the force stage leaves the restart state bit-identical.
+        # Sorting is by (cell, global id), a function of the positions alone (with a skin:
+        # of the saved reference positions, where the lists were built), so refreshing the
+        # derived fields without the force stage leaves the restart state bit-identical.
+        self.stepper.search.resume()
         self.stepper.evaluate(self.t, forces=False)
         self._ready = True
         if self.sync.is_root:
@@ -561,7 +584,7 @@ class Simulation:
         profile = {
             "ranks": self.sync.size, "steps": steps, "wall_s": wall,
             "fluid_particles": self.n_fluid, "particles": self.n_total,
-            "particle_steps_per_s": rate,
+            "particle_steps_per_s": rate, "neighbour_builds": self.stepper.search.builds,
             "stages_s": self.profile(), "parallel": ranks,
         }  # fmt: skip
         if self.mass_balance is not None:

@@ -2,26 +2,38 @@
 lists. The sort key makes every neighbour sum's order independent of how the particles came
 to be where they are (restarts, MPI ranks): the basis of the bitwise rank-count agreement.
 In scenes with thin wall bodies (models.SidedWalls) the particles near a body then lose the
-pairs that it hides (kernels/visibility.py); elsewhere, and in other scenes, nothing runs."""
+pairs that it hides (kernels/visibility.py); elsewhere, and in other scenes, nothing runs.
+
+With a skin (Verlet lists) the sort and the build run only now and then, at the reference
+positions (x_ref, y_ref: state fields, so that checkpoints and migrations carry them): the
+candidates within support + skin. Every step filters them to the pairs within the support
+now, in the build's order; a particle that moved less than half the skin since the build
+has all its neighbours among its candidates. The build is due when one moved more (the
+caller takes the decision over all ranks). Since the build is a function of the reference
+positions and the global ids alone, a restart that rebuilds at the saved references gets
+the same lists in the same order: bit-identical to the run that was not interrupted."""
 
 from __future__ import annotations
 
 import logging
+import math
 from collections.abc import Sequence
 
 import numpy as np
 
-from .domain import CellGrid, Domain
+from .domain import CELL_SLACK, CellGrid, Domain
 from .kernels.cells import (
     bin_particles,
     build_neighbour_lists,
     counting_sort,
+    filter_neighbour_lists,
+    largest_displacement2,
     order_cells_by_key,
 )
 from .kernels.quintic import SUPPORT_RADIUS
 from .kernels.visibility import drop_hidden_pairs
 from .models import WallBody
-from .particles import ParticleStore
+from .particles import FieldSpec, ParticleStore
 
 log = logging.getLogger(__name__)
 
@@ -36,9 +48,30 @@ INITIAL_CAPACITY = 40
 # noise. 32 bits hold any rank's particle count.
 NBR_DTYPE = np.uint32
 
+# The positions of the last build, with a skin: what the lists were built from.
+REFERENCE_FIELDS = (
+    FieldSpec("x_ref", state=True, doc="x of the last neighbour-list build [m]"),
+    FieldSpec("y_ref", state=True, doc="y of the last neighbour-list build [m]"),
+)
+REFERENCE_POSITIONS = ("x_ref", "y_ref")
+# Half the skin is the displacement that makes a build due; this fraction of it guards the
+# comparisons of the build and the filter (both against the squared radii) from round-off.
+TRIGGER_SLACK = 1e-6
+
+
+def fitting_skin(domain: Domain, support: float, skin: float) -> float:
+    """The largest skin up to `skin` whose list radius fits the periodic lengths (three radii,
+    as the cell grid needs: kernels/cells.py); 0 where not even a support's would."""
+    for axis in range(2):
+        if domain.periodic[axis]:
+            length = domain.hi[axis] - domain.lo[axis]
+            skin = min(skin, length / (3.0 * (1.0 + 3.0 * CELL_SLACK)) - support)
+    return max(skin, 0.0)
+
 
 class NeighbourSearch:
-    """Owns the cell grid and the neighbour buffers; `update` runs once per step."""
+    """Owns the cell grid and the neighbour buffers. Without a skin `update` runs every step;
+    with one, `build_due` says when, and `refresh` runs in the steps between."""
 
     def __init__(
         self,
@@ -47,16 +80,27 @@ class NeighbourSearch:
         n: int,
         capacity: int = INITIAL_CAPACITY,
         bodies: Sequence[WallBody] = (),
+        skin: float = 0.0,
     ):
         self.domain = domain
         self.h = h
         self.support = SUPPORT_RADIUS * h
-        self.grid = CellGrid.for_domain(domain, self.support)
+        self.skin = float(skin)  # [m]; 0: the lists are built every step
+        self._built = False
+        self._saved_reference = False  # the next build is at the references of a checkpoint
+        self.builds = 0
+        # Cells of (support + skin) / CELL_REACH: the build's stencil reaches its radius, and
+        # a particle within a support of a point now was, at the build, within support +
+        # half the skin of it, so a scan of CELL_REACH cells of the sorted store finds it
+        # (the probes, kernels/probe_sums.py).
+        self.grid = CellGrid.for_domain(domain, self.support + self.skin)
         self.period_x = domain.period(0)
         self.period_y = domain.period(1)
         self.cell_start = np.empty(self.grid.ncell + 1, dtype=np.int64)
         self._fill = np.empty(self.grid.ncell, dtype=np.int64)
         self._capacity = capacity
+        # the candidates' stride: the lists' scaled by the area of the larger circle
+        self._cand_capacity = math.ceil(capacity * (1.0 + self.skin / self.support) ** 2)
         self._allocate(n)
         self.bodies = tuple(bodies)
         # The bodies' mid-line segments (also read by the probes); none without bodies.
@@ -70,14 +114,20 @@ class NeighbourSearch:
     def reach(self) -> float:
         """How far from a body a hidden pair's particle can be: a support from the crossing
         point, plus the depth of the body's wall layers (a support) and half its thickness
-        between a wall particle and where it is seen."""
-        return 2.0 * self.support + max(0.5 * b.thickness for b in self.bodies)
+        between a wall particle and where it is seen; and half the skin, by which a particle
+        may have left the cell it was binned in at the build."""
+        return 2.0 * self.support + max(0.5 * b.thickness for b in self.bodies) + 0.5 * self.skin
 
     def _allocate(self, n: int) -> None:
         self._cell_of = np.empty(n, dtype=np.int32)
         self._order = np.empty(n, dtype=np.int64)
         self._nbr = np.empty((n, self._capacity), dtype=NBR_DTYPE)
         self._nbr_count = np.empty(n, dtype=np.int32)
+        # the candidates within support + skin (the lists themselves without a skin)
+        self._cand, self._cand_count = self._nbr, self._nbr_count
+        if self.skin > 0.0:
+            self._cand = np.empty((n, self._cand_capacity), dtype=NBR_DTYPE)
+            self._cand_count = np.empty_like(self._nbr_count)
         self.n = 0
 
     # Views of the first n particles (the store's count at the last update).
@@ -98,13 +148,52 @@ class NeighbourSearch:
     def nbr_count(self) -> np.ndarray:
         return self._nbr_count[: self.n]
 
+    @property
+    def candidates(self) -> np.ndarray:
+        """The last build's lists, within support + skin (the lists themselves without one)."""
+        return self._cand[: self.n]
+
+    @property
+    def candidate_count(self) -> np.ndarray:
+        return self._cand_count[: self.n]
+
+    @property
+    def positions(self) -> tuple[str, str]:
+        """The fields the lists are built from (and MPI ranks are cut by)."""
+        return REFERENCE_POSITIONS if self.skin > 0.0 else ("x", "y")
+
+    def resume(self) -> None:
+        """Forget the lists (a restart): the next build is at the store's references, the
+        positions of the build that the checkpoint's run made last."""
+        self._built = False
+        self._saved_reference = True
+
+    def build_due(self, store: ParticleStore) -> bool:
+        """Whether this rank needs a build: always without a skin; with one, before the
+        first and once a particle moved more than half the skin from its reference."""
+        if self.skin <= 0.0 or not self._built or store.n != self.n:
+            return True
+        most = largest_displacement2(
+            store["x"], store["y"], store["x_ref"], store["y_ref"], self.period_x, self.period_y
+        )
+        return bool(most > (0.5 * self.skin * (1.0 - TRIGGER_SLACK)) ** 2)
+
+    def set_reference(self, store: ParticleStore) -> None:
+        """The build about to run is at the present positions (every build but the first
+        after a restart, whose references are the checkpoint's)."""
+        if self.skin > 0.0 and not self._saved_reference:
+            store["x_ref"][:] = store["x"]
+            store["y_ref"][:] = store["y"]
+        self._saved_reference = False
+
     def update(self, store: ParticleStore) -> None:
-        """Bin the particles, reorder the store's state fields by cell, rebuild the lists."""
+        """Bin the particles, reorder the store's state fields by cell, rebuild the lists
+        (with a skin: at the reference positions, then filtered to the present ones)."""
         if store.n > self._cell_of.shape[0]:
             self._allocate(store.capacity)
         self.n = store.n
         g = self.grid
-        x, y = store["x"], store["y"]
+        x, y = (store[name] for name in self.positions)
         order = self._order[: self.n]
         bin_particles(
             x, y, g.origin[0], g.origin[1],
@@ -113,26 +202,63 @@ class NeighbourSearch:
         counting_sort(self.cell_of, self.cell_start, self._fill, order)
         order_cells_by_key(order, self.cell_start, store["gid"])
         store.permute(order)
+        radius = self.support + self.skin
         while True:
             most = build_neighbour_lists(
                 x, y, self.cell_of, self.cell_start, g.shape[0], g.shape[1],
-                self.period_x, self.period_y, self.support, self.nbr, self.nbr_count,
+                self.period_x, self.period_y, radius, self._cand[: self.n],
+                self._cand_count[: self.n],
             )  # fmt: skip
             # The last slot is the compaction's scratch: a full stride means "grow" too.
-            if most < self._capacity:
+            if most < self._cand_capacity:
                 break
-            self._capacity = int(most * 1.25) + 1
-            log.info("neighbour stride grows to %d", self._capacity)
-            self._nbr = np.empty((self._cell_of.shape[0], self._capacity), dtype=NBR_DTYPE)
+            self._cand_capacity = int(most * 1.25) + 1
+            log.info("neighbour candidates' stride grows to %d", self._cand_capacity)
+            self._cand = np.empty((self._cell_of.shape[0], self._cand_capacity), NBR_DTYPE)
+            if self.skin <= 0.0:
+                self._capacity, self._nbr = self._cand_capacity, self._cand
+        self._built = True
+        self.builds += 1
+        if self.skin > 0.0:
+            self.refresh(store)
+        elif self.bodies:
+            self._drop_hidden(store)
+
+    def refresh(self, store: ParticleStore) -> None:
+        """The lists at the present positions from the candidates of the last build."""
+        while not self.fits(
+            filter_neighbour_lists(
+                store["x"], store["y"], self.period_x, self.period_y, self.support,
+                self.candidates, self.candidate_count, self.nbr, self.nbr_count,
+            )
+        ):  # fmt: skip
+            pass
         if self.bodies:
-            drop_hidden_pairs(
-                x, y, store["body"], store["side"], self.cell_of, self.near_cell,
-                self.segments, self._seg_start, self._half_thickness,
-                self.period_x, self.period_y, self.nbr, self.nbr_count,
-            )  # fmt: skip
+            self._drop_hidden(store)
+
+    def fits(self, most: int) -> bool:
+        """Whether a filter whose largest count was `most` had room (the last slot is the
+        compaction's scratch); if not, the stride grows and the filter must run again."""
+        if most < self._capacity:
+            return True
+        self._capacity = int(most * 1.25) + 1
+        log.info("neighbour stride grows to %d", self._capacity)
+        self._nbr = np.empty((self._cell_of.shape[0], self._capacity), dtype=NBR_DTYPE)
+        return False
+
+    def _drop_hidden(self, store: ParticleStore) -> None:
+        """Remove the pairs a thin wall body hides (near_cell marks the cells, of the build,
+        whose particles can have such pairs)."""
+        drop_hidden_pairs(
+            store["x"], store["y"], store["body"], store["side"], self.cell_of, self.near_cell,
+            self.segments, self._seg_start, self._half_thickness,
+            self.period_x, self.period_y, self.nbr, self.nbr_count,
+        )  # fmt: skip
 
     def nbytes(self) -> int:
         arrays = (self._cell_of, self._order, self._nbr, self._nbr_count)
+        if self.skin > 0.0:
+            arrays += (self._cand, self._cand_count)
         return sum(a.nbytes for a in (*arrays, self.cell_start, self._fill))
 
 

@@ -11,7 +11,8 @@ hyperviscosity (lap(u) and lap(lap(u)), walls mirrored between them) -> forces
 (Eq. 7, 8a, 8b, 8c, 10 and the slice corrections Eq. 14-16). After each stage sits a sync
 point that refreshes the halo copies of the fields the stage wrote, so that halo copies
 equal their owners' particles at every sync point: nothing to do in a serial run. Under MPI
-the neighbours stage also migrates particles and rebuilds the halo (parallel/).
+the neighbours stage also migrates particles and rebuilds the halo (parallel/), in the steps
+that build the lists (every step without a skin; neighbours.py).
 """
 
 from __future__ import annotations
@@ -115,6 +116,7 @@ class Stepper:
         background_pressure: float,
         sync: SerialSync | None = None,
         open_boundaries: OpenBoundaries | None = None,
+        skin: float = 0.0,
     ):
         self.store = store
         self.domain = domain
@@ -153,7 +155,8 @@ class Stepper:
         self._nu = phases.mu / phases.rho0
         self.sync = sync or SerialSync()
         sided = _first(models, SidedWalls)
-        self.search = NeighbourSearch(domain, h, store.n, bodies=sided.bodies if sided else ())
+        bodies = sided.bodies if sided else ()
+        self.search = NeighbourSearch(domain, h, store.n, bodies=bodies, skin=skin)
         self._force_pass = make_force_pass(options)
         curvature = _first(models, SliceCurvature)
         self.inv_lc = 1.0 / curvature.potential_core_length if curvature else 0.0
@@ -184,9 +187,20 @@ class Stepper:
 
     # -- stages (looked up by name: `_<name>` runs stage <name>) ---------------------------
     def _neighbours(self, t: float) -> None:
-        self.sync.redistribute(self.store)
-        self.search.update(self.store)
-        self.sync.index_halo(self.store)
+        # The build is due on every rank when it is due on one (with a skin: one particle
+        # moved half of it), so that all ranks migrate and fetch copies in the same steps.
+        # Between builds a halo copy moves exactly as its owner, so nothing is sent.
+        search = self.search
+        due = search.build_due(self.store)
+        if search.skin > 0.0:
+            due = self.sync.max(float(due))[0] > 0.0
+        if due:
+            search.set_reference(self.store)
+            self.sync.redistribute(self.store)
+            search.update(self.store)
+            self.sync.index_halo(self.store)
+        else:
+            search.refresh(self.store)
 
     def _density(self, t: float) -> None:
         s, ph, ns = self.store, self.phases, self.search

@@ -22,6 +22,10 @@ from typing import Any
 #: every phase): the weakly-compressible design rule c >= 10 max|u| with a margin of 3.
 MAX_MACH = 0.3
 
+#: Verlet skin of the neighbour lists, in particle spacings (run.neighbour_skin): chosen by
+#: measurement (docs/performance.md, "Neighbour lists kept across steps").
+SKIN_DEFAULT = 0.5
+
 #: Fields that can be written to snapshots, in the order the writer uses.
 OUTPUT_FIELDS = [
     "position",
@@ -657,6 +661,18 @@ RUN_SCHEMA: dict[str, Any] = {
                         " the rank); JETSPH_THREADS overrides it"
                     ),
                 },
+                "neighbour_skin": {
+                    "type": "number",
+                    "minimum": 0,
+                    "maximum": 1.5,
+                    "default": SKIN_DEFAULT,
+                    "description": (
+                        "Verlet skin of the neighbour lists in particle spacings, 0 <="
+                        " neighbour_skin <= 1.5: the lists hold the pairs within support +"
+                        " skin and are rebuilt when a particle has moved half of it (0: every"
+                        " step; scenes with open boundaries build every step)"
+                    ),
+                },
                 "decomposition": {
                     "type": "object",
                     "additionalProperties": False,
@@ -672,7 +688,10 @@ RUN_SCHEMA: dict[str, Any] = {
                             "type": "integer",
                             "minimum": 1,
                             "default": 100,
-                            "description": "steps between load-balance checks, >= 1",
+                            "description": (
+                                "neighbour-list builds between load-balance checks, >= 1"
+                                " (every step builds without a skin)"
+                            ),
                         },
                         "imbalance": {
                             "type": "number",

@@ -34,6 +34,7 @@ class Decomposition:
 @dataclass(frozen=True)
 class RunSettings:
     threads: int | str
+    neighbour_skin: float
     decomposition: Decomposition
     progress_interval: float
     collective_timeout: float

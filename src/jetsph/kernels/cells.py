@@ -146,3 +146,42 @@ def build_neighbour_lists(
                     count += (dx * dx + dy * dy < support2) & (k != i)
         nbr_count[i] = count
     return nbr_count.max()
+
+
+@njit(parallel=True, cache=True, fastmath=set(FASTMATH))
+def filter_neighbour_lists(
+    x, y, period_x, period_y, support, candidates, candidate_count, nbr, nbr_count
+):
+    """nbr[i, :nbr_count[i]]: the candidates of particle i (a list built at a larger radius,
+    nbr of the same stride) that lie within support now, in the candidates' order.
+
+    The order of a Verlet list is that of the build (cell, then global id, at the reference
+    positions), so every neighbour sum keeps one order between builds. The last slot of nbr's
+    stride is scratch, as in the build: the caller grows it when the largest count, returned,
+    fills it.
+    """
+    last = nbr.shape[1] - 1
+    support2 = support * support
+    for i in prange(x.shape[0]):
+        xi = x[i]
+        yi = y[i]
+        count = 0
+        for m in range(candidate_count[i]):
+            k = candidates[i, m]
+            dx = wrap_delta(xi - x[k], period_x)
+            dy = wrap_delta(yi - y[k], period_y)
+            nbr[i, min(count, last)] = k  # branch-free compaction, as in the build
+            count += dx * dx + dy * dy < support2
+        nbr_count[i] = count
+    return nbr_count.max()
+
+
+@njit(parallel=True, cache=True)
+def largest_displacement2(x, y, x_ref, y_ref, period_x, period_y):
+    """The largest squared distance of a particle from its reference position."""
+    most = 0.0
+    for i in prange(x.shape[0]):
+        dx = wrap_delta(x[i] - x_ref[i], period_x)
+        dy = wrap_delta(y[i] - y_ref[i], period_y)
+        most = max(most, dx * dx + dy * dy)
+    return most

@@ -10,9 +10,13 @@ side only.
 The sums are made in two steps so that they do not depend on the rank count: each rank lists
 the terms of its own particles (`probe_terms`: probe, the rank of the particle's cell in the
 scan around the probe, global id, V_b W, c_b, f_b), and the root adds all terms in one
-canonical order, (probe, cell rank, global id) (`ordered_probe_sums`). On one rank that is
-the order of the scan itself (the store is sorted by cell and global id); on several it is
-the same order, because every rank uses the same cell grid.
+canonical order, (probe, cell rank, global id) (`ordered_probe_sums`). The cell rank is that
+of the cell the particle is in now, so the order is a function of the positions alone: on
+one rank it is the order of the scan itself when the store was sorted this step, and it is
+the same on several, because every rank uses the same cell grid. With Verlet lists the
+store was sorted at the last build, and a particle may have left its cell since by less
+than half the skin; the cells are then wider by the skin (neighbours.py), so the scan of
+CELL_REACH cells still finds it.
 """
 
 import numpy as np
@@ -61,14 +65,13 @@ def _scan(px, py, store, grid, inv_h, support, segments, terms, fill):
     hidden = segments.shape[0] > 0
     inv_h2 = inv_h * inv_h
     support2 = support * support
+    width = 2 * CELL_REACH + 1
     n = 0
     for p in range(px.shape[0]):
         cx = int((px[p] - origin_x) * inv_cell_x)
         cy = int((py[p] - origin_y) * inv_cell_y)
-        slot = -1  # the rank of the cell in the scan: the scan order of one rank
         for oy in range(-CELL_REACH, CELL_REACH + 1):
             for ox in range(-CELL_REACH, CELL_REACH + 1):
-                slot += 1
                 gy = cy + oy
                 if period_y > 0.0:
                     gy %= ny
@@ -90,6 +93,11 @@ def _scan(px, py, store, grid, inv_h, support, segments, terms, fill):
                         continue
                     if hidden and crosses_body(px[p], py[p], px[p] - dx, py[p] - dy, segments):
                         continue
+                    # the rank of the particle's present cell in the scan of CELL_REACH
+                    # (within the support it is at most CELL_REACH cells from the probe's)
+                    kx = _cell_offset(x[k], origin_x, inv_cell_x, nx, cx, period_x)
+                    ky = _cell_offset(y[k], origin_y, inv_cell_y, ny, cy, period_y)
+                    slot = (ky + CELL_REACH) * width + kx + CELL_REACH
                     if fill:
                         t_probe[n] = p
                         t_slot[n] = slot
@@ -100,6 +108,18 @@ def _scan(px, py, store, grid, inv_h, support, segments, terms, fill):
                             t_values[j, n] = values[j, k]
                     n += 1
     return n
+
+
+@njit(inline="always", cache=True)
+def _cell_offset(x, origin, inv_cell, n, probe_cell, period):
+    """Cells from the probe's cell to that of coordinate x (binned as bin_particles does),
+    the nearest image where periodic."""
+    c = min(max(int(np.floor((x - origin) * inv_cell)), 0), n - 1) - probe_cell
+    if period > 0.0:
+        c %= n
+        if c > n // 2:
+            c -= n
+    return c
 
 
 @njit(cache=True)

@@ -75,13 +75,20 @@ class SerialSync:
         return None
 
 
-def make_sync(domain, support: float, block: Mapping, timeout: float = 300.0) -> SerialSync:
+def make_sync(
+    domain,
+    support: float,
+    block: Mapping,
+    timeout: float = 300.0,
+    positions: tuple[str, str] = ("x", "y"),
+) -> SerialSync:
     """SerialSync for one rank; DomainSync over MPI_COMM_WORLD when launched on several.
 
     `support` is the halo's reach (a kernel support; more where a pass reads particles
     beyond the support, as the open boundaries' ghost points do). `block` is the config's
     run.decomposition (method, rebalance_interval, imbalance); `timeout` its
-    run.collective_timeout (the watchdog's limit on a wait, seconds).
+    run.collective_timeout (the watchdog's limit on a wait, seconds); `positions` the fields
+    the ranks are cut by (the neighbour lists' reference positions, with a skin).
     """
     if launched_ranks() <= 1:
         return SerialSync()
@@ -96,7 +103,7 @@ def make_sync(domain, support: float, block: Mapping, timeout: float = 300.0) ->
     hi = [domain.hi[a] if domain.periodic[a] else domain.hi[a] + domain.margin for a in range(2)]
     return DomainSync(
         comm, ((lo[0], hi[0]), (lo[1], hi[1])), (domain.period(0), domain.period(1)), support,
-        block["method"], block["rebalance_interval"], block["imbalance"], timeout,
+        block["method"], block["rebalance_interval"], block["imbalance"], timeout, positions,
     )  # fmt: skip
 
 

@@ -1,12 +1,15 @@
 """Domain decomposition over MPI ranks: ownership, migration, halo copies, sync points.
 
 Each rank owns the particles in its box (decomposition.py) and holds, besides them, halo
-copies of the other ranks' particles that lie within one kernel support of its box. Every
-step the neighbours stage calls `redistribute` (drop the copies, rebalance when the counts
-drift apart, migrate particles that left the box, fetch fresh copies with their whole
-state) and, after the sort, `index_halo` (which slot holds which copy). After every later
-stage `exchange` refreshes the fields that stage wrote: a copy then equals its owner at
-every sync point, and every pass runs unchanged over owned particles and copies alike.
+copies of the other ranks' particles that lie within one kernel support (plus the neighbour
+lists' skin) of its box. In every step that builds the lists the neighbours stage calls
+`redistribute` (drop the copies, rebalance when the counts drift apart, migrate particles
+that left the box, fetch fresh copies with their whole state) and, after the sort,
+`index_halo` (which slot holds which copy); both go by the lists' reference positions.
+After every later stage `exchange` refreshes the fields that stage wrote: a copy then
+equals its owner at every sync point, and every pass runs unchanged over owned particles
+and copies alike. Between builds a copy therefore moves as its owner does, and a particle
+that left its box by less than half the skin stays with its rank until the next build.
 
 The bitwise agreement of 1, 2 and 3 ranks rests on two things: a copy carries exactly its
 owner's numbers, and the store is sorted by (cell, global id), so each neighbour sum adds
@@ -49,6 +52,7 @@ class DomainSync:
         rebalance_interval: int = 100,
         imbalance: float = 0.05,
         timeout: float = 300.0,
+        positions: tuple[str, str] = ("x", "y"),
     ):
         from mpi4py import MPI  # only MPI runs import it
 
@@ -60,6 +64,9 @@ class DomainSync:
         self.bounds = bounds
         self.periods = periods
         self.reach = support * (1.0 + HALO_SLACK)
+        # The fields that cut and migrate by: the neighbour lists' reference positions, so
+        # that a rank holds, between two builds, every particle its lists can name.
+        self.positions = positions
         self.method = method
         self.rebalance_interval = rebalance_interval
         self.imbalance = imbalance
@@ -92,7 +99,7 @@ class DomainSync:
     def distribute(self, arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
         """From the full particle set (the same on every rank: a scene or a checkpoint), the
         particles of this rank's box, with their owner."""
-        x, y = arrays["x"], arrays["y"]
+        x, y = (arrays[name] for name in self.positions)
         self._decompose(x, y, replicated=True)
         mine = self.decomposition.owner_of(x, y) == self.rank
         out = {k: np.ascontiguousarray(v[mine]) for k, v in arrays.items()}
@@ -107,10 +114,10 @@ class DomainSync:
         self._calls += 1
         rebalance = self._calls % self.rebalance_interval == 0 and self._unbalanced(store.n)
         if rebalance:
-            self._decompose(store["x"], store["y"], replicated=False)
+            self._decompose(*(store[name] for name in self.positions), replicated=False)
             self.rebalances += 1
             log.debug("rank %d: rebalanced, %d peers", self.rank, len(self.peers))
-        x, y = store["x"], store["y"]
+        x, y = (store[name] for name in self.positions)
         leaving = np.flatnonzero(~self._inside(x, y))
         dest = self.decomposition.owner_of(x[leaving], y[leaving])
         leavers = {int(r): leaving[dest == r] for r in np.unique(dest)}
@@ -143,7 +150,7 @@ class DomainSync:
         """The slots of own particles each peer needs as copies, in slot order. Only the
         band within a support of the box's edges is tested against the peers' boxes."""
         b, reach = self.decomposition.boxes[self.rank], self.reach
-        x, y = store["x"], store["y"]
+        x, y = (store[name] for name in self.positions)
         near_edge = (x - b[0] < reach) | (b[1] - x < reach) | (y - b[2] < reach)
         band = np.flatnonzero(own & (near_edge | (b[3] - y < reach)))
         bx, by = x[band], y[band]
