@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from jetsph.kernels.forces import ETA_OVER_H, VISCOUS_K_2D
-from jetsph.kernels.quintic import NORM_2D, SUPPORT_RADIUS, f_value, w_dq, w_value
+from jetsph.kernels.quintic import NORM_2D, SUPPORT_RADIUS, f_value, w_and_f, w_dq, w_value
 from jetsph.scenes import simulation
 
 H_VALUES = (1.0, 0.0137)
@@ -336,6 +336,23 @@ def test_force_pass_viscous_term_on_shear_wave(operator, tmp_path):
     assert err_y < 1e-9
     ratio = G / (-nu * k * k)
     assert (0.95 < ratio < 1.0) if operator == "morris" else (0.78 < ratio < 0.86)
+
+
+@pytest.mark.parametrize("h", [1.0, 3.7e-5])
+def test_w_and_f_equal_w_value_and_f_value(h):
+    """The force pass's one evaluation of both gives W and F of the separate functions, on
+    [0, 3h] through the pieces' joints and beyond the support (zero): the same expressions,
+    so the same numbers outside fast-math kernels."""
+    r = h * np.concatenate([np.linspace(0.0, 3.2, 3201), [1.0, 2.0, 3.0, 5e-5, 2e-4]])
+    inv_h = 1.0 / h
+    got = np.array([w_and_f(x, inv_h, inv_h * inv_h) for x in r])
+    w = np.array([w_value(x * inv_h, inv_h * inv_h) for x in r])
+    f = np.array([f_value(x, inv_h) for x in r])
+    err_w = np.abs(got[:, 0] - w).max() / w.max()
+    err_f = np.abs(got[:, 1] - f).max() / np.abs(f).max()
+    print(f"h = {h}: W to {err_w:.1e}, F to {err_f:.1e} of their largest")
+    assert err_w == 0.0 and err_f == 0.0
+    assert np.all(got[r * inv_h >= 3.0] == 0.0) and np.count_nonzero(r * inv_h >= 3.0) > 100
 
 
 def test_f_is_finite_for_coincident_particles():

@@ -59,7 +59,7 @@ from numba import njit, prange
 from . import FASTMATH
 from .capabilities import accelerates, exerts_shear, has_fluid_state
 from .cells import wrap_delta
-from .quintic import f_value, w_value
+from .quintic import f_value, w_and_f, w_value
 
 if TYPE_CHECKING:
     from ..kernel_options import KernelOptions
@@ -254,6 +254,7 @@ def make_force_pass(options: KernelOptions):
     balsara = options.balsara
     hyper = options.hyperviscosity
     harmonic = options.harmonic_interface
+    with_w = shifting or surface_tension  # pair terms that need W_ab besides F_ab
 
     @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
     def force_pass(
@@ -310,7 +311,10 @@ def make_force_pass(options: KernelOptions):
                 dx = wrap_delta(x[i] - x[k], period_x)
                 dy = wrap_delta(y[i] - y[k], period_y)
                 r2 = dx * dx + dy * dy
-                F = f_value(r2**0.5, inv_h)
+                if with_w:  # the shift and the curvature average need W: one evaluation
+                    W, F = w_and_f(r2**0.5, inv_h, inv_h2)
+                else:
+                    F = f_value(r2**0.5, inv_h)
                 vb = vol[k]
                 rhob = rho[k]
                 # One reciprocal per pair serves the pressure, viscosity and damping terms.
@@ -408,13 +412,11 @@ def make_force_pass(options: KernelOptions):
                     and (nx[k] != 0.0 or ny[k] != 0.0)
                     and (phase[k] == pha or phase[k] == q)  # noqa: PLR1714 (numba)
                 ):
-                    wk, wkk = curvature_average_weights(
-                        vb, r2, inv_h, inv_h2, kappa[k], phase[k] == pha
-                    )
+                    wk, wkk = curvature_average_weights(vb, W, kappa[k], phase[k] == pha)
                     ws += wk
                     ks += wkk
                 if shifting:
-                    wr = w_value(r2**0.5 * inv_h, inv_h2) * inv_w_dx
+                    wr = W * inv_w_dx
                     # the velocity carried with the shift sees its viscosity group and the
                     # walls: across an interface of two viscosities the gradient jumps by
                     # their ratio (air's shear carried into L1, measured: 18 x its own
@@ -463,11 +465,11 @@ def make_force_pass(options: KernelOptions):
 
 
 @njit(inline="always", cache=True)
-def curvature_average_weights(vb, r2, inv_h, inv_h2, kappa_b, same_phase):
+def curvature_average_weights(vb, w, kappa_b, same_phase):
     """Neighbour b's terms of the curvature average of Eq. 8c,
     kappa~_a = sum_b V_b W_ab s_ab kappa_b / sum_b V_b W_ab (s_ab = +1 same phase, -1 the
-    partner): returns (V_b W_ab, V_b W_ab s_ab kappa_b)."""
-    wk = vb * w_value(r2**0.5 * inv_h, inv_h2)
+    partner), w = W_ab: returns (V_b W_ab, V_b W_ab s_ab kappa_b)."""
+    wk = vb * w
     return wk, wk * kappa_b if same_phase else -wk * kappa_b
 
 

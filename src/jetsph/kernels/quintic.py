@@ -59,3 +59,29 @@ def f_value(r: float, inv_h: float) -> float:
     if q < 1e-4:
         return -120.0 * NORM_2D * (inv_h * inv_h) * (inv_h * inv_h)
     return NORM_2D * inv_h * inv_h * inv_h * w_dq(q) / r
+
+
+@njit(inline="always", cache=True)
+def w_and_f(r: float, inv_h: float, inv_h2: float) -> tuple[float, float]:
+    """(W, F) at one distance under one set of the spline's branches, with the expressions
+    of w_value and w_dq (so the same numbers where the compiler keeps their order): a pass
+    that needs both, as the shift's, then evaluates the pieces once (docs/performance.md)."""
+    q = r * inv_h
+    if q >= 3.0:
+        return 0.0, 0.0
+    t3 = 3.0 - q
+    w = t3 * t3 * t3 * t3 * t3
+    d = -5.0 * t3 * t3 * t3 * t3
+    if q < 2.0:
+        t2 = 2.0 - q
+        w -= 6.0 * t2 * t2 * t2 * t2 * t2
+        d += 30.0 * t2 * t2 * t2 * t2
+        if q < 1.0:
+            t1 = 1.0 - q
+            w += 15.0 * t1 * t1 * t1 * t1 * t1
+            d -= 75.0 * t1 * t1 * t1 * t1
+    if q < 1e-4:
+        f = -120.0 * NORM_2D * (inv_h * inv_h) * (inv_h * inv_h)
+    else:
+        f = NORM_2D * inv_h * inv_h * inv_h * d / r
+    return NORM_2D * inv_h2 * w, f
