@@ -358,11 +358,13 @@ def make_force_pass(options: KernelOptions):
                         (u[i] - u[k]) * dx + (v[i] - v[k]) * dy, r2, eps2, rhoa, rhob,
                         inv_rho_sum, vb, F,
                     )  # fmt: skip
-                # Free-slip walls exert no shear (Adami et al. 2012).
-                if viscous and (not has_walls or exerts_shear(kind[k])):
+                if viscous:
+                    # Free-slip walls exert no shear (Adami et al. 2012): a mask on mu_ab, not
+                    # a branch, so that the loop stays vectorised.
+                    shear = (not has_walls) | exerts_shear(kind[k])
                     # a no-slip wall mirrors the fluid particle's own velocity: its stress
                     mub = (mu_p[k] if cross else mu[phase[k]]) if has_fluid_state(kind[k]) else mua
-                    mu_ab = pair_viscosity(rhoa, rhob, mua, mub, inv_rho_sum)
+                    mu_ab = shear * pair_viscosity(rhoa, rhob, mua, mub, inv_rho_sum)
                     if harmonic:
                         # a select, not a branch (the loop stays vectorised)
                         across = phase[k] != phase[i]
@@ -404,17 +406,19 @@ def make_force_pass(options: KernelOptions):
                         fx += afx
                         fy += afy
                 # The curvature average over neighbours with a reliable normal, on a's
-                # side or the partner's (other phases and walls do not take part).
-                if (
-                    surface_tension
-                    and curved
-                    and has_fluid_state(kind[k])
-                    and (nx[k] != 0.0 or ny[k] != 0.0)
-                    and (phase[k] == pha or phase[k] == q)  # noqa: PLR1714 (numba)
-                ):
-                    wk, wkk = curvature_average_weights(vb, W, kappa[k], phase[k] == pha)
-                    ws += wk
-                    ks += wkk
+                # side or the partner's (other phases and walls do not take part): a mask,
+                # not a branch, so that the loop stays vectorised.
+                if surface_tension:
+                    same = phase[k] == pha
+                    takes_part = (
+                        curved
+                        & has_fluid_state(kind[k])
+                        & ((nx[k] != 0.0) | (ny[k] != 0.0))
+                        & (same | (phase[k] == q))
+                    )
+                    wk, wkk = curvature_average_weights(vb, W, kappa[k], same)
+                    ws += takes_part * wk
+                    ks += takes_part * wkk
                 if shifting:
                     wr = W * inv_w_dx
                     # the velocity carried with the shift sees its viscosity group and the
@@ -470,7 +474,7 @@ def curvature_average_weights(vb, w, kappa_b, same_phase):
     kappa~_a = sum_b V_b W_ab s_ab kappa_b / sum_b V_b W_ab (s_ab = +1 same phase, -1 the
     partner), w = W_ab: returns (V_b W_ab, V_b W_ab s_ab kappa_b)."""
     wk = vb * w
-    return wk, wk * kappa_b if same_phase else -wk * kappa_b
+    return wk, (2.0 * same_phase - 1.0) * wk * kappa_b
 
 
 @njit(inline="always", cache=True)
