@@ -17,17 +17,16 @@ NORM_2D = 7.0 / (478.0 * math.pi)
 
 @njit(inline="always", cache=True)
 def w_value(q: float, inv_h2: float) -> float:
-    """Kernel value W(q h, h) for q >= 0 (zero beyond q = 3)."""
-    if q >= 3.0:
-        return 0.0
-    t3 = 3.0 - q
+    """Kernel value W(q h, h) for q >= 0 (zero beyond q = 3).
+
+    Each bracket is clipped at zero with max() rather than branched on: the same terms in
+    the same order (a clipped term adds an exact zero), and loops that sum W vectorise."""
+    t3 = max(3.0 - q, 0.0)
+    t2 = max(2.0 - q, 0.0)
+    t1 = max(1.0 - q, 0.0)
     w = t3 * t3 * t3 * t3 * t3
-    if q < 2.0:
-        t2 = 2.0 - q
-        w -= 6.0 * t2 * t2 * t2 * t2 * t2
-        if q < 1.0:
-            t1 = 1.0 - q
-            w += 15.0 * t1 * t1 * t1 * t1 * t1
+    w -= 6.0 * t2 * t2 * t2 * t2 * t2
+    w += 15.0 * t1 * t1 * t1 * t1 * t1
     return NORM_2D * inv_h2 * w
 
 
