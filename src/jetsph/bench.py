@@ -137,11 +137,16 @@ def _scene_rows(
         # The slope is only read where the sizes differ tenfold: below that, the peak's
         # compiler and import share (hundreds of MB, varying from run to run) swamps it
         # (the atomizer's smoke and demo, 13 000 and 30 000 particles, gave -4 700 B).
-        r["bytes_per_particle"] = (
+        slope = (
             (r["peak_rss_bytes"] - small["peak_rss_bytes"]) / (r["particles"] - small["particles"])
             if r["particles"] >= MEMORY_SLOPE_RATIO * small["particles"]
             else None
         )
+        # Nor where it is below the arrays the run holds: the small run's peak then held more
+        # than its particles, work the large run did not do (measured: the droplet at 6 400
+        # beside 400 gave -6 100 B).
+        too_low = slope is not None and slope < r["field_bytes_per_particle"]
+        r["bytes_per_particle"] = None if too_low else slope
         rows.append(r)
         per_step = 1e9 / (r["particles"] * r["steps"])  # seconds -> ns per particle-step
         shares = ", ".join(
