@@ -17,6 +17,8 @@ from jetsph.scenes import simulation
 from jetsph.scenes.base import lattice_volume
 from jetsph.verify.air import air_config
 
+EVERY = np.zeros(0, dtype=np.bool_)  # the passes' `active`: every particle
+
 RHO0, C = 1.2, 580.0
 
 
@@ -41,7 +43,7 @@ def _rate(store, search, dx, diffusion: float) -> np.ndarray:
     continuity_rate(
         s["kind"], s["phase"], s["m"], s["x"], s["y"], s["u"], s["v"], s["rho"], np.zeros(0),
         np.zeros(0), search.nbr, search.nbr_count, 1.0 / dx, 0.0, 0.0, diffusion,
-        np.array([C]), drho,
+        np.array([C]), drho, EVERY,
     )  # fmt: skip
     return drho
 

@@ -19,6 +19,8 @@ from jetsph.phases import PhaseTable
 from jetsph.scenes import scene_schemas, simulation
 from jetsph.scenes.base import lattice_volume
 
+EVERY = np.zeros(0, dtype=np.bool_)  # the passes' `active`: every particle
+
 L2 = {"mu0": L2_CROSS["mu0"], "mu_inf": L2_CROSS["mu_inf"]}  # tau, m: the defaults
 
 
@@ -53,7 +55,7 @@ def _gradient(store, search, dx, phases, cylindrical=False):
         search.nbr_count, 1.0 / dx, search.period_x, search.period_y, phases.is_cross,
         phases.mu, phases.mu0, phases.mu_inf, phases.tau, phases.m, True, cylindrical, False,
         s["shear_rate"], s["mu"], np.zeros(0), s["dudy"], np.zeros(0), s["dvdy"], False,
-        np.zeros(1, dtype=np.int64), False, np.zeros(0), np.zeros(0),
+        np.zeros(1, dtype=np.int64), False, np.zeros(0), np.zeros(0), EVERY,
     )  # fmt: skip
 
 

@@ -25,6 +25,8 @@ from jetsph.verify import air
 from jetsph.verify.cases import MORRIS_TIMES, case_config
 from test_conservation import momentum_imbalance, perturb
 
+EVERY = np.zeros(0, dtype=np.bool_)  # the passes' `active`: every particle
+
 N = 32  # lattice points per period
 
 
@@ -62,7 +64,7 @@ def lattice_laplacian(
     laplacian_pass(
         kind, phase, np.array(group, dtype=np.int64), x, y, values[0], values[1],
         np.ones(x.size), nbr, nbr_count, 1.0,
-        float(N), float(N), False, out[0], out[1],
+        float(N), float(N), False, out[0], out[1], EVERY,
     )  # fmt: skip
     return out, (x, y)
 
@@ -174,7 +176,7 @@ def test_velocity_gradient_pass_gives_the_first_laplacian_of_laplacian_pass():
     group = np.array([0, 1], dtype=np.int64)
     alone = [np.zeros(x.size), np.zeros(x.size)]
     laplacian_pass(
-        kind, phase, group, x, y, u, v, vol, nbr, nbr_count, 1.0, 0.0, 0.0, True, *alone
+        kind, phase, group, x, y, u, v, vol, nbr, nbr_count, 1.0, 0.0, 0.0, True, *alone, EVERY
     )  # fmt: skip
     fused = [np.zeros(x.size), np.zeros(x.size)]
     n, e = x.size, np.zeros(0)
@@ -182,7 +184,7 @@ def test_velocity_gradient_pass_gives_the_first_laplacian_of_laplacian_pass():
     velocity_gradient_pass(
         kind, phase, x, y, u, v, vol, nbr, nbr_count, 1.0, 0.0, 0.0, np.zeros(2, np.bool_),
         table, table, table, table, table, False, True, False, e, e, e, np.zeros(n), e,
-        np.zeros(n), True, group, True, *fused,
+        np.zeros(n), True, group, True, *fused, EVERY,
     )  # fmt: skip
     fluid = kind == FLUID
     scale = np.abs(alone[0][fluid]).max()
@@ -216,7 +218,7 @@ def test_no_slip_wall_continues_or_mirrors_the_fluids_laplacian(parity):
     nbr_count = np.array([3, 3, 3, 3, 0], dtype=np.int64)
     lf = np.array([7.0, 2.0, 2.0, 7.0, 7.0])
     lg = np.array([7.0, -3.0, -3.0, 7.0, 7.0])
-    wall_mirror_pass(kind, x, y, nbr, nbr_count, 1.0, 0.0, 0.0, parity, lf, lg)
+    wall_mirror_pass(kind, x, y, nbr, nbr_count, 1.0, 0.0, 0.0, parity, lf, lg, EVERY)
     assert lf == pytest.approx([2 * parity, 2.0, 2.0, 2 * parity, 0.0], abs=1e-14)
     assert lg == pytest.approx([-3 * parity, -3.0, -3.0, -3 * parity, 0.0], abs=1e-14)
 

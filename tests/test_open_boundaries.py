@@ -23,6 +23,8 @@ from jetsph.parallel import SerialSync
 from jetsph.particles import CORE_FIELDS, FLUID, WALL_NO_SLIP, GlobalIds, ParticleStore
 from jetsph.scenes import simulation
 
+EVERY = np.zeros(0, dtype=np.bool_)  # the passes' `active`: every particle
+
 
 def make_store(n: int) -> ParticleStore:
     store = ParticleStore(n, [*CORE_FIELDS, BUFFER_FIELD])
@@ -327,7 +329,7 @@ def _outlet_beside_lattice(slope: float, shepard: bool, backflow: bool = True, s
         [{"name": "gas", "density": 1.0, "sound_speed": 10.0, "gamma": 1.0, "viscosity": 0.0}]
     )
     ob = OpenBoundaries([outlet], store, SerialSync(), GlobalIds(n))
-    ob.buffers(search, phases, 0.0)
+    ob.buffers(search, phases, 0.0, EVERY)
     buf = store["kind"] == BUFFER_KIND
     order = np.argsort(store["y"][buf])
     return store["p"][buf][order], store["u"][buf][order]

@@ -16,6 +16,8 @@ from jetsph.particles import CORE_FIELDS, FLUID, FieldSpec, ParticleStore
 from jetsph.scenes import simulation
 from jetsph.time_step import TimeStepControl
 
+EVERY = np.zeros(0, dtype=np.bool_)  # the passes' `active`: every particle
+
 
 def _half_plane_store(n: int = 16):
     """A lattice filling y < 0.5 of a periodic-in-x box: particles near y = 0.5 have a
@@ -45,7 +47,7 @@ def test_curvature_is_exact_for_a_linear_normal_field_on_a_truncated_support():
     curvature_pass(
         store["kind"], store["phase"], x, y, store["vol"], search.nbr, search.nbr_count,
         1.0 / dx, search.period_x, search.period_y, np.array([-1]), store["nx"], store["ny"],
-        store["kappa"],
+        store["kappa"], EVERY,
     )  # fmt: skip
     # The x-period wraps n = A r: keep particles whose support does not cross x = 0 or 1.
     inner = (x > 3 * dx) & (x < 1 - 3 * dx)

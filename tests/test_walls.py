@@ -16,6 +16,8 @@ from jetsph.models import AdamiWalls
 from jetsph.open_boundaries import BUFFER_KIND
 from jetsph.particles import FLUID, WALL_NO_SLIP
 
+EVERY = np.zeros(0, dtype=np.bool_)  # the passes' `active`: every particle
+
 H = 0.01
 RHO0, C, GAMMA, P_BACK = 1.0, 50.0, 7.0, 10.0
 G = (0.0, -9.81)
@@ -43,7 +45,7 @@ def _wall_pass(x, y, p, rho, mode: str, fill: np.ndarray, kind=None) -> dict:
         kind, np.zeros(n, dtype=np.int8), np.full(n, 1.1e-4), x, y, out["u"], out["v"],
         out["rho"], out["p"], out["vol"], np.zeros(n), np.zeros(n), nbr, nbr_count, 1.0 / H,
         0.0, 0.0, G[0], G[1], np.array([RHO0]), np.array([C]), np.array([GAMMA]), P_BACK,
-        WALL_PRESSURES.index(mode), fill,
+        WALL_PRESSURES.index(mode), fill, EVERY,
     )  # fmt: skip
     return out
 

@@ -33,6 +33,7 @@ log = logging.getLogger(__name__)
 PAPER_PARTICLES = 5.83e6  # the 20 um case of the paper (Table 2)
 PAPER_RANKS = (64, 256, 2560)
 SYNC_PARTS = ("migration_s", "halo_s", "exchange_s")
+COPY_STAGES = ("neighbours", "update")  # the parts of a step that run over halo copies too
 
 
 def run_on_ranks(scene: str, side: int, steps: int, ranks: int, directory: Path) -> dict:
@@ -68,7 +69,12 @@ def summarise(profile: dict) -> dict:
     copies = sum(r["halo_mean"] for r in ranks) / len(ranks)
     owned = profile["particles"] / len(ranks)
     out["halo_fraction"] = copies / owned
-    out["compute_s"] = (wall - local - wait) / (steps * (owned + copies))
+    # The passes run over owned particles only; the neighbour stage and the kick and drift
+    # run over the copies too: that share of the compute is what a copy costs.
+    stages = profile["stages_s"]
+    shared = sum(stages.get(k, 0.0) for k in COPY_STAGES) / max(sum(stages.values()), 1e-300)
+    out["copy_compute_fraction"] = shared
+    out["compute_s"] = (wall - local - wait) / (steps * (owned + shared * copies))
     out["copy_s"] = local / (steps * copies)
     return out
 
@@ -91,12 +97,13 @@ def run_mpi_benchmark(scene: str, side: int, steps: int, ranks: list[int]) -> li
         # scene's own stages; the atomizer adds the multiphase ones).
         model = HaloModel(
             support_spacings=SUPPORT_RADIUS, compute_s=fit["compute_s"], copy_s=fit["copy_s"],
-            bytes_per_copy=8 * 30,
+            bytes_per_copy=8 * 30, copy_compute_fraction=fit["copy_compute_fraction"],
         )  # fmt: skip
         log.info(
-            "halo model fitted to 2 ranks (c_p = %.3g us, c_h = %.3g us per particle-step; "
-            "2 us latency, 10 GB/s): for %.3g M particles",
-            1e6 * fit["compute_s"], 1e6 * fit["copy_s"], PAPER_PARTICLES / 1e6,
+            "halo model fitted to 2 ranks (c_p = %.3g us, c_h = %.3g us per particle-step, a "
+            "copy computes %.2f of a particle; 2 us latency, 10 GB/s): for %.3g M particles",
+            1e6 * fit["compute_s"], 1e6 * fit["copy_s"], fit["copy_compute_fraction"],
+            PAPER_PARTICLES / 1e6,
         )  # fmt: skip
         for p in PAPER_RANKS:
             m = model.step(PAPER_PARTICLES, p)

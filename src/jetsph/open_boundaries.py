@@ -347,8 +347,9 @@ class OpenBoundaries:
             new["owner"] = np.full(k, self.sync.rank, dtype=np.int32)
         self.store.insert(new)
 
-    def buffers(self, search, phases, p_back: float) -> None:
-        """The `buffers` stage: fields of the buffer particles from their ghost points."""
+    def buffers(self, search, phases, p_back: float, active: np.ndarray) -> None:
+        """The `buffers` stage: fields of the buffer particles from their ghost points (of
+        the slots `active` marks; empty: all)."""
         s, g = self.store, search.grid
         buffer_pass(
             s["kind"], s["m"], s["x"], s["y"], s["u"], s["v"], s["rho"], s["p"], s["vol"],
@@ -356,7 +357,7 @@ class OpenBoundaries:
             self.mode, self.pressure, self.slope, self.shepard, search.cell_start, g.origin[0],
             g.origin[1], 1.0 / g.cell[0], 1.0 / g.cell[1], g.shape[0], g.shape[1], search.period_x,
             search.period_y, 1.0 / search.h, search.support, phases.rho0, phases.sound_speed,
-            phases.gamma, p_back,
+            phases.gamma, p_back, active,
         )  # fmt: skip
 
     # -- restart state --------------------------------------------------------------------

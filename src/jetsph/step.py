@@ -164,6 +164,9 @@ class Stepper:
         self.radial_weight = radial.weights(len(phases.names))
         self.alpha = (_first(models, ArtificialViscosity) or ArtificialViscosity()).alpha
         self._empty = np.zeros(0)  # the force pass has one signature: absent fields are empty
+        # the slots the passes compute (empty: all; under MPI the owned ones, _mark_owned)
+        self.active = np.zeros(0, dtype=np.bool_)
+        self._owned = np.zeros(0, dtype=np.bool_)
         self.open_boundaries = open_boundaries
         asked = {name for m in models for name in m.stages}
         unknown = asked - set(STAGE_ORDER) - {"update"}
@@ -199,8 +202,21 @@ class Stepper:
             self.sync.redistribute(self.store)
             search.update(self.store)
             self.sync.index_halo(self.store)
+            self._mark_owned()
         else:
             search.refresh(self.store)
+
+    def _mark_owned(self) -> None:
+        """Under MPI, which slots the passes compute: the owned particles. A halo copy's
+        fields arrive from its owner at each sync point, so computing them here too (as
+        before) was the halo fraction's share of every pass done twice."""
+        if self.sync.size == 1:
+            return
+        n = self.store.n
+        if self._owned.shape[0] < n:
+            self._owned = np.empty(self.store.capacity, dtype=np.bool_)
+        np.equal(self.store["owner"], self.sync.rank, out=self._owned[:n])
+        self.active = self._owned[:n]
 
     def _density(self, t: float) -> None:
         s, ph, ns = self.store, self.phases, self.search
@@ -209,7 +225,7 @@ class Stepper:
             density_pass(
                 s["kind"], s["phase"], s["m"], s["x"], s["y"], ns.nbr, ns.nbr_count,
                 self.inv_h, ns.period_x, ns.period_y, ph.rho0, ph.sound_speed, ph.gamma,
-                self.p_back, s["rho"], s["p"], s["vol"],
+                self.p_back, s["rho"], s["p"], s["vol"], self.active,
             )  # fmt: skip
         if self.continuity is None:
             return
@@ -226,7 +242,7 @@ class Stepper:
                 s["kind"], s["phase"], s["m"], s["x"], s["y"], s["u"], s["v"], s["rho"],
                 s.get("u_wall", e), s.get("v_wall", e), ns.nbr, ns.nbr_count, self.inv_h,
                 ns.period_x, ns.period_y, self.continuity.diffusion, ph.sound_speed,
-                s["drho"],
+                s["drho"], self.active,
             )  # fmt: skip
         kick_density(
             s["kind"], s["phase"], s["m"], s["rho"], s["drho"], 0.5 * self._step_dt, ph.rho0,
@@ -237,7 +253,7 @@ class Stepper:
         self.open_boundaries.update(t)
 
     def _buffers(self, t: float) -> None:
-        self.open_boundaries.buffers(self.search, self.phases, self.p_back)
+        self.open_boundaries.buffers(self.search, self.phases, self.p_back, self.active)
 
     def _walls(self, t: float) -> None:
         s, ph, ns = self.store, self.phases, self.search
@@ -247,6 +263,7 @@ class Stepper:
             s["vol"], s["u_wall"], s["v_wall"], ns.nbr, ns.nbr_count, self.inv_h,
             ns.period_x, ns.period_y, gx, gy, ph.rho0, ph.sound_speed, ph.gamma, self.p_back,
             WALL_PRESSURES.index(self.options.wall_pressure), s.get("wall_fill", self._empty),
+            self.active,
         )  # fmt: skip
 
     def _velocity_gradient(self, t: float) -> None:
@@ -259,6 +276,7 @@ class Stepper:
             s.get("shear_rate", e), s.get("mu", e), s.get("dudx", e), s.get("dudy", e),
             s.get("dvdx", e), s.get("dvdy", e), self._fused_laplacian and self.hyper_h4.any(),
             self.viscosity_group, self.options.has_walls, s.get("lap_u", e), s.get("lap_v", e),
+            self.active,
         )  # fmt: skip
 
     def _interface(self, t: float) -> None:
@@ -266,7 +284,7 @@ class Stepper:
         colour_gradient_pass(
             s["kind"], s["phase"], s["x"], s["y"], s["rho"], s["vol"], ns.nbr, ns.nbr_count,
             self.inv_h, ns.period_x, ns.period_y, ph.partner, ph.rho0,
-            s["cx"], s["cy"], s["nx"], s["ny"],
+            s["cx"], s["cy"], s["nx"], s["ny"], self.active,
         )  # fmt: skip
 
     def _curvature(self, t: float) -> None:
@@ -274,6 +292,7 @@ class Stepper:
         curvature_pass(
             s["kind"], s["phase"], s["x"], s["y"], s["vol"], ns.nbr, ns.nbr_count, self.inv_h,
             ns.period_x, ns.period_y, self.phases.partner, s["nx"], s["ny"], s["kappa"],
+            self.active,
         )  # fmt: skip
 
     def regularise(self, phase_speed: np.ndarray) -> None:
@@ -309,7 +328,7 @@ class Stepper:
         laplacian_pass(
             s["kind"], s["phase"], self.viscosity_group, s["x"], s["y"], s[source[0]],
             s[source[1]], s["vol"], ns.nbr, ns.nbr_count, self.inv_h, ns.period_x,
-            ns.period_y, self.options.has_walls, *(s[name] for name in target),
+            ns.period_y, self.options.has_walls, *(s[name] for name in target), self.active,
         )  # fmt: skip
 
     def _wall_laplacian(self, target: tuple[str, str], parity: float) -> None:
@@ -320,7 +339,7 @@ class Stepper:
         self.sync.exchange(s, target)  # a wall's value reads its fluid neighbours' fresh ones
         wall_mirror_pass(
             s["kind"], s["x"], s["y"], ns.nbr, ns.nbr_count, self.inv_h, ns.period_x,
-            ns.period_y, parity, *(s[name] for name in target),
+            ns.period_y, parity, *(s[name] for name in target), self.active,
         )  # fmt: skip
 
     def _forces(self, t: float) -> None:
@@ -343,6 +362,7 @@ class Stepper:
             dvdx=s.get("dvdx", e), p_tv=self.p_tv, tu=s.get("tu", e), tv=s.get("tv", e),
             tax=s.get("tax", e), tay=s.get("tay", e), radial_weight=self.radial_weight,
             bilap_u=s.get("bilap_u", e), bilap_v=s.get("bilap_v", e), hyper_h4=self.hyper_h4,
+            active=self.active,
             viscosity_group=self.viscosity_group,
         )  # fmt: skip
 

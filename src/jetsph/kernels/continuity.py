@@ -32,14 +32,14 @@ from .quintic import f_value
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def continuity_rate(
     kind, phase, m, x, y, u, v, rho, u_wall, v_wall, nbr, nbr_count, inv_h, period_x,
-    period_y, diffusion, sound_speed, drho,
+    period_y, diffusion, sound_speed, drho, active,
 ):  # fmt: skip
     """drho_a of the continuity equation and the density diffusion (module docstring) for
     every fluid particle; `diffusion` is delta (0: none). u_wall, v_wall may be empty in a
     scene without walls."""
     h = 1.0 / inv_h
     for i in prange(x.shape[0]):
-        if not has_fluid_state(kind[i]):
+        if not has_fluid_state(kind[i]) or (active.shape[0] > 0 and not active[i]):
             continue
         div = 0.0
         lap = 0.0

@@ -12,7 +12,7 @@ from .quintic import w_value
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def density_pass(
     kind, phase, m, x, y, nbr, nbr_count, inv_h, period_x, period_y,
-    rho0, sound_speed, gamma, p_back, rho, p, vol,
+    rho0, sound_speed, gamma, p_back, rho, p, vol, active,
 ):  # fmt: skip
     """V_a = 1 / sum_b W_ab, rho_a = m_a / V_a (Eq. 6), p_a from Eq. 9, for fluid particles.
 
@@ -21,7 +21,7 @@ def density_pass(
     inv_h2 = inv_h * inv_h
     w_self = w_value(0.0, inv_h2)
     for i in prange(x.shape[0]):
-        if not has_fluid_state(kind[i]):
+        if not has_fluid_state(kind[i]) or (active.shape[0] > 0 and not active[i]):
             continue
         s = w_self
         for j in range(nbr_count[i]):

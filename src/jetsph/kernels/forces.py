@@ -261,7 +261,7 @@ def make_force_pass(options: KernelOptions):
         kind, phase, x, y, u, v, rho, p, vol, nbr, nbr_count, inv_h, period_x, period_y,
         gx, gy, mu, ax, ay, gc, partner, sigma, colour_gx, colour_gy, nx, ny, kappa, alpha,
         sound_speed, mu_p, dudy, dvdy, inv_lc, rho0, p_back, dudx, dvdx, p_tv, tu, tv, tax,
-        tay, radial_weight, bilap_u, bilap_v, hyper_h4, viscosity_group,
+        tay, radial_weight, bilap_u, bilap_v, hyper_h4, viscosity_group, active,
     ):  # fmt: skip
         """Acceleration of every fluid particle; mu is the dynamic viscosity per phase (mu_p
         per particle with `cross`), partner and sigma the surface-tension partner phase and
@@ -272,13 +272,15 @@ def make_force_pass(options: KernelOptions):
         pass writes the transport acceleration into tax, tay (TransportVelocity). With the
         hyperviscosity, hyper_h4 = C h^4 per phase, viscosity_group the phases' groups of one
         viscosity (its pairs act within one) and bilap_u, bilap_v = lap(lap(u)) of its
-        stage."""
+        stage. `active` marks the particles to compute (empty: all; under MPI the owned
+        ones)."""
         eta2 = (ETA_OVER_H / inv_h) ** 2
         eps2 = 0.01 / (inv_h * inv_h)
         inv_h2 = inv_h * inv_h
         inv_w_dx = 1.0 / w_value(1.0, inv_h2)  # h = dx
         for i in prange(x.shape[0]):
-            if not accelerates(kind[i]):
+            # halo copies (active False) get their owners' accelerations at the sync point
+            if not accelerates(kind[i]) or (active.shape[0] > 0 and not active[i]):
                 continue
             pa = p[i]
             rhoa = rho[i]

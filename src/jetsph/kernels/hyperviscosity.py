@@ -120,7 +120,7 @@ def finish_laplacian(
 @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
 def laplacian_pass(
     kind, phase, group, x, y, f, g, vol, nbr, nbr_count, inv_h, period_x, period_y, has_walls,
-    lap_f, lap_g,
+    lap_f, lap_g, active,
 ):  # fmt: skip
     """lap(f), lap(g) of every particle with a fluid state (Eq. 6) into lap_f, lap_g, over
     the neighbours whose phase is in its phase's viscosity group (group[phase]); no-slip
@@ -128,7 +128,7 @@ def laplacian_pass(
     group's fluid cuts the support, `cut_support_correction` removes the sum's linear part
     and restores its weight (a support cut only by walls or a free surface is left as is)."""
     for i in prange(x.shape[0]):
-        if not has_fluid_state(kind[i]):
+        if not has_fluid_state(kind[i]) or (active.shape[0] > 0 and not active[i]):
             continue
         sf = 0.0
         sg = 0.0
@@ -153,7 +153,7 @@ def laplacian_pass(
 
 @njit(parallel=True, fastmath=set(FASTMATH), cache=True)
 def wall_mirror_pass(
-    kind, x, y, nbr, nbr_count, inv_h, period_x, period_y, parity, lap_f, lap_g
+    kind, x, y, nbr, nbr_count, inv_h, period_x, period_y, parity, lap_f, lap_g, active
 ):  # fmt: skip
     """lap_f, lap_g of each no-slip wall particle: `parity` (+1: continued, the first
     Laplacian; -1: mirrored, the second) times the Shepard average of its fluid neighbours'
@@ -161,6 +161,8 @@ def wall_mirror_pass(
     inv_h2 = inv_h * inv_h
     for i in prange(x.shape[0]):
         if has_fluid_state(kind[i]) or not exerts_shear(kind[i]):
+            continue
+        if active.shape[0] > 0 and not active[i]:  # a halo copy: its owner's values come
             continue
         sf = 0.0
         sg = 0.0

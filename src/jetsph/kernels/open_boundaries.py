@@ -75,7 +75,7 @@ def _solve3(s00, s01, s02, s11, s12, s22, b0, b1, b2):
 def buffer_pass(
     kind, m, x, y, u, v, rho, p, vol, phase, buffer, line_x, line_y, normal_x, normal_y,
     mode, pressure, slope, shepard, cell_start, origin_x, origin_y, inv_cell_x, inv_cell_y,
-    ncx, ncy, period_x, period_y, inv_h, support, rho0, sound_speed, gamma, p_back,
+    ncx, ncy, period_x, period_y, inv_h, support, rho0, sound_speed, gamma, p_back, active,
 ):  # fmt: skip
     """Set p, rho, vol (and, in outflows, u, v) of every buffer particle (module doc).
 
@@ -89,7 +89,7 @@ def buffer_pass(
     inv_h2 = inv_h * inv_h
     support2 = support * support
     for i in prange(x.shape[0]):
-        if not is_buffer(kind[i]):
+        if not is_buffer(kind[i]) or (active.shape[0] > 0 and not active[i]):
             continue
         b = buffer[i]
         nx = normal_x[b]

@@ -41,7 +41,7 @@ def velocity_gradient_pass(
     kind, phase, x, y, u, v, vol, nbr, nbr_count, inv_h, period_x, period_y,
     is_cross, mu_phase, mu0, mu_inf, tau, m, cross, cylindrical, full,
     shear_rate, mu, dudx, dudy, dvdx, dvdy,
-    laplacian, group, has_walls, lap_u, lap_v,
+    laplacian, group, has_walls, lap_u, lap_v, active,
 ):  # fmt: skip
     """Per fluid particle: the corrected velocity gradient; with `cross`, the shear rate and
     viscosity (Cross phases, Eq. 1; other phases their constant mu, without any gradient);
@@ -58,7 +58,7 @@ def velocity_gradient_pass(
     viscosity 0.091 Pa s with both phases, 0.123 with its own; the paper's 0.122). The
     moment-matrix correction keeps the one-sided sum exact for a linear field."""
     for i in prange(x.shape[0]):
-        if not has_fluid_state(kind[i]):
+        if not has_fluid_state(kind[i]) or (active.shape[0] > 0 and not active[i]):
             continue
         ph = phase[i]
         need = cylindrical or full or (cross and is_cross[ph])

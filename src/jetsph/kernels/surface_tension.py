@@ -46,10 +46,12 @@ CONDITION = 0.05  # det M / tr(M)^2 below which M is not inverted (isotropic sup
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def colour_gradient_pass(
     kind, phase, x, y, rho, vol, nbr, nbr_count, inv_h, period_x, period_y,
-    partner, rho0, cx, cy, nx, ny,
+    partner, rho0, cx, cy, nx, ny, active,
 ):  # fmt: skip
     """Colour gradient (cx, cy) and reliable unit normal (nx, ny) of every fluid particle."""
     for i in prange(x.shape[0]):
+        if active.shape[0] > 0 and not active[i]:  # a halo copy: its owner's values come
+            continue
         cx[i] = 0.0
         cy[i] = 0.0
         nx[i] = 0.0
@@ -101,10 +103,13 @@ def curvature(mxx, mxy, myy, gxx, gxy, gyx, gyy):
 
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def curvature_pass(
-    kind, phase, x, y, vol, nbr, nbr_count, inv_h, period_x, period_y, partner, nx, ny, kappa
+    kind, phase, x, y, vol, nbr, nbr_count, inv_h, period_x, period_y, partner, nx, ny, kappa,
+    active,
 ):  # fmt: skip
     """Curvature kappa = div n of every fluid particle with a reliable normal (else 0)."""
     for i in prange(x.shape[0]):
+        if active.shape[0] > 0 and not active[i]:  # a halo copy: its owner's values come
+            continue
         kappa[i] = 0.0
         nxa = nx[i]
         nya = ny[i]

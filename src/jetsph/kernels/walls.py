@@ -48,14 +48,14 @@ FILL_EXTRAPOLATED = math.inf
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def wall_pass(
     kind, phase, m, x, y, u, v, rho, p, vol, u_wall, v_wall, nbr, nbr_count, inv_h,
-    period_x, period_y, gx, gy, rho0, sound_speed, gamma, p_back, mode, fill,
+    period_x, period_y, gx, gy, rho0, sound_speed, gamma, p_back, mode, fill, active,
 ):  # fmt: skip
     """Set p, rho, vol and the viscous velocity (u, v) of every wall particle; `mode` the
     index of physics.wall_pressure in WALL_PRESSURES, `fill` the n_w of `summation` (NaN
     until the first pass sets it; empty for the other modes)."""
     inv_h2 = inv_h * inv_h
     for i in prange(x.shape[0]):
-        if not is_wall(kind[i]):
+        if not is_wall(kind[i]) or (active.shape[0] > 0 and not active[i]):
             continue
         sw = 0.0
         beside_buffer = False

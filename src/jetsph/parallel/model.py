@@ -5,8 +5,10 @@ side (the boxes of RCB have aspect ratios near 1). Its halo copies are the other
 particles within one support s (in particle spacings) of the box: a band around it plus
 the rounded corners,
     H = 4 s sqrt(n) + pi s^2.
-A step costs compute over owned particles and copies alike (every pass runs over both),
-c_p (n + H); work per copy in packing, unpacking and locating, c_h H; and the messages:
+A step costs compute over owned particles, c_p n, and over the copies the part of a step
+that still runs over them (the neighbour lists and the kick and drift; the passes run over
+owned particles only), f c_p H with f = copy_compute_fraction; work per copy in packing,
+unpacking and locating, c_h H; and the messages:
 each of `messages` sync points sends one message to each of `peers` ranks (latency
 `latency`) with `bytes_per_copy` per copy over all sync points (bandwidth `bandwidth`).
 The halo share is the part of the step that is not compute of owned particles.
@@ -29,6 +31,8 @@ class HaloModel:
     compute_s: float  # c_p: seconds per particle per step (one core)
     copy_s: float  # c_h: seconds per halo copy per step of packing and locating
     bytes_per_copy: float  # all fields sent for a copy over one step
+    # f: the share of a particle's compute that a copy still costs (1: every pass over both)
+    copy_compute_fraction: float = 1.0
     latency_s: float = 2e-6  # per message (an InfiniBand-class network)
     bandwidth: float = 10e9  # bytes per second per rank
     peers: int = PEERS_2D
@@ -43,7 +47,7 @@ class HaloModel:
         n = total / ranks
         h = self.halo_copies(n)
         owned = self.compute_s * n
-        copies = self.compute_s * h + self.copy_s * h
+        copies = (self.copy_compute_fraction * self.compute_s + self.copy_s) * h
         messages = self.messages * self.peers * self.latency_s + h * self.bytes_per_copy / (
             self.bandwidth
         )
