@@ -39,7 +39,7 @@ from .kernels.quintic import SUPPORT_RADIUS
 from .kernels.rheology import max_kinematic_viscosity
 from .models import OpenBoundary
 from .neighbours import REFERENCE_FIELDS, REFERENCE_POSITIONS, fitting_skin
-from .open_boundaries import HALO_SUPPORTS, MASS_BALANCE_FILE, MassBalance, OpenBoundaries
+from .open_boundaries import MASS_BALANCE_FILE, MassBalance, OpenBoundaries, ghost_halo
 from .parallel import make_sync, threads_per_rank
 from .particles import CORE_FIELDS, FLUID, FieldSpec, GlobalIds, ParticleStore, fluid_mask
 from .phases import PhaseTable
@@ -170,11 +170,11 @@ class Simulation:
                 fitted / self.setup.dx, run.neighbour_skin,
             )  # fmt: skip
             skin = fitted
-        reach = SUPPORT_RADIUS * self.setup.dx * (HALO_SUPPORTS if is_open else 1) + skin
+        support = SUPPORT_RADIUS * self.setup.dx
         positions = REFERENCE_POSITIONS if skin > 0.0 else ("x", "y")
         self.sync = make_sync(
-            self.setup.domain, reach, plain["run"]["decomposition"], run.collective_timeout,
-            positions,
+            self.setup.domain, support + skin, plain["run"]["decomposition"],
+            run.collective_timeout, positions, ghost_halo(models, support),
         )  # fmt: skip
         specs = list(CORE_FIELDS) + ([OWNER] if self.sync.size > 1 else [])
         specs += list(REFERENCE_FIELDS) if skin > 0.0 else []

@@ -39,6 +39,7 @@ from .kernels.open_boundaries import (
     life_cycle_candidates,
 )
 from .models import InflowBuffer, Model, OpenBoundary, ramp_factor
+from .parallel.deep_halo import DeepHalo, DeepZone
 from .particles import (
     BUFFER,
     FLUID,
@@ -55,10 +56,25 @@ log = logging.getLogger(__name__)
 # A buffer particle carries fluid state (fluid and walls see it) and moves with its own
 # velocity, which the force pass does not change.
 BUFFER_KIND = FLUID_STATE | MOVES | BUFFER
-# Halo reach, in kernel supports, of a run with open boundaries: a buffer particle up to a
-# support outside the line reads the fluid within a support of its ghost point, up to two
-# supports inside: three supports from the particle.
-HALO_SUPPORTS = 3
+
+
+def ghost_halo(models: Sequence[Model], support: float) -> DeepHalo | None:
+    """Where the buffers' ghost points read (None without open boundaries): a buffer
+    particle up to a depth D outside its line (or beyond the ends of an outflow's, by D)
+    reads the fluid within a support of its ghost point, up to D inside, so the fluid up to
+    D + support inside the line, and up to support + 2 D from the particle. Those particles
+    are copied to the ranks within that reach (parallel/deep_halo.py); a spacing of margin
+    covers the buffer particles not yet removed, a little past D."""
+    bounds = [m for m in models if isinstance(m, OpenBoundary)]
+    if not bounds:
+        return None
+    zones, reach = [], support
+    for m in bounds:
+        margin = m.spacing
+        far = m.depth + support + margin
+        zones.append(DeepZone(m.origin, m.normal, -(support + margin), far, -far, m.width + far))
+        reach = max(reach, support + 2.0 * m.depth + margin)
+    return DeepHalo(reach, tuple(zones))
 
 
 def profile_shape(profile: str, eta: np.ndarray, exponent: float = 7.0) -> np.ndarray:

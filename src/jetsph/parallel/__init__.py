@@ -8,6 +8,7 @@ from collections.abc import Iterable, Mapping
 import numpy as np
 
 from ..particles import ParticleStore
+from .deep_halo import DeepHalo
 from .environment import end_with_workflow, launched_ranks, threads_per_rank
 
 
@@ -81,12 +82,13 @@ def make_sync(
     block: Mapping,
     timeout: float = 300.0,
     positions: tuple[str, str] = ("x", "y"),
+    deep: DeepHalo | None = None,
 ) -> SerialSync:
     """SerialSync for one rank; DomainSync over MPI_COMM_WORLD when launched on several.
 
-    `support` is the halo's reach (a kernel support; more where a pass reads particles
-    beyond the support, as the open boundaries' ghost points do). `block` is the config's
-    run.decomposition (method, rebalance_interval, imbalance); `timeout` its
+    `support` is the halo's reach (a kernel support and the lists' skin); `deep` the zones
+    where a pass reads particles farther (the open boundaries' ghost points). `block` is
+    the config's run.decomposition (method, rebalance_interval, imbalance); `timeout` its
     run.collective_timeout (the watchdog's limit on a wait, seconds); `positions` the fields
     the ranks are cut by (the neighbour lists' reference positions, with a skin).
     """
@@ -104,6 +106,7 @@ def make_sync(
     return DomainSync(
         comm, ((lo[0], hi[0]), (lo[1], hi[1])), (domain.period(0), domain.period(1)), support,
         block["method"], block["rebalance_interval"], block["imbalance"], timeout, positions,
+        deep,
     )  # fmt: skip
 
 

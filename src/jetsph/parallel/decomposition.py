@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .deep_halo import DeepHalo
+
 HISTOGRAM_BINS = 1024  # per cut: the count balance is within 1/1024 of a box per level
 METHODS = ("rcb", "slabs")
 
@@ -58,6 +60,30 @@ class Decomposition:
         gx = _axis_gap(x, b[0], b[1], self.periods[0])
         gy = _axis_gap(y, b[2], b[3], self.periods[1])
         return gx * gx + gy * gy
+
+    def halo_sends(
+        self,
+        r: int,
+        peers: list[int],
+        x: np.ndarray,
+        y: np.ndarray,
+        own: np.ndarray,
+        reach: float,
+        deep: DeepHalo | None = None,
+    ) -> dict[int, np.ndarray]:
+        """The indices of the own points (x, y) of box r that each peer needs as copies, in
+        index order: those within `reach` of its box and, in the deep zones, those within
+        the deep reach. Only the band within the larger reach of the box's edges is tested
+        against the peers' boxes."""
+        b = self.boxes[r]
+        band_reach = max(reach, deep.reach if deep else 0.0)
+        near_edge = (x - b[0] < band_reach) | (b[1] - x < band_reach) | (y - b[2] < band_reach)
+        band = np.flatnonzero(own & (near_edge | (b[3] - y < band_reach)))
+        bx, by = x[band], y[band]
+        limit = np.full(band.size, reach * reach)
+        if deep is not None:
+            limit[deep.contains(bx, by, self.periods)] = band_reach * band_reach
+        return {p: band[self.gap2(p, bx, by) < limit] for p in peers}
 
     def peers(self, r: int, reach: float) -> list[int]:
         """The other ranks whose boxes come closer than `reach` to box r (halo partners)."""

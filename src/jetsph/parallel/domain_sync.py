@@ -2,20 +2,22 @@
 
 Each rank owns the particles in its box (decomposition.py) and holds, besides them, halo
 copies of the other ranks' particles that lie within one kernel support (plus the neighbour
-lists' skin) of its box. In every step that builds the lists the neighbours stage calls
-`redistribute` (drop the copies, rebalance when the counts drift apart, migrate particles
-that left the box, fetch fresh copies with their whole state) and, after the sort,
-`index_halo` (which slot holds which copy); both go by the lists' reference positions.
-After every later stage `exchange` refreshes the fields that stage wrote: a copy then
-equals its owner at every sync point, and every pass runs unchanged over owned particles
-and copies alike. Between builds a copy therefore moves as its owner does, and a particle
-that left its box by less than half the skin stays with its rank until the next build.
+lists' skin) of its box, and farther in the zones where a pass reads beyond a support
+(deep_halo.py: the open boundaries' ghost points). In every step that builds the lists the
+neighbours stage calls `redistribute` (drop the copies, rebalance when the counts drift
+apart, migrate particles that left the box, fetch fresh copies with their whole state) and,
+after the sort, `index_halo` (which slot holds which copy); both go by the lists' reference
+positions. After every later stage `exchange` refreshes the fields that stage wrote: a copy
+then equals its owner at every sync point, and every pass runs unchanged over owned
+particles and copies alike. Between builds a copy therefore moves as its owner does, and a
+particle that left its box by less than half the skin stays with its rank until the next
+build.
 
 The bitwise agreement of 1, 2 and 3 ranks rests on two things: a copy carries exactly its
 owner's numbers, and the store is sorted by (cell, global id), so each neighbour sum adds
 the same terms in the same order whichever rank computes it.
 
-Messages go point to point to the peers only (the ranks whose boxes lie within a support):
+Messages go point to point to the peers only (the ranks whose boxes lie within the reach):
 counts then rows for migration and halo copies, rows for the field refreshes. Only after a
 rebalance may a particle move to any rank; that step uses one Alltoallv.
 """
@@ -30,6 +32,7 @@ import numpy as np
 
 from ..particles import ParticleStore
 from .decomposition import Decomposition, bisect
+from .deep_halo import DeepHalo
 from .watchdog import Watchdog
 
 log = logging.getLogger(__name__)
@@ -53,6 +56,7 @@ class DomainSync:
         imbalance: float = 0.05,
         timeout: float = 300.0,
         positions: tuple[str, str] = ("x", "y"),
+        deep: DeepHalo | None = None,
     ):
         from mpi4py import MPI  # only MPI runs import it
 
@@ -64,6 +68,9 @@ class DomainSync:
         self.bounds = bounds
         self.periods = periods
         self.reach = support * (1.0 + HALO_SLACK)
+        # Particles in the deep zones are copied to the ranks within the deep reach.
+        self.deep = deep
+        self.band = max(self.reach, deep.reach * (1.0 + HALO_SLACK) if deep else 0.0)
         # The fields that cut and migrate by: the neighbour lists' reference positions, so
         # that a rank holds, between two builds, every particle its lists can name.
         self.positions = positions
@@ -89,7 +96,7 @@ class DomainSync:
         or the same full set on every rank (replicated=True: no sums needed)."""
         add = (lambda c: c) if replicated else self._add_counts
         self.decomposition = bisect(x, y, self.size, self.bounds, self.periods, add, self.method)
-        self.peers = self.decomposition.peers(self.rank, self.reach)
+        self.peers = self.decomposition.peers(self.rank, self.band)
 
     def _add_counts(self, counts: np.ndarray) -> np.ndarray:
         out = np.empty_like(counts)
@@ -147,15 +154,11 @@ class DomainSync:
         return (x >= b[0]) & (x < b[1]) & (y >= b[2]) & (y < b[3])
 
     def _halo_sends(self, store: ParticleStore, own: np.ndarray) -> dict[int, np.ndarray]:
-        """The slots of own particles each peer needs as copies, in slot order. Only the
-        band within a support of the box's edges is tested against the peers' boxes."""
-        b, reach = self.decomposition.boxes[self.rank], self.reach
+        """The slots of own particles each peer needs as copies, in slot order."""
         x, y = (store[name] for name in self.positions)
-        near_edge = (x - b[0] < reach) | (b[1] - x < reach) | (y - b[2] < reach)
-        band = np.flatnonzero(own & (near_edge | (b[3] - y < reach)))
-        bx, by = x[band], y[band]
-        d = self.decomposition
-        return {r: band[d.gap2(r, bx, by) < reach * reach] for r in self.peers}
+        return self.decomposition.halo_sends(
+            self.rank, self.peers, x, y, own, self.reach, self.deep
+        )
 
     def _wait(self, requests: Sequence, what: str) -> None:
         """Complete non-blocking MPI calls (with the watchdog's deadline), counting the time
