@@ -22,9 +22,9 @@ from pathlib import Path
 
 import yaml
 
+from .bench import atomizer_bench_config
 from .config import load_config
 from .driver import PROFILE_FILE
-from .kernels.quintic import SUPPORT_RADIUS
 from .parallel.model import HaloModel
 from .scenes import builtin_config, scene_schemas
 
@@ -37,9 +37,13 @@ COPY_STAGES = ("neighbours", "update")  # the parts of a step that run over halo
 
 
 def run_on_ranks(scene: str, side: int, steps: int, ranks: int, directory: Path) -> dict:
-    """run_profile.json of `steps` steps of `scene` (side x side) on `ranks` ranks."""
-    config = load_config(builtin_config(scene), scene_schemas())
-    config["scene"]["particles_across"] = side
+    """run_profile.json of `steps` steps of `scene` (side x side; the atomizer: case
+    ATOMIZER_CASE at the demo scale, as `jetsph bench` times it) on `ranks` ranks."""
+    if scene == "atomizer":
+        config = atomizer_bench_config("demo", 1, str(directory))
+    else:
+        config = load_config(builtin_config(scene), scene_schemas())
+        config["scene"]["particles_across"] = side
     config["time"]["max_steps"] = steps
     config["output"] = {"directory": str(directory), "checkpoint_interval": 1.0e9}
     config["run"]["progress_interval"] = 0.0
@@ -58,7 +62,8 @@ def summarise(profile: dict) -> dict:
     steps, wall = profile["steps"], profile["wall_s"]
     ranks = profile["parallel"] or []
     out = {"ranks": profile["ranks"], "particles": profile["particles"], "wall_s": wall,
-           "particle_steps_per_s": profile["particle_steps_per_s"]}  # fmt: skip
+           "particle_steps_per_s": profile["particle_steps_per_s"],
+           "halo_spacings": profile["halo_spacings"]}  # fmt: skip
     if not ranks:
         out["compute_s"] = wall / (steps * profile["particles"])
         return out
@@ -96,14 +101,14 @@ def run_mpi_benchmark(scene: str, side: int, steps: int, ranks: list[int]) -> li
         # Fields sent per copy and step: the state once, then every refresh (measured on the
         # scene's own stages; the atomizer adds the multiphase ones).
         model = HaloModel(
-            support_spacings=SUPPORT_RADIUS, compute_s=fit["compute_s"], copy_s=fit["copy_s"],
+            support_spacings=fit["halo_spacings"], compute_s=fit["compute_s"], copy_s=fit["copy_s"],
             bytes_per_copy=8 * 30, copy_compute_fraction=fit["copy_compute_fraction"],
         )  # fmt: skip
         log.info(
             "halo model fitted to 2 ranks (c_p = %.3g us, c_h = %.3g us per particle-step, a "
-            "copy computes %.2f of a particle; 2 us latency, 10 GB/s): for %.3g M particles",
-            1e6 * fit["compute_s"], 1e6 * fit["copy_s"], fit["copy_compute_fraction"],
-            PAPER_PARTICLES / 1e6,
+            "copy computes %.2f of a particle, halo %.2f spacings deep; 2 us latency, 10 GB/s):"
+            " for %.3g M particles", 1e6 * fit["compute_s"], 1e6 * fit["copy_s"],
+            fit["copy_compute_fraction"], fit["halo_spacings"], PAPER_PARTICLES / 1e6,
         )  # fmt: skip
         for p in PAPER_RANKS:
             m = model.step(PAPER_PARTICLES, p)

@@ -581,10 +581,13 @@ class Simulation:
         ranks = self.sync.stats(self.store)
         if not self.sync.is_root:
             return
+        search = self.stepper.search
         profile = {
             "ranks": self.sync.size, "steps": steps, "wall_s": wall,
             "fluid_particles": self.n_fluid, "particles": self.n_total,
-            "particle_steps_per_s": rate, "neighbour_builds": self.stepper.search.builds,
+            "particle_steps_per_s": rate, "neighbour_builds": search.builds,
+            # the halo's depth (a support and the skin; deeper in an open boundary's zones)
+            "halo_spacings": (search.support + search.skin) / self.setup.dx,
             "stages_s": self.profile(), "parallel": ranks,
         }  # fmt: skip
         if self.mass_balance is not None:

@@ -7,7 +7,7 @@ ranks add (`add_counts`), so every rank computes the same tree from integer sums
 decomposition is deterministic and needs no particle to move to be computed. Boxes tile
 the plane: open directions reach to infinity on the outside, periodic ones span the period.
 
-Pure numpy: the MPI side lives in domain_sync.py.
+No MPI here (domain_sync.py has it); the halo selection runs in numba (kernels/halo.py).
 """
 
 from __future__ import annotations
@@ -17,10 +17,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..kernels.halo import box_gap2, halo_selection
 from .deep_halo import DeepHalo
 
 HISTOGRAM_BINS = 1024  # per cut: the count balance is within 1/1024 of a box per level
 METHODS = ("rcb", "slabs")
+NO_ZONES = np.zeros((0, 8))
 
 
 @dataclass(frozen=True)
@@ -56,10 +58,9 @@ class Decomposition:
 
     def gap2(self, r: int, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Squared distance from each point to box r (nearest periodic image; 0 inside)."""
-        b = self.boxes[r]
-        gx = _axis_gap(x, b[0], b[1], self.periods[0])
-        gy = _axis_gap(y, b[2], b[3], self.periods[1])
-        return gx * gx + gy * gy
+        out = np.empty(np.shape(x))
+        box_gap2(x, y, self.boxes[r], self.periods[0], self.periods[1], out)
+        return out
 
     def halo_sends(
         self,
@@ -73,17 +74,13 @@ class Decomposition:
     ) -> dict[int, np.ndarray]:
         """The indices of the own points (x, y) of box r that each peer needs as copies, in
         index order: those within `reach` of its box and, in the deep zones, those within
-        the deep reach. Only the band within the larger reach of the box's edges is tested
-        against the peers' boxes."""
-        b = self.boxes[r]
-        band_reach = max(reach, deep.reach if deep else 0.0)
-        near_edge = (x - b[0] < band_reach) | (b[1] - x < band_reach) | (y - b[2] < band_reach)
-        band = np.flatnonzero(own & (near_edge | (b[3] - y < band_reach)))
-        bx, by = x[band], y[band]
-        limit = np.full(band.size, reach * reach)
-        if deep is not None:
-            limit[deep.contains(bx, by, self.periods)] = band_reach * band_reach
-        return {p: band[self.gap2(p, bx, by) < limit] for p in peers}
+        the deep reach (kernels/halo.py)."""
+        zones = deep.table() if deep is not None else NO_ZONES
+        chosen, start = halo_selection(
+            x, y, own, self.boxes[r], reach, deep.reach if deep is not None else reach, zones,
+            self.boxes[peers].reshape(-1, 4), self.periods[0], self.periods[1],
+        )  # fmt: skip
+        return {p: chosen[start[k] : start[k + 1]] for k, p in enumerate(peers)}
 
     def peers(self, r: int, reach: float) -> list[int]:
         """The other ranks whose boxes come closer than `reach` to box r (halo partners)."""
@@ -98,15 +95,6 @@ class Decomposition:
             if gx * gx + gy * gy < reach * reach:
                 out.append(s)
         return out
-
-
-def _axis_gap(a: np.ndarray, b0: float, b1: float, period: float) -> np.ndarray:
-    """Distance from coordinates a to the interval [b0, b1] along one axis."""
-    if period == 0.0:
-        return np.maximum(np.maximum(b0 - a, a - b1), 0.0)
-    up = np.mod(b0 - a, period)  # travel upwards to reach b0
-    down = np.mod(a - b1, period)  # travel downwards to reach b1
-    return np.where((a >= b0) & (a <= b1), 0.0, np.minimum(up, down))
 
 
 def _interval_gap(a0: float, a1: float, b0: float, b1: float, period: float) -> float:

@@ -40,19 +40,11 @@ class DeepHalo:
     reach: float
     zones: tuple[DeepZone, ...]
 
-    def contains(self, x: np.ndarray, y: np.ndarray, periods: tuple[float, float]) -> np.ndarray:
-        """Which of the points lie in a zone (nearest periodic image; period 0: none)."""
-        inside = np.zeros(np.shape(x), dtype=bool)
-        for z in self.zones:
-            dx = _wrap(x - z.origin[0], periods[0])
-            dy = _wrap(y - z.origin[1], periods[1])
-            a = dx * z.normal[0] + dy * z.normal[1]
-            b = dx * z.tangent[0] + dy * z.tangent[1]
-            inside |= (
-                (a >= z.normal_lo) & (a <= z.normal_hi) & (b >= z.tangent_lo) & (b <= z.tangent_hi)
-            )
-        return inside
-
-
-def _wrap(d: np.ndarray, period: float) -> np.ndarray:
-    return d - period * np.round(d / period) if period > 0.0 else d
+    def table(self) -> np.ndarray:
+        """The zones as rows (ox, oy, nx, ny, a_lo, a_hi, b_lo, b_hi), as
+        kernels/halo.py reads them."""
+        rows = [
+            (*z.origin, *z.normal, z.normal_lo, z.normal_hi, z.tangent_lo, z.tangent_hi)
+            for z in self.zones
+        ]
+        return np.array(rows, dtype=np.float64).reshape(-1, 8)
