@@ -81,6 +81,9 @@ def summarise(profile: dict) -> dict:
     out["copy_compute_fraction"] = shared
     out["compute_s"] = (wall - local - wait) / (steps * (owned + shared * copies))
     out["copy_s"] = local / (steps * copies)
+    out["messages_per_step"] = sum(r["sync_points"] for r in ranks) / len(ranks) / steps
+    sent = sum(r["sent_values"] for r in ranks) / len(ranks)
+    out["bytes_per_copy"] = 8.0 * sent / (steps * copies)
     return out
 
 
@@ -98,17 +101,20 @@ def run_mpi_benchmark(scene: str, side: int, steps: int, ranks: list[int]) -> li
             )  # fmt: skip
     fit = next((r for r in rows if r["ranks"] == 2), None)
     if fit is not None:
-        # Fields sent per copy and step: the state once, then every refresh (measured on the
-        # scene's own stages; the atomizer adds the multiphase ones).
+        # Rounds of messages per step and bytes per copy and step: as the fitted run sent them
+        # (the state at builds, then every refresh of the scene's own stages).
         model = HaloModel(
-            support_spacings=fit["halo_spacings"], compute_s=fit["compute_s"], copy_s=fit["copy_s"],
-            bytes_per_copy=8 * 30, copy_compute_fraction=fit["copy_compute_fraction"],
+            support_spacings=fit["halo_spacings"], compute_s=fit["compute_s"],
+            copy_s=fit["copy_s"], bytes_per_copy=fit["bytes_per_copy"],
+            copy_compute_fraction=fit["copy_compute_fraction"], messages=fit["messages_per_step"],
         )  # fmt: skip
         log.info(
             "halo model fitted to 2 ranks (c_p = %.3g us, c_h = %.3g us per particle-step, a "
-            "copy computes %.2f of a particle, halo %.2f spacings deep; 2 us latency, 10 GB/s):"
-            " for %.3g M particles", 1e6 * fit["compute_s"], 1e6 * fit["copy_s"],
-            fit["copy_compute_fraction"], fit["halo_spacings"], PAPER_PARTICLES / 1e6,
+            "copy computes %.2f of a particle, halo %.2f spacings deep, %.2f rounds of messages "
+            "and %.0f B per copy a step; 2 us latency, 10 GB/s): for %.3g M particles",
+            1e6 * fit["compute_s"], 1e6 * fit["copy_s"], fit["copy_compute_fraction"],
+            fit["halo_spacings"], fit["messages_per_step"], fit["bytes_per_copy"],
+            PAPER_PARTICLES / 1e6,
         )  # fmt: skip
         for p in PAPER_RANKS:
             m = model.step(PAPER_PARTICLES, p)

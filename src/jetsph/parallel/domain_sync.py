@@ -87,6 +87,10 @@ class DomainSync:
         self.halo_count = 0
         self._halo_sum = 0
         self.migrated = 0  # particles received from other ranks' boxes
+        # Rounds of messages to the peers (counts, rows, refreshes) and float64 values sent:
+        # what the halo model (model.py) charges latency and bandwidth for.
+        self.sync_points = 0
+        self.sent_values = 0
         self.rebalances = 0
         self.watchdog = Watchdog(comm, timeout)  # every wait below has a deadline
 
@@ -220,6 +224,8 @@ class DomainSync:
         for r, idx in send.items():
             for f, name in enumerate(names):
                 packed[r][:, f] = store[name][idx]  # ints are exact in float64 below 2^53
+        self.sync_points += 2  # counts, then rows
+        self.sent_values += sum(rows.size for rows in packed.values())
         if everywhere:
             return self._alltoallv(packed, width)
         comm = self.comm
@@ -273,6 +279,8 @@ class DomainSync:
         if not fields:
             return
         t0, wait0 = self._mpi.Wtime(), self.seconds["wait"]
+        self.sync_points += 1
+        self.sent_values += len(fields) * sum(self._send[r].size for r in self.peers)
         requests, inbox = [], {}
         for r in self.peers:
             buf = np.empty((len(fields), self._recv[r].size))
@@ -352,11 +360,13 @@ class DomainSync:
 
     def stats(self, store: ParticleStore) -> list[dict] | None:
         """Per rank (on the root): particles owned, mean halo copies per step, particles
-        migrated, rebalances, and seconds in migration, halo building and exchanges."""
+        migrated, rebalances, rounds of messages and float64 values sent, and seconds in
+        migration, halo building and exchanges."""
         mine = {
             "rank": self.rank, "owned": int(np.count_nonzero(self.owned(store))),
             "halo_mean": self._halo_sum / max(self._calls, 1), "migrated": self.migrated,
-            "rebalances": self.rebalances, **{f"{k}_s": v for k, v in self.seconds.items()},
+            "rebalances": self.rebalances, "sync_points": self.sync_points,
+            "sent_values": self.sent_values, **{f"{k}_s": v for k, v in self.seconds.items()},
         }  # fmt: skip
         return self._gather_objects(mine, "statistics")
 

@@ -19,8 +19,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-# Per step: counts and rows for migration, counts and rows for the halo, and the refreshes
-# after density, walls, the velocity gradient, interface, curvature and forces.
+# Rounds of messages per step without the lists kept: counts and rows for migration, counts
+# and rows for the halo, and the refreshes after density, walls, the velocity gradient,
+# interface, curvature and forces (a fitted run gives its own: bench_mpi.py).
 MESSAGES_PER_STEP = 10
 PEERS_2D = 8  # a box of a 2D bisection touches about four edge and four corner neighbours
 
@@ -36,7 +37,7 @@ class HaloModel:
     latency_s: float = 2e-6  # per message (an InfiniBand-class network)
     bandwidth: float = 10e9  # bytes per second per rank
     peers: int = PEERS_2D
-    messages: int = MESSAGES_PER_STEP
+    messages: float = MESSAGES_PER_STEP
 
     def halo_copies(self, n: float) -> float:
         s = self.support_spacings
