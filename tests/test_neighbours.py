@@ -338,3 +338,43 @@ def test_lists_kept_across_steps_change_a_run_by_round_off_only(scene, steps, tm
     print(f"{scene}: builds {builds[0]} and {builds[1]} in {steps} steps; differences", worst)
     assert builds[1] < builds[0]
     assert max(worst.values()) < 1e-9
+
+
+@pytest.mark.parametrize("skin", [0.0, SKIN])
+def test_strides_follow_the_counts_and_the_lists_stay_exact(skin):
+    """The strides are fitted to the counts at each build (and filter): cut back from the
+    initial 40 on a lattice, grown for a cluster, cut back when it disperses; the lists
+    equal brute force at every stage and every stride stays within its bounds."""
+    from jetsph.neighbours import GROWTH, SHRINK
+
+    domain = domains()["periodic"]
+    # a lattice that fits the periods (45 x 26, spacings within 1 % of H)
+    gx, gy = np.meshgrid(np.arange(45) * (1.4 / 45), np.arange(26) * (0.8 / 26))
+    lattice = (gx.ravel(), gy.ravel())
+    rng = np.random.default_rng(5)
+    c = rng.uniform(0.2, 0.6, size=(60, 2)) * 0.3 * SUPPORT_RADIUS * H
+    clustered = (lattice[0].copy(), lattice[1].copy())
+    clustered[0][:60], clustered[1][:60] = 0.7 + c[:, 0], 0.4 + c[:, 1]
+    search = NeighbourSearch(domain, H, lattice[0].size, skin=skin)
+    specs = CORE_FIELDS + (REFERENCE_FIELDS if skin > 0.0 else ())
+    strides = []
+    for x0, y0 in (lattice, clustered, lattice):
+        store = ParticleStore(x0.size, specs)
+        store.load({"x": x0, "y": y0})
+        search.set_reference(store)
+        search.update(store)
+        x, y = store["x"], store["y"]
+        expected = brute_force(x, y, search.period_x, search.period_y, search.support)
+        wrong = sum(
+            not np.array_equal(np.sort(search.nbr[i, : search.nbr_count[i]]), e)
+            for i, e in enumerate(expected)
+        )
+        most = int(search.nbr_count.max())
+        strides.append((most, search.nbr.shape[1], search.candidates.shape[1]))
+        assert wrong == 0
+        cand = int(search.candidate_count.max())
+        for count, stride in ((most, search.nbr.shape[1]), (cand, search.candidates.shape[1])):
+            assert count < stride <= SHRINK * (int(count * GROWTH) + 1)
+    print(f"skin {skin / H:.1f} h: (largest count, stride, candidates' stride) {strides}")
+    assert strides[0][1] < INITIAL_CAPACITY < strides[1][1]
+    assert strides[2][1] < strides[1][1]

@@ -41,6 +41,12 @@ log = logging.getLogger(__name__)
 # exactly 3h comes and goes with round-off); the stride starts
 # with room for compression and grows when a particle has more.
 INITIAL_CAPACITY = 40
+# A stride grows to GROWTH times the largest count (plus the compaction's slot) when a list
+# fills it, and is cut back to that when it exceeds it by more than SHRINK: INITIAL_CAPACITY
+# and its candidates' stride (55 with the default skin) are set before any count is known,
+# and a lattice's 27 neighbours and 36 candidates leave 96 B per particle of them unused.
+GROWTH = 1.25
+SHRINK = 1.15
 # Lists hold unsigned indices: numba then indexes x[k] without the test for a negative
 # (wrap-around) index that a signed k costs at every gather of every neighbour pass. Measured
 # side by side on the atomizer (case D demo, one thread, same state, results bitwise the
@@ -209,14 +215,16 @@ class NeighbourSearch:
                 self.period_x, self.period_y, radius, self._cand[: self.n],
                 self._cand_count[: self.n],
             )  # fmt: skip
-            # The last slot is the compaction's scratch: a full stride means "grow" too.
-            if most < self._cand_capacity:
+            room = most < self._cand_capacity
+            stride = fitted_stride(self._cand_capacity, most)
+            if stride is not None:
+                log.info("neighbour candidates' stride %d -> %d", self._cand_capacity, stride)
+                self._cand = refitted(self._cand, stride, self.n, room)
+                self._cand_capacity = stride
+                if self.skin <= 0.0:
+                    self._capacity, self._nbr = stride, self._cand
+            if room:
                 break
-            self._cand_capacity = int(most * 1.25) + 1
-            log.info("neighbour candidates' stride grows to %d", self._cand_capacity)
-            self._cand = np.empty((self._cell_of.shape[0], self._cand_capacity), NBR_DTYPE)
-            if self.skin <= 0.0:
-                self._capacity, self._nbr = self._cand_capacity, self._cand
         self._built = True
         self.builds += 1
         if self.skin > 0.0:
@@ -238,13 +246,15 @@ class NeighbourSearch:
 
     def fits(self, most: int) -> bool:
         """Whether a filter whose largest count was `most` had room (the last slot is the
-        compaction's scratch); if not, the stride grows and the filter must run again."""
-        if most < self._capacity:
-            return True
-        self._capacity = int(most * 1.25) + 1
-        log.info("neighbour stride grows to %d", self._capacity)
-        self._nbr = np.empty((self._cell_of.shape[0], self._capacity), dtype=NBR_DTYPE)
-        return False
+        compaction's scratch); if not, the stride grows and the filter must run again. A
+        stride far above the need is cut back (fitted_stride)."""
+        room = most < self._capacity
+        stride = fitted_stride(self._capacity, most)
+        if stride is not None:
+            log.info("neighbour stride %d -> %d", self._capacity, stride)
+            self._nbr = refitted(self._nbr, stride, self.n, room)
+            self._capacity = stride
+        return room
 
     def _drop_hidden(self, store: ParticleStore) -> None:
         """Remove the pairs a thin wall body hides (near_cell marks the cells, of the build,
@@ -260,6 +270,24 @@ class NeighbourSearch:
         if self.skin > 0.0:
             arrays += (self._cand, self._cand_count)
         return sum(a.nbytes for a in (*arrays, self.cell_start, self._fill))
+
+
+def fitted_stride(stride: int, most: int) -> int | None:
+    """The new stride of lists whose largest count is `most` (the last slot is the
+    compaction's scratch): GROWTH times it where it filled `stride` or where `stride` is
+    more than SHRINK above that; None where `stride` stays."""
+    target = int(most * GROWTH) + 1
+    return target if most >= stride or stride > SHRINK * target else None
+
+
+def refitted(lists: np.ndarray, stride: int, n: int, keep: bool) -> np.ndarray:
+    """A new array of the rows of `lists` at `stride`, with the first n rows' entries up
+    to the stride copied where `keep` (the lists fit: a cut), not where they must be
+    rebuilt (a growth)."""
+    out = np.empty((lists.shape[0], stride), dtype=lists.dtype)
+    if keep:
+        out[:n] = lists[:n, :stride]
+    return out
 
 
 def body_segments(bodies: Sequence[WallBody]) -> tuple[np.ndarray, np.ndarray]:
