@@ -13,6 +13,7 @@ import logging
 import math
 import time
 from collections.abc import Mapping
+from dataclasses import replace
 from pathlib import Path
 
 import numba
@@ -185,12 +186,17 @@ class Simulation:
                     specs[core[f.name]] = f
                 elif f not in specs:  # shared by models
                     specs.append(f)
-        particles = dict(self.setup.particles)
-        particles.setdefault("gid", np.arange(len(particles["x"]), dtype=np.int64))
-        self.ids = GlobalIds(int(particles["gid"].max(initial=-1)) + 1)
-        self.n_initial = len(particles["x"])
-        if skin > 0.0:  # ranks are cut by the references: the scene's positions
-            particles["x_ref"], particles["y_ref"] = particles["x"], particles["y"]
+        # The scene's particles are read on the root only (under MPI the other ranks may
+        # hold a setup without them: parallel.build_on_root); distribute sends each its own.
+        particles, counts = None, None
+        if self.sync.is_root:
+            particles = dict(self.setup.particles)
+            particles.setdefault("gid", np.arange(len(particles["x"]), dtype=np.int64))
+            counts = (len(particles["x"]), int(particles["gid"].max(initial=-1)) + 1)
+            if skin > 0.0:  # ranks are cut by the references: the scene's positions
+                particles["x_ref"], particles["y_ref"] = particles["x"], particles["y"]
+        self.n_initial, next_id = self.sync.bcast(counts)
+        self.ids = GlobalIds(next_id)
         particles = self.sync.distribute(particles)
         self.store = ParticleStore(len(particles["x"]), specs)
         self.store.load(particles)
@@ -280,7 +286,16 @@ class Simulation:
 
     def restore(self, path: str | Path) -> None:
         """Continue from a checkpoint: same particles, time, step and output counters."""
-        ck = load_checkpoint(path)
+        # The root reads the checkpoint and sends each rank its particles; the other ranks
+        # get the rest (time, counters, the open boundaries' rows) without them.
+        ck, arrays = None, None
+        if self.sync.is_root:
+            ck = load_checkpoint(path)
+            arrays = {k: ck.arrays[k] for k in ck.arrays if k in self.store}
+            ck = replace(ck, arrays={k: v for k, v in ck.arrays.items() if k not in arrays})
+            if "x_ref" in self.store and "x_ref" not in arrays:  # saved without a skin
+                arrays["x_ref"], arrays["y_ref"] = arrays["x"], arrays["y"]
+        ck = self.sync.bcast(ck)
         saved = yaml.safe_load(ck.config_text)
         plain = self.config.to_dict()
         for block in RESTART_INVARIANT:
@@ -289,9 +304,6 @@ class Simulation:
                     f"{block}: differs from the checkpoint {path}; a restart may only change"
                     f" the time, output and run blocks"
                 )
-        arrays = {k: ck.arrays[k] for k in ck.arrays if k in self.store}
-        if "x_ref" in self.store and "x_ref" not in arrays:  # saved without a skin
-            arrays["x_ref"], arrays["y_ref"] = arrays["x"], arrays["y"]
         arrays = self.sync.distribute(arrays)
         self.store.resize(len(arrays["x"]))
         self.store.load(arrays)

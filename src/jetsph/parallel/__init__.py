@@ -3,13 +3,35 @@ MPI module is imported; several ranks use DomainSync (domain_sync.py) through mp
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import replace
+from typing import TypeVar
 
 import numpy as np
 
 from ..particles import ParticleStore
 from .deep_halo import DeepHalo
 from .environment import end_with_workflow, launched_ranks, threads_per_rank
+
+Setup = TypeVar("Setup")
+
+
+def build_on_root(build: Callable[[], Setup]) -> Setup:
+    """A scene's setup (scene_setup.SceneSetup): built by `build()` here on one rank; on
+    several only the root builds it and the others get it without its particles and its
+    exact solution (which only single-rank verification reads), so that the scene's whole
+    particle set is never held by more than one rank (DomainSync.distribute sends each rank
+    its own). A failure of the root's build aborts the job (cli's MPI entry point)."""
+    if launched_ranks() <= 1:
+        return build()
+    from mpi4py import MPI
+
+    comm = MPI.COMM_WORLD
+    if comm.Get_size() == 1:
+        return build()
+    setup = build() if comm.Get_rank() == 0 else None
+    bare = comm.bcast(replace(setup, particles={}, exact=None) if setup is not None else None)
+    return setup if comm.Get_rank() == 0 else bare
 
 
 class SerialSync:
@@ -110,4 +132,11 @@ def make_sync(
     )  # fmt: skip
 
 
-__all__ = ["SerialSync", "end_with_workflow", "launched_ranks", "make_sync", "threads_per_rank"]
+__all__ = [
+    "SerialSync",
+    "build_on_root",
+    "end_with_workflow",
+    "launched_ranks",
+    "make_sync",
+    "threads_per_rank",
+]

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import logging
 import pickle
+import resource
 from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
@@ -97,7 +98,7 @@ class DomainSync:
     # -- decomposition --------------------------------------------------------------------
     def _decompose(self, x: np.ndarray, y: np.ndarray, replicated: bool) -> None:
         """Cut the plane for the particles at (x, y): every rank's own (replicated=False)
-        or the same full set on every rank (replicated=True: no sums needed)."""
+        or the full set, on the root (replicated=True: no sums needed)."""
         add = (lambda c: c) if replicated else self._add_counts
         self.decomposition = bisect(x, y, self.size, self.bounds, self.periods, add, self.method)
         self.peers = self.decomposition.peers(self.rank, self.band)
@@ -107,14 +108,33 @@ class DomainSync:
         self._wait([self.comm.Iallreduce(counts, out, op=self._mpi.SUM)], "decomposition")
         return out
 
-    def distribute(self, arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
-        """From the full particle set (the same on every rank: a scene or a checkpoint), the
-        particles of this rank's box, with their owner."""
-        x, y = (arrays[name] for name in self.positions)
-        self._decompose(x, y, replicated=True)
-        mine = self.decomposition.owner_of(x, y) == self.rank
-        out = {k: np.ascontiguousarray(v[mine]) for k, v in arrays.items()}
-        out["owner"] = np.full(int(mine.sum()), self.rank, dtype=np.int32)
+    def distribute(self, arrays: Mapping[str, np.ndarray] | None) -> dict[str, np.ndarray]:
+        """From the full particle set on the root (a scene or a checkpoint; the other ranks'
+        `arrays` are not read and may be None), the particles of this rank's box, with their
+        owner: the root cuts the plane, sends each rank its rows (in the set's order) and
+        every rank gets the cuts, so that only the root ever holds the whole set."""
+        if self.is_root:
+            x, y = (arrays[name] for name in self.positions)
+            self._decompose(x, y, replicated=True)
+            owner = self.decomposition.owner_of(x, y)
+            order = np.argsort(owner, kind="stable")
+            counts = np.bincount(owner, minlength=self.size).astype(np.int64)
+            header = [(name, np.asarray(v).dtype.str) for name, v in arrays.items()]
+            shared = (self.decomposition, header, counts)
+        else:
+            shared = None
+        self.decomposition, header, counts = self._bcast_object(shared, 0, "distribute")
+        self.peers = self.decomposition.peers(self.rank, self.band)
+        displ = np.concatenate(([0], np.cumsum(counts)[:-1]))
+        out = {}
+        for name, dtype in header:
+            mine = np.empty(int(counts[self.rank]), dtype=dtype)
+            send = None
+            if self.is_root:
+                send = [np.ascontiguousarray(np.asarray(arrays[name])[order]), (counts, displ)]
+            self._wait([self.comm.Iscatterv(send, mine, root=0)], "distribute")
+            out[name] = mine
+        out["owner"] = np.full(mine.size if header else 0, self.rank, dtype=np.int32)
         return out
 
     # -- per step -------------------------------------------------------------------------
@@ -360,12 +380,13 @@ class DomainSync:
 
     def stats(self, store: ParticleStore) -> list[dict] | None:
         """Per rank (on the root): particles owned, mean halo copies per step, particles
-        migrated, rebalances, rounds of messages and float64 values sent, and seconds in
-        migration, halo building and exchanges."""
+        migrated, rebalances, rounds of messages and float64 values sent, peak resident
+        memory, and seconds in migration, halo building and exchanges."""
         mine = {
             "rank": self.rank, "owned": int(np.count_nonzero(self.owned(store))),
             "halo_mean": self._halo_sum / max(self._calls, 1), "migrated": self.migrated,
             "rebalances": self.rebalances, "sync_points": self.sync_points,
+            "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
             "sent_values": self.sent_values, **{f"{k}_s": v for k, v in self.seconds.items()},
         }  # fmt: skip
         return self._gather_objects(mine, "statistics")

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from ..driver import Simulation
+from ..parallel import build_on_root
 from ..preflight import check_before_compute
 from ..scene_setup import SceneSetup
 from . import (
@@ -48,8 +49,11 @@ SCENES: dict[str, Any] = {
 
 def simulation(config: Mapping, setup: SceneSetup | None = None) -> Simulation:
     """A Simulation of the config's scene: built by the scene unless a setup is given (e.g. a
-    built scene whose initial fields a script has changed)."""
-    return Simulation(config, setup or SCENES[config["scene"]["type"]].build(config))
+    built scene whose initial fields a script has changed); under MPI by the root only
+    (parallel.build_on_root)."""
+    if setup is None:
+        setup = build_on_root(lambda: SCENES[config["scene"]["type"]].build(config))
+    return Simulation(config, setup)
 
 
 def preflight(config: Mapping) -> SceneSetup:
