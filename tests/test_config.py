@@ -125,7 +125,12 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
     assert config["run"] == {
         "threads": 1,
         "neighbour_skin": 0.5,
-        "decomposition": {"method": "rcb", "rebalance_interval": 100, "imbalance": 0.05},
+        "decomposition": {
+            "method": "rcb",
+            "rebalance_interval": 100,
+            "imbalance": 0.05,
+            "balance": "cost",
+        },
         "progress_interval": 2.0,
         "max_density_deviation": 0.2,
         "max_mach": 0.3,

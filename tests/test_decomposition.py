@@ -46,6 +46,23 @@ def test_the_balance_is_as_fine_as_the_histogram():
     assert abs(counts[0] - counts[1]) / 2 < bin_mean
 
 
+@pytest.mark.parametrize("ranks", [2, 3, 5])
+def test_weighted_boxes_hold_equal_weights(ranks):
+    """By cost (DomainSync's balance: cost) each particle weighs its rank's cost: the blob's
+    particles weigh 3 here, the others 1, and the boxes share the weight, not the count."""
+    x, y = clustered_points(40_000)
+    weights = np.where(np.arange(x.size) >= x.size // 2, 3, 1).astype(np.int64)
+    d = bisect(x, y, ranks, BOUNDS, (2.0, 0.0), weights=weights)
+    owner = d.owner_of(x, y)
+    share = np.bincount(owner, weights=weights, minlength=ranks)
+    counts = np.bincount(owner, minlength=ranks)
+    spread = (share.max() - share.min()) / (weights.sum() / ranks)
+    print(f"{ranks} ranks: weights {share.min():.0f}..{share.max():.0f} (spread {spread:.2e}),"
+          f" counts {counts.min()}..{counts.max()}")  # fmt: skip
+    assert spread < 0.01
+    assert counts.max() > 1.2 * counts.min()  # the counts are not what is balanced
+
+
 def test_distance_to_a_box_takes_the_nearest_periodic_image():
     x, y = clustered_points(2_000)
     d = bisect(x, y, 4, BOUNDS, (2.0, 1.0))

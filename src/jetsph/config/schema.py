@@ -698,8 +698,17 @@ RUN_SCHEMA: dict[str, Any] = {
                             "exclusiveMinimum": 0,
                             "default": 0.05,
                             "description": (
-                                "rebalance when the largest rank holds more than (1 +"
-                                " imbalance) x the mean particle count, > 0"
+                                "rebalance when the largest rank's load (see balance) is more"
+                                " than (1 + imbalance) x the mean, > 0"
+                            ),
+                        },
+                        "balance": {
+                            "enum": ["cost", "count"],
+                            "default": "cost",
+                            "description": (
+                                "what the boxes share equally: the measured cost (each rank's"
+                                " busy time since the last check, its particles weighted by"
+                                " its time per particle) or the particle count"
                             ),
                         },
                     },

@@ -29,6 +29,7 @@ class Decomposition:
     method: str
     rebalance_interval: int
     imbalance: float
+    balance: str
 
 
 @dataclass(frozen=True)

@@ -110,9 +110,10 @@ def make_sync(
 
     `support` is the halo's reach (a kernel support and the lists' skin); `deep` the zones
     where a pass reads particles farther (the open boundaries' ghost points). `block` is
-    the config's run.decomposition (method, rebalance_interval, imbalance); `timeout` its
-    run.collective_timeout (the watchdog's limit on a wait, seconds); `positions` the fields
-    the ranks are cut by (the neighbour lists' reference positions, with a skin).
+    the config's run.decomposition (method, rebalance_interval, imbalance, balance);
+    `timeout` its run.collective_timeout (the watchdog's limit on a wait, seconds);
+    `positions` the fields the ranks are cut by (the neighbour lists' reference positions,
+    with a skin).
     """
     if launched_ranks() <= 1:
         return SerialSync()
@@ -128,7 +129,7 @@ def make_sync(
     return DomainSync(
         comm, ((lo[0], hi[0]), (lo[1], hi[1])), (domain.period(0), domain.period(1)), support,
         block["method"], block["rebalance_interval"], block["imbalance"], timeout, positions,
-        deep,
+        deep, block["balance"],
     )  # fmt: skip
 
 

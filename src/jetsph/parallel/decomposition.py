@@ -111,8 +111,10 @@ def bisect(
     periods: tuple[float, float],
     add_counts: Callable[[np.ndarray], np.ndarray] = lambda counts: counts,
     method: str = "rcb",
+    weights: np.ndarray | None = None,
 ) -> Decomposition:
-    """Decompose into `ranks` boxes holding equal shares of the particles at (x, y).
+    """Decompose into `ranks` boxes holding equal shares of the particles at (x, y), or of
+    their integer `weights` (a cost per particle; None: 1 each).
 
     bounds: the extent of the particles per axis (the cuts are placed inside it; the outer
     boxes reach beyond it in open directions). Every rank calls this with its own particles
@@ -140,8 +142,13 @@ def bisect(
         hi = [min(box[1], bounds[0][1]), min(box[3], bounds[1][1])]
         axis = 0 if method == "slabs" or hi[0] - lo[0] >= hi[1] - lo[1] else 1
         values = coords[axis][member]
-        hist, edges = np.histogram(values, bins=HISTOGRAM_BINS, range=(lo[axis], hi[axis]))
-        hist = add_counts(hist.astype(np.int64))
+        w = None if weights is None else weights[member]
+        hist, edges = np.histogram(
+            values, bins=HISTOGRAM_BINS, range=(lo[axis], hi[axis]), weights=w
+        )
+        # integers (weights too: float64 sums of integers are exact below 2^53), so that the
+        # ranks' added histograms, and with them the cuts, are the same on every rank
+        hist = add_counts(np.rint(hist).astype(np.int64))
         n_left = count // 2
         cut = _quantile_cut(hist, edges, n_left / count)
         nodes[k][:2] = [axis, cut]

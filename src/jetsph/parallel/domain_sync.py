@@ -41,6 +41,9 @@ log = logging.getLogger(__name__)
 # Halo selection margin: a particle at distance d >= support from a box has no neighbour in
 # it; the margin only guards the comparison against round-off (an extra copy is harmless).
 HALO_SLACK = 1e-9
+# By cost, a particle's weight in a re-cut is its rank's busy time per particle over the
+# mean, in units of 1/COST_UNIT (integers: the added histograms are exact on every rank).
+COST_UNIT = 1024
 
 
 class DomainSync:
@@ -58,6 +61,7 @@ class DomainSync:
         timeout: float = 300.0,
         positions: tuple[str, str] = ("x", "y"),
         deep: DeepHalo | None = None,
+        balance: str = "cost",
     ):
         from mpi4py import MPI  # only MPI runs import it
 
@@ -78,6 +82,9 @@ class DomainSync:
         self.method = method
         self.rebalance_interval = rebalance_interval
         self.imbalance = imbalance
+        self.balance = balance
+        # Busy time (wall time outside MPI waits) since the last load-balance check.
+        self._busy_mark = (0.0, 0.0)
         self.decomposition: Decomposition | None = None
         self.peers: list[int] = []
         self._calls = 0
@@ -96,11 +103,14 @@ class DomainSync:
         self.watchdog = Watchdog(comm, timeout)  # every wait below has a deadline
 
     # -- decomposition --------------------------------------------------------------------
-    def _decompose(self, x: np.ndarray, y: np.ndarray, replicated: bool) -> None:
-        """Cut the plane for the particles at (x, y): every rank's own (replicated=False)
-        or the full set, on the root (replicated=True: no sums needed)."""
+    def _decompose(self, x: np.ndarray, y: np.ndarray, replicated: bool, weight: int = 1) -> None:
+        """Cut the plane for the particles at (x, y), each of `weight`: every rank's own
+        (replicated=False) or the full set, on the root (replicated=True: no sums needed)."""
         add = (lambda c: c) if replicated else self._add_counts
-        self.decomposition = bisect(x, y, self.size, self.bounds, self.periods, add, self.method)
+        weights = None if weight == 1 else np.full(x.shape[0], weight, dtype=np.int64)
+        self.decomposition = bisect(
+            x, y, self.size, self.bounds, self.periods, add, self.method, weights
+        )
         self.peers = self.decomposition.peers(self.rank, self.band)
 
     def _add_counts(self, counts: np.ndarray) -> np.ndarray:
@@ -135,6 +145,7 @@ class DomainSync:
             self._wait([self.comm.Iscatterv(send, mine, root=0)], "distribute")
             out[name] = mine
         out["owner"] = np.full(mine.size if header else 0, self.rank, dtype=np.int32)
+        self._busy_mark = (self._mpi.Wtime(), self.seconds["wait"])
         return out
 
     # -- per step -------------------------------------------------------------------------
@@ -143,9 +154,12 @@ class DomainSync:
         t0, wait0 = self._mpi.Wtime(), self.seconds["wait"]
         store.remove(store["owner"] != self.rank)
         self._calls += 1
-        rebalance = self._calls % self.rebalance_interval == 0 and self._unbalanced(store.n)
+        check = self._calls % self.rebalance_interval == 0
+        weight = self._rebalance_weight(store.n) if check else 0
+        rebalance = weight > 0
         if rebalance:
-            self._decompose(*(store[name] for name in self.positions), replicated=False)
+            x, y = (store[name] for name in self.positions)
+            self._decompose(x, y, replicated=False, weight=weight)
             self.rebalances += 1
             log.debug("rank %d: rebalanced, %d peers", self.rank, len(self.peers))
         x, y = (store[name] for name in self.positions)
@@ -227,9 +241,25 @@ class DomainSync:
         view = memoryview(buf)
         return [pickle.loads(view[d : d + n]) for d, n in zip(displ, sizes, strict=True)]
 
-    def _unbalanced(self, n: int) -> bool:
-        most, total = self._reduce([n], self._mpi.MAX, "rebalance")[0], self.sum(n)
-        return most > (1.0 + self.imbalance) * total / self.size
+    def _rebalance_weight(self, owned: int) -> int:
+        """At a load-balance check: 0 where the ranks' loads are within the imbalance, else
+        the weight of each of this rank's particles in the new cut. By count the load is the
+        owned count and the weight 1; by cost the load is the busy time since the last check
+        (wall time outside MPI waits: compute, the sync points' own work, output) and the
+        weight that time per particle over the mean, in 1/COST_UNIT. Loads are summed as
+        integers (microseconds), so that every rank takes the same decision."""
+        now, wait = self._mpi.Wtime(), self.seconds["wait"]
+        busy = (now - self._busy_mark[0]) - (wait - self._busy_mark[1])
+        self._busy_mark = (now, wait)
+        load = owned if self.balance == "count" else max(int(1e6 * busy), 1)
+        most = self._reduce([load], self._mpi.MAX, "rebalance")[0]
+        total = self.sum(load)
+        if most <= (1.0 + self.imbalance) * total / self.size:
+            return 0
+        if self.balance == "count":
+            return 1
+        particles = self.sum(owned)
+        return max(round(COST_UNIT * load * particles / (total * max(owned, 1))), 1)
 
     def _route(
         self, store: ParticleStore, send: Mapping[int, np.ndarray], everywhere: bool
