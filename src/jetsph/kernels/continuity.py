@@ -57,11 +57,11 @@ def continuity_rate(
         drho[i] = rho[i] * div + 2.0 * diffusion * h * sound_speed[phase[i]] * lap
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def kick_density(kind, phase, m, rho, drho, half_dt, rho0, sound_speed, gamma, p_back, p, vol):
     """rho += half_dt drho for fluid particles, then p by Eq. 9 and V = m / rho (half_dt 0:
     the pressure and volume of the density as it is, after a restart)."""
-    for i in range(rho.shape[0]):
+    for i in prange(rho.shape[0]):
         if not has_fluid_state(kind[i]):
             continue
         rho[i] += half_dt * drho[i]

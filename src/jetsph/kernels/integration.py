@@ -1,15 +1,19 @@
-"""Kick-drift-kick updates and the per-step reductions (time-step limits, health scan)."""
+"""Kick-drift-kick updates and the per-step reductions (time-step limits, health scan).
+
+The updates are independent per particle and run in parallel (prange; the same arithmetic
+per particle on any thread count). The reductions stay serial: their sums would otherwise
+add in an order that depends on the thread count."""
 
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from .capabilities import accelerates, has_fluid_state, is_buffer, moves
 from .cells import wrap_coordinate
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def kick_drift(
     kind, x, y, u, v, ax, ay, dt, origin_x, origin_y, period_x, period_y, transport, tax, tay,
     tu, tv,
@@ -20,7 +24,7 @@ def kick_drift(
     force pass), and u~ - u is kept in tu, tv for the extra stress of the next force pass
     (without it the four arrays may be empty)."""
     half = 0.5 * dt
-    for i in range(x.shape[0]):
+    for i in prange(x.shape[0]):
         if not moves(kind[i]):
             continue
         su = 0.0
@@ -37,7 +41,7 @@ def kick_drift(
         y[i] = wrap_coordinate(y[i] + dt * (v[i] + sv), origin_y, period_y)
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def shift_particles(
     kind, phase, coeff, x, y, u, v, gc, max_shift, origin_x, origin_y, period_x, period_y
 ):  # fmt: skip
@@ -47,7 +51,7 @@ def shift_particles(
 
     gc holds grad C in columns 0-1 and grad u (du/dx, du/dy, dv/dx, dv/dy) in columns 2-5.
     """
-    for i in range(x.shape[0]):
+    for i in prange(x.shape[0]):
         d = coeff[phase[i]]
         if not (accelerates(kind[i]) and d > 0.0):
             continue
@@ -63,20 +67,20 @@ def shift_particles(
         y[i] = wrap_coordinate(y[i] + sy, origin_y, period_y)
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def damp_velocities(kind, u, v, factor):
     """u <- factor u for accelerated particles (the damped start)."""
-    for i in range(u.shape[0]):
+    for i in prange(u.shape[0]):
         if accelerates(kind[i]):
             u[i] *= factor
             v[i] *= factor
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def kick(kind, u, v, ax, ay, dt):
     """Second half kick: u += dt/2 a for accelerated particles."""
     half = 0.5 * dt
-    for i in range(u.shape[0]):
+    for i in prange(u.shape[0]):
         if accelerates(kind[i]):
             u[i] += half * ax[i]
             v[i] += half * ay[i]
