@@ -101,3 +101,44 @@ def test_a_mach_limit_of_an_undefined_phase_is_refused(make_config):
         make_config(
             "stratified_layer", scene={"particles_across": 10}, run={"max_mach": {"oil": 1}}
         )
+
+
+def test_the_parallel_count_fails_exactly_where_the_scan_does():
+    """count_unhealthy (the parallel fast path) is 0 exactly when health_scan finds no
+    failure: random particles, each test's failure injected alone and all together."""
+    from jetsph.kernels.integration import HEALTHY, count_unhealthy, health_scan
+    from jetsph.particles import BUFFER, FLUID, WALL_NO_SLIP
+
+    rng = np.random.default_rng(7)
+    n = 500
+    base = {
+        "kind": rng.choice([FLUID, WALL_NO_SLIP, FLUID | BUFFER], n).astype(np.int8),
+        "phase": rng.integers(0, 2, n).astype(np.int8),
+        "x": rng.uniform(0, 1, n), "y": rng.uniform(0, 1, n),
+        "u": rng.normal(0, 0.1, n), "v": rng.normal(0, 0.1, n),
+        "ax": rng.normal(0, 1, n), "ay": rng.normal(0, 1, n),
+        "rho": rng.uniform(990, 1010, n),
+    }  # fmt: skip
+    fluid = int(np.flatnonzero(base["kind"] == FLUID)[17])
+    faults = {
+        "none": {},
+        "nan": {"ay": np.nan},
+        "outside": {"x": 1.5},
+        "density": {"rho": 1300.0},
+        "mach": {"u": 5.0},
+        "all": {"ay": np.nan, "x": 1.5, "rho": 1300.0, "u": 5.0},
+    }
+    for name, fault in faults.items():
+        f = {k: v.copy() for k, v in base.items()}
+        for k, value in fault.items():
+            f[k][fluid] = value
+        args = (
+            f["kind"], f["phase"], f["x"], f["y"], f["u"], f["v"], f["ax"], f["ay"], f["rho"],
+            np.array([1000.0, 1000.0]), np.array([10.0, 10.0]), 0.1, np.array([0.3, 0.3]),
+            0.0, 0.0, 1.0, 1.0,
+        )  # fmt: skip
+        count = count_unhealthy(*args)
+        code, _ = health_scan(*args)
+        print(f"{name}: count {count}, scan code {code}")
+        assert (count == 0) == (code == HEALTHY)
+        assert (code == HEALTHY) == (name == "none")

@@ -15,6 +15,7 @@ from .kernels.integration import (
     LEFT_DOMAIN,
     MACH_EXCEEDED,
     NOT_FINITE,
+    count_unhealthy,
     health_scan,
 )
 from .particles import ParticleStore, kind_name
@@ -51,10 +52,13 @@ def check(
     max_mach: the limit of each phase (`mach_limits`)."""
     s = store
     (lo_x, lo_y), (hi_x, hi_y) = bounds
-    code, i = health_scan(
+    fields = (
         s["kind"], s["phase"], s["x"], s["y"], s["u"], s["v"], s["ax"], s["ay"], s["rho"],
         phases.rho0, phases.sound_speed, max_density_deviation, max_mach, lo_x, lo_y, hi_x, hi_y,
     )  # fmt: skip
+    if count_unhealthy(*fields) == 0:  # the parallel check of a healthy step
+        return
+    code, i = health_scan(*fields)
     if code == HEALTHY:
         return
     ph = int(s["phase"][i])

@@ -121,6 +121,35 @@ LEFT_DOMAIN = 3
 MACH_EXCEEDED = 4
 
 
+@njit(parallel=True, cache=True)
+def count_unhealthy(
+    kind, phase, x, y, u, v, ax, ay, rho, rho0, sound_speed, max_dev, max_mach,
+    lo_x, lo_y, hi_x, hi_y,
+):  # fmt: skip
+    """How many fluid particles fail any test of health_scan (an integer sum: the same on
+    any thread count); the parallel fast path of a healthy step, health_scan then names
+    the first failure."""
+    bad = 0
+    for i in prange(x.shape[0]):
+        if not has_fluid_state(kind[i]):
+            continue
+        finite = (
+            np.isfinite(x[i]) and np.isfinite(y[i]) and np.isfinite(u[i])
+            and np.isfinite(v[i]) and np.isfinite(ax[i]) and np.isfinite(ay[i])
+            and np.isfinite(rho[i])
+        )  # fmt: skip
+        outside = x[i] < lo_x or x[i] > hi_x or y[i] < lo_y or y[i] > hi_y
+        limit = sound_speed[phase[i]] * max_mach[phase[i]]
+        if (
+            not finite
+            or (outside and not is_buffer(kind[i]))
+            or abs(rho[i] / rho0[phase[i]] - 1.0) > max_dev
+            or u[i] * u[i] + v[i] * v[i] > limit * limit
+        ):
+            bad += 1
+    return bad
+
+
 @njit(cache=True)
 def health_scan(
     kind, phase, x, y, u, v, ax, ay, rho, rho0, sound_speed, max_dev, max_mach,
