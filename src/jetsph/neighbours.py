@@ -215,14 +215,11 @@ class NeighbourSearch:
                 self.period_x, self.period_y, radius, self._cand[: self.n],
                 self._cand_count[: self.n],
             )  # fmt: skip
-            room = most < self._cand_capacity
-            stride = fitted_stride(self._cand_capacity, most)
-            if stride is not None:
-                log.info("neighbour candidates' stride %d -> %d", self._cand_capacity, stride)
-                self._cand = refitted(self._cand, stride, self.n, room)
-                self._cand_capacity = stride
-                if self.skin <= 0.0:
-                    self._capacity, self._nbr = stride, self._cand
+            self._cand, self._cand_capacity, room = fit_lists(
+                self._cand, self._cand_capacity, most, self.n
+            )
+            if self.skin <= 0.0:  # the candidates are the lists
+                self._capacity, self._nbr = self._cand_capacity, self._cand
             if room:
                 break
         self._built = True
@@ -247,13 +244,8 @@ class NeighbourSearch:
     def fits(self, most: int) -> bool:
         """Whether a filter whose largest count was `most` had room (the last slot is the
         compaction's scratch); if not, the stride grows and the filter must run again. A
-        stride far above the need is cut back (fitted_stride)."""
-        room = most < self._capacity
-        stride = fitted_stride(self._capacity, most)
-        if stride is not None:
-            log.info("neighbour stride %d -> %d", self._capacity, stride)
-            self._nbr = refitted(self._nbr, stride, self.n, room)
-            self._capacity = stride
+        stride far above the need is cut back (fit_lists)."""
+        self._nbr, self._capacity, room = fit_lists(self._nbr, self._capacity, most, self.n)
         return room
 
     def _drop_hidden(self, store: ParticleStore) -> None:
@@ -272,22 +264,21 @@ class NeighbourSearch:
         return sum(a.nbytes for a in (*arrays, self.cell_start, self._fill))
 
 
-def fitted_stride(stride: int, most: int) -> int | None:
-    """The new stride of lists whose largest count is `most` (the last slot is the
-    compaction's scratch): GROWTH times it where it filled `stride` or where `stride` is
-    more than SHRINK above that; None where `stride` stays."""
+def fit_lists(lists: np.ndarray, stride: int, most: int, n: int) -> tuple[np.ndarray, int, bool]:
+    """(lists, stride, room) after a build or filter of the first n rows of `lists` whose
+    largest count was `most` (the last slot is the compaction's scratch): room says whether
+    the rows fitted. The stride becomes GROWTH times `most` (plus that slot) where the rows
+    filled it (a new array, to be built again) or where it is more than SHRINK above that
+    (the rows copied into a narrower array); otherwise the lists stay as they are."""
+    room = most < stride
     target = int(most * GROWTH) + 1
-    return target if most >= stride or stride > SHRINK * target else None
-
-
-def refitted(lists: np.ndarray, stride: int, n: int, keep: bool) -> np.ndarray:
-    """A new array of the rows of `lists` at `stride`, with the first n rows' entries up
-    to the stride copied where `keep` (the lists fit: a cut), not where they must be
-    rebuilt (a growth)."""
-    out = np.empty((lists.shape[0], stride), dtype=lists.dtype)
-    if keep:
-        out[:n] = lists[:n, :stride]
-    return out
+    if room and stride <= SHRINK * target:
+        return lists, stride, room
+    log.info("neighbour lists' stride %d -> %d", stride, target)
+    out = np.empty((lists.shape[0], target), dtype=lists.dtype)
+    if room:
+        out[:n] = lists[:n, :target]
+    return out, target, room
 
 
 def body_segments(bodies: Sequence[WallBody]) -> tuple[np.ndarray, np.ndarray]:
