@@ -33,7 +33,7 @@ log = logging.getLogger(__name__)
 PAPER_PARTICLES = 5.83e6  # the 20 um case of the paper (Table 2)
 PAPER_RANKS = (64, 256, 2560)
 SYNC_PARTS = ("migration_s", "halo_s", "exchange_s")
-COPY_STAGES = ("neighbours", "update")  # the parts of a step that run over halo copies too
+COPY_STAGES = ("update",)  # the stages that run over the halo copies too, besides the sort
 
 
 def run_on_ranks(scene: str, side: int, steps: int, ranks: int, directory: Path) -> dict:
@@ -74,10 +74,12 @@ def summarise(profile: dict) -> dict:
     copies = sum(r["halo_mean"] for r in ranks) / len(ranks)
     owned = profile["particles"] / len(ranks)
     out["halo_fraction"] = copies / owned
-    # The passes run over owned particles only; the neighbour stage and the kick and drift
-    # run over the copies too: that share of the compute is what a copy costs.
+    # The passes and the neighbour lists run over owned particles only; the sort of the
+    # neighbour stage and the kick and drift run over the copies too: that share of the
+    # compute is what a copy costs.
     stages = profile["stages_s"]
-    shared = sum(stages.get(k, 0.0) for k in COPY_STAGES) / max(sum(stages.values()), 1e-300)
+    copied = sum(stages.get(k, 0.0) for k in COPY_STAGES) + profile["neighbour_sort_s"]
+    shared = copied / max(sum(stages.values()), 1e-300)
     out["copy_compute_fraction"] = shared
     out["compute_s"] = (wall - local - wait) / (steps * (owned + shared * copies))
     out["copy_s"] = local / (steps * copies)

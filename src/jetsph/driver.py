@@ -600,6 +600,7 @@ class Simulation:
             "particle_steps_per_s": rate, "neighbour_builds": search.builds,
             # the halo's depth (a support and the skin; deeper in an open boundary's zones)
             "halo_spacings": (search.support + search.skin) / self.setup.dx,
+            "neighbour_sort_s": search.sort_seconds,
             "stages_s": self.profile(), "parallel": ranks,
         }  # fmt: skip
         if self.mass_balance is not None:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import logging
 import math
+import time
 from collections.abc import Sequence
 
 import numpy as np
@@ -54,6 +55,8 @@ SHRINK = 1.15
 # noise. 32 bits hold any rank's particle count.
 NBR_DTYPE = np.uint32
 
+# The slots a build lists when it is not told: all of them.
+EVERY = np.zeros(0, dtype=np.bool_)
 # The positions of the last build, with a skin: what the lists were built from.
 REFERENCE_FIELDS = (
     FieldSpec("x_ref", state=True, doc="x of the last neighbour-list build [m]"),
@@ -93,8 +96,12 @@ class NeighbourSearch:
         self.support = SUPPORT_RADIUS * h
         self.skin = float(skin)  # [m]; 0: the lists are built every step
         self._built = False
+        self.active = EVERY  # the slots the last build listed (empty: all)
         self._saved_reference = False  # the next build is at the references of a checkpoint
         self.builds = 0
+        # The sort's share of the neighbour stage: under MPI it runs over the halo copies
+        # too, the lists do not (the halo model's copy cost, bench_mpi.py).
+        self.sort_seconds = 0.0
         # Cells of (support + skin) / CELL_REACH: the build's stencil reaches its radius, and
         # a particle within a support of a point now was, at the build, within support +
         # half the skin of it, so a scan of CELL_REACH cells of the sorted store finds it
@@ -195,6 +202,13 @@ class NeighbourSearch:
     def update(self, store: ParticleStore) -> None:
         """Bin the particles, reorder the store's state fields by cell, rebuild the lists
         (with a skin: at the reference positions, then filtered to the present ones)."""
+        self.sort(store)
+        self.build(store)
+
+    def sort(self, store: ParticleStore) -> None:
+        """Bin the particles and reorder the store's state fields by (cell, global id), at
+        the positions the lists are built from."""
+        t0 = time.perf_counter()
         if store.n > self._cell_of.shape[0]:
             self._allocate(store.capacity)
         self.n = store.n
@@ -208,12 +222,20 @@ class NeighbourSearch:
         counting_sort(self.cell_of, self.cell_start, self._fill, order)
         order_cells_by_key(order, self.cell_start, store["gid"])
         store.permute(order)
+        self.sort_seconds += time.perf_counter() - t0
+
+    def build(self, store: ParticleStore, active: np.ndarray = EVERY) -> None:
+        """The lists of the sorted store (after `sort`) for the slots `active` marks (empty:
+        all; the others get empty lists), kept for the refreshes until the next build."""
+        g = self.grid
+        x, y = (store[name] for name in self.positions)
+        self.active = active
         radius = self.support + self.skin
         while True:
             most = build_neighbour_lists(
                 x, y, self.cell_of, self.cell_start, g.shape[0], g.shape[1],
                 self.period_x, self.period_y, radius, self._cand[: self.n],
-                self._cand_count[: self.n],
+                self._cand_count[: self.n], active,
             )  # fmt: skip
             self._cand, self._cand_capacity, room = fit_lists(
                 self._cand, self._cand_capacity, most, self.n
@@ -230,11 +252,12 @@ class NeighbourSearch:
             self._drop_hidden(store)
 
     def refresh(self, store: ParticleStore) -> None:
-        """The lists at the present positions from the candidates of the last build."""
+        """The lists at the present positions from the candidates of the last build (for the
+        slots it listed)."""
         while not self.fits(
             filter_neighbour_lists(
                 store["x"], store["y"], self.period_x, self.period_y, self.support,
-                self.candidates, self.candidate_count, self.nbr, self.nbr_count,
+                self.candidates, self.candidate_count, self.nbr, self.nbr_count, self.active,
             )
         ):  # fmt: skip
             pass

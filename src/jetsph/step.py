@@ -200,9 +200,10 @@ class Stepper:
         if due:
             search.set_reference(self.store)
             self.sync.redistribute(self.store)
-            search.update(self.store)
+            search.sort(self.store)
             self.sync.index_halo(self.store)
             self._mark_owned()
+            search.build(self.store, self.active)  # no lists for the copies: none is read
         else:
             search.refresh(self.store)
 

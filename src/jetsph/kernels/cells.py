@@ -94,9 +94,11 @@ def order_cells_by_key(order, cell_start, key):
 
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def build_neighbour_lists(
-    x, y, cell_of, cell_start, nx, ny, period_x, period_y, support, nbr, nbr_count
+    x, y, cell_of, cell_start, nx, ny, period_x, period_y, support, nbr, nbr_count, active
 ):
-    """Fixed-stride neighbour lists: nbr[i, :nbr_count[i]] are the particles within support.
+    """Fixed-stride neighbour lists: nbr[i, :nbr_count[i]] are the particles within support,
+    for the particles `active` marks (empty: all; the others get empty lists: under MPI the
+    halo copies, whose lists no pass reads).
 
     Must run after the particles were sorted by cell. Self is excluded. The last slot of the
     stride is scratch of the branch-free compaction, so the lists are complete only while
@@ -107,6 +109,9 @@ def build_neighbour_lists(
     last = nbr.shape[1] - 1
     support2 = support * support
     for i in prange(n):
+        if active.shape[0] > 0 and not active[i]:
+            nbr_count[i] = 0
+            continue
         xi = x[i]
         yi = y[i]
         c = cell_of[i]
@@ -150,10 +155,11 @@ def build_neighbour_lists(
 
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def filter_neighbour_lists(
-    x, y, period_x, period_y, support, candidates, candidate_count, nbr, nbr_count
+    x, y, period_x, period_y, support, candidates, candidate_count, nbr, nbr_count, active
 ):
     """nbr[i, :nbr_count[i]]: the candidates of particle i (a list built at a larger radius,
-    nbr of the same stride) that lie within support now, in the candidates' order.
+    nbr of the same stride) that lie within support now, in the candidates' order; for the
+    particles `active` marks (empty: all), as the build.
 
     The order of a Verlet list is that of the build (cell, then global id, at the reference
     positions), so every neighbour sum keeps one order between builds. The last slot of nbr's
@@ -163,6 +169,9 @@ def filter_neighbour_lists(
     last = nbr.shape[1] - 1
     support2 = support * support
     for i in prange(x.shape[0]):
+        if active.shape[0] > 0 and not active[i]:
+            nbr_count[i] = 0
+            continue
         xi = x[i]
         yi = y[i]
         count = 0

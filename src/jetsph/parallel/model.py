@@ -6,9 +6,9 @@ particles within one support s (in particle spacings) of the box: a band around 
 the rounded corners,
     H = 4 s sqrt(n) + pi s^2.
 A step costs compute over owned particles, c_p n, and over the copies the part of a step
-that still runs over them (the neighbour lists and the kick and drift; the passes run over
-owned particles only), f c_p H with f = copy_compute_fraction; work per copy in packing,
-unpacking and locating, c_h H; and the messages:
+that still runs over them (the neighbour stage's sort and the kick and drift; the lists and
+the passes are the owned particles' only), f c_p H with f = copy_compute_fraction; work
+per copy in packing, unpacking and locating, c_h H; and the messages:
 each of `messages` sync points sends one message to each of `peers` ranks (latency
 `latency`) with `bytes_per_copy` per copy over all sync points (bandwidth `bandwidth`).
 The halo share is the part of the step that is not compute of owned particles.
