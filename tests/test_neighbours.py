@@ -378,3 +378,46 @@ def test_strides_follow_the_counts_and_the_lists_stay_exact(skin):
     print(f"skin {skin / H:.1f} h: (largest count, stride, candidates' stride) {strides}")
     assert strides[0][1] < INITIAL_CAPACITY < strides[1][1]
     assert strides[2][1] < strides[1][1]
+
+
+def test_candidate_offsets_widen_for_a_wide_store_and_narrow_after():
+    """The Verlet candidates are stored as offsets from their particle's slot, 16 bits wide
+    while every offset fits: a lattice 10 000 spacings wide puts two rows of cells 35 000
+    slots apart, so the build widens them to 32 bits (and builds again); a narrow lattice
+    after it narrows them back. The candidates' slots and the filtered lists equal those
+    of a k-d tree at each stage."""
+    from scipy.spatial import cKDTree
+
+    width, rows = 10_000, 8
+    domain = Domain((0.0, 0.0), (width * H, rows * H), (False, False), margin=3 * H)
+    rng = np.random.default_rng(11)
+
+    def lattice(columns: int) -> tuple[np.ndarray, np.ndarray]:
+        gx, gy = np.meshgrid((np.arange(columns) + 0.5) * H, (np.arange(rows) + 0.5) * H)
+        jitter = rng.uniform(-0.1 * H, 0.1 * H, size=(2, gx.size))  # no pair at a radius
+        return gx.ravel() + jitter[0], gy.ravel() + jitter[1]
+
+    skin = 0.5 * H
+    search = NeighbourSearch(domain, H, width * rows, skin=skin)
+    types = []
+    for x0, y0 in (lattice(200), lattice(width), lattice(200)):
+        store = reference_store(x0, y0)
+        search.set_reference(store)
+        search.update(store)
+        xy = np.column_stack([store["x"], store["y"]])
+        tree = cKDTree(xy)
+        wrong = 0
+        for radius, lists, counts in (
+            (search.support + skin, search.candidates, search.candidate_count),
+            (search.support, search.nbr, search.nbr_count),
+        ):
+            expected = [np.array(sorted(set(e) - {i})) for i, e in
+                        enumerate(tree.query_ball_point(xy, radius))]  # fmt: skip
+            wrong += sum(
+                not np.array_equal(np.sort(lists[i, : counts[i]]), e)
+                for i, e in enumerate(expected)
+            )
+        types.append(search._cand.dtype.name)
+        assert wrong == 0
+    print(f"candidates' offsets: {types}")
+    assert types == ["int16", "int32", "int16"]

@@ -25,7 +25,9 @@ import numpy as np
 from .domain import CELL_SLACK, CellGrid, Domain
 from .kernels.cells import (
     bin_particles,
+    build_candidate_offsets,
     build_neighbour_lists,
+    candidate_slots,
     counting_sort,
     filter_neighbour_lists,
     largest_displacement2,
@@ -54,6 +56,12 @@ SHRINK = 1.15
 # same): force pass -17 %, velocity gradient -15 %, colour gradient -19 %, the rest within
 # noise. 32 bits hold any rank's particle count.
 NBR_DTYPE = np.uint32
+# The Verlet candidates are stored as offsets from their particle's slot
+# (kernels/cells.build_candidate_offsets) in the narrowest of these that holds the largest:
+# a stencil spans about two rows of cells either way, so 16 bits hold it for a rank some
+# 9 000 spacings wide, 2 B a candidate instead of 4. (Offsets into the stencil's own
+# particles fit 8 bits, but decoding them cost the filter 56 -> 127 ns per particle.)
+OFFSET_DTYPES = (np.int16, np.int32)
 
 # The slots a build lists when it is not told: all of them.
 EVERY = np.zeros(0, dtype=np.bool_)
@@ -112,6 +120,7 @@ class NeighbourSearch:
         self.cell_start = np.empty(self.grid.ncell + 1, dtype=np.int64)
         self._fill = np.empty(self.grid.ncell, dtype=np.int64)
         self._capacity = capacity
+        self._cand = np.empty((0, 0), dtype=OFFSET_DTYPES[0])
         # the candidates' stride: the lists' scaled by the area of the larger circle
         self._cand_capacity = math.ceil(capacity * (1.0 + self.skin / self.support) ** 2)
         self._allocate(n)
@@ -136,10 +145,12 @@ class NeighbourSearch:
         self._order = np.empty(n, dtype=np.int64)
         self._nbr = np.empty((n, self._capacity), dtype=NBR_DTYPE)
         self._nbr_count = np.empty(n, dtype=np.int32)
-        # the candidates within support + skin (the lists themselves without a skin)
+        # the candidates within support + skin (the lists themselves without a skin), as
+        # offsets of the type the last build chose
+        offsets = self._cand.dtype
         self._cand, self._cand_count = self._nbr, self._nbr_count
         if self.skin > 0.0:
-            self._cand = np.empty((n, self._cand_capacity), dtype=NBR_DTYPE)
+            self._cand = np.empty((n, self._cand_capacity), dtype=offsets)
             self._cand_count = np.empty_like(self._nbr_count)
         self.n = 0
 
@@ -163,8 +174,13 @@ class NeighbourSearch:
 
     @property
     def candidates(self) -> np.ndarray:
-        """The last build's lists, within support + skin (the lists themselves without one)."""
-        return self._cand[: self.n]
+        """The slots of the last build's candidates, within support + skin (the lists
+        themselves without a skin); decoded from their offsets, for checks, not for steps."""
+        if self.skin <= 0.0:
+            return self.nbr
+        out = np.zeros(self._cand[: self.n].shape, dtype=NBR_DTYPE)
+        candidate_slots(self._cand[: self.n], self.candidate_count, out)
+        return out
 
     @property
     def candidate_count(self) -> np.ndarray:
@@ -230,34 +246,57 @@ class NeighbourSearch:
         g = self.grid
         x, y = (store[name] for name in self.positions)
         self.active = active
-        radius = self.support + self.skin
+        if self.skin > 0.0:
+            self._build_candidates(x, y, active)
+            self._built = True
+            self.builds += 1
+            self.refresh(store)
+            return
         while True:
             most = build_neighbour_lists(
                 x, y, self.cell_of, self.cell_start, g.shape[0], g.shape[1],
-                self.period_x, self.period_y, radius, self._cand[: self.n],
-                self._cand_count[: self.n], active,
+                self.period_x, self.period_y, self.support, self.nbr, self.nbr_count, active,
             )  # fmt: skip
-            self._cand, self._cand_capacity, room = fit_lists(
-                self._cand, self._cand_capacity, most, self.n
-            )
-            if self.skin <= 0.0:  # the candidates are the lists
-                self._capacity, self._nbr = self._cand_capacity, self._cand
-            if room:
+            if self.fits(most):
                 break
         self._built = True
         self.builds += 1
-        if self.skin > 0.0:
-            self.refresh(store)
-        elif self.bodies:
+        if self.bodies:
             self._drop_hidden(store)
+
+    def _build_candidates(self, x: np.ndarray, y: np.ndarray, active: np.ndarray) -> None:
+        """The candidates within support + skin of the sorted slots `active` marks, as
+        offsets in the narrowest type that holds them (offset_dtype) and a stride fitted
+        to their counts (fit_lists); built again where either did not fit."""
+        g = self.grid
+        while True:
+            most, widest = build_candidate_offsets(
+                x, y, self.cell_of, self.cell_start, g.shape[0], g.shape[1],
+                self.period_x, self.period_y, self.support + self.skin, self._cand[: self.n],
+                self.candidate_count, active,
+            )  # fmt: skip
+            dtype = offset_dtype(widest, self._cand.dtype)
+            if dtype != self._cand.dtype:
+                log.info("neighbour candidates' offsets %s -> %s", self._cand.dtype, dtype)
+                if dtype.itemsize > self._cand.dtype.itemsize:  # offsets were cut: again
+                    self._cand = np.empty(self._cand.shape, dtype=dtype)
+                    continue
+                self._cand = self._cand.astype(dtype)
+            self._cand, self._cand_capacity, room = fit_lists(
+                self._cand, self._cand_capacity, most, self.n
+            )
+            if room:
+                return
 
     def refresh(self, store: ParticleStore) -> None:
         """The lists at the present positions from the candidates of the last build (for the
         slots it listed)."""
+        g = self.grid
         while not self.fits(
             filter_neighbour_lists(
-                store["x"], store["y"], self.period_x, self.period_y, self.support,
-                self.candidates, self.candidate_count, self.nbr, self.nbr_count, self.active,
+                store["x"], store["y"], self.cell_of, g.shape[0], g.shape[1], self.period_x,
+                self.period_y, self.support, self._cand[: self.n],
+                self.candidate_count, self.nbr, self.nbr_count, self.active,
             )
         ):  # fmt: skip
             pass
@@ -285,6 +324,20 @@ class NeighbourSearch:
         if self.skin > 0.0:
             arrays += (self._cand, self._cand_count)
         return sum(a.nbytes for a in (*arrays, self.cell_start, self._fill))
+
+
+def offset_dtype(widest: int, current: np.dtype) -> np.dtype:
+    """The type of the candidates' offsets for a largest offset `widest`: the current one
+    while it holds it and no narrower one holds GROWTH times as much (no switching to and
+    fro at a type's edge); otherwise the narrowest that does."""
+    current = np.dtype(current)
+    roomy = next(
+        (np.dtype(t) for t in OFFSET_DTYPES if GROWTH * widest <= np.iinfo(t).max),
+        np.dtype(OFFSET_DTYPES[-1]),
+    )
+    if widest <= np.iinfo(current).max and roomy.itemsize >= current.itemsize:
+        return current
+    return roomy
 
 
 def fit_lists(lists: np.ndarray, stride: int, most: int, n: int) -> tuple[np.ndarray, int, bool]:

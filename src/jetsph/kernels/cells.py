@@ -92,6 +92,30 @@ def order_cells_by_key(order, cell_start, key):
             order[j + 1] = item
 
 
+@njit(inline="always", cache=True)
+def stencil_range(cell_start, ci, cj, dj, seg, nx, ny, period_x, period_y):
+    """(lo, hi): the slots of one piece of the stencil about cell (ci, cj), row cj + dj: seg 0 the
+    row's cells ci-R..ci+R clipped to the grid (contiguous), seg 1 those beyond the row's
+    ends wrapped in a periodic x; (0, 0) where there is none. The pieces in the order
+    (dj, seg) scan the stencil in increasing slot order within each piece."""
+    cj2 = cj + dj
+    if cj2 < 0 or cj2 >= ny:
+        if period_y == 0.0:
+            return 0, 0
+        cj2 = cj2 % ny
+    row = cj2 * nx
+    if seg == 0:
+        return cell_start[row + max(ci - CELL_REACH, 0)], cell_start[
+            row + min(ci + CELL_REACH, nx - 1) + 1
+        ]
+    if period_x > 0.0:
+        if ci - CELL_REACH < 0:
+            return cell_start[row + nx + ci - CELL_REACH], cell_start[row + nx]
+        if ci + CELL_REACH > nx - 1:
+            return cell_start[row], cell_start[row + ci + CELL_REACH - nx + 1]
+    return 0, 0
+
+
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def build_neighbour_lists(
     x, y, cell_of, cell_start, nx, ny, period_x, period_y, support, nbr, nbr_count, active
@@ -105,45 +129,23 @@ def build_neighbour_lists(
     every count is below the stride; nbr_count always receives the true count, so the
     caller grows the stride and calls again otherwise. Returns the largest count.
     """
-    n = x.shape[0]
     last = nbr.shape[1] - 1
     support2 = support * support
-    for i in prange(n):
+    for i in prange(x.shape[0]):
         if active.shape[0] > 0 and not active[i]:
             nbr_count[i] = 0
             continue
         xi = x[i]
         yi = y[i]
-        c = cell_of[i]
-        ci = c % nx
-        cj = c // nx
+        ci = cell_of[i] % nx  # the divisions once per particle, not per stencil piece
+        cj = cell_of[i] // nx
         count = 0
         for dj in range(-CELL_REACH, CELL_REACH + 1):
-            cj2 = cj + dj
-            if cj2 < 0 or cj2 >= ny:
-                if period_y == 0.0:
-                    continue
-                cj2 = cj2 % ny
-            row = cj2 * nx
-            # Core range: the (clipped) cells ci-R..ci+R of this row are contiguous.
-            lo0 = cell_start[row + max(ci - CELL_REACH, 0)]
-            hi0 = cell_start[row + min(ci + CELL_REACH, nx - 1) + 1]
-            # Periodic x: the cells beyond the row's ends, wrapped, are one more range.
-            lo1 = 0
-            hi1 = 0
-            if period_x > 0.0:
-                if ci - CELL_REACH < 0:
-                    lo1 = cell_start[row + nx + ci - CELL_REACH]
-                    hi1 = cell_start[row + nx]
-                elif ci + CELL_REACH > nx - 1:
-                    lo1 = cell_start[row]
-                    hi1 = cell_start[row + ci + CELL_REACH - nx + 1]
             for seg in range(2):
+                lo, hi = stencil_range(cell_start, ci, cj, dj, seg, nx, ny, period_x, period_y)
                 # Unsigned bounds make k unsigned: x[k] needs no negative-index test
                 # (measured: the build 15-20 % faster, the same lists).
-                lo = np.uint32(lo0 if seg == 0 else lo1)
-                hi = np.uint32(hi0 if seg == 0 else hi1)
-                for k in range(lo, hi):
+                for k in range(np.uint32(lo), np.uint32(hi)):
                     dx = wrap_delta(xi - x[k], period_x)
                     dy = wrap_delta(yi - y[k], period_y)
                     # Branch-free compaction: write k, keep it only if it is a neighbour.
@@ -153,36 +155,130 @@ def build_neighbour_lists(
     return nbr_count.max()
 
 
+@njit(inline="always", cache=True)
+def slot_offset(k, i, n, wraps):
+    """k - i, taken the short way round n slots where the particle's stencil `wraps`
+    (stencil_wraps): a periodic y puts the top rows' stencil at the bottom of the sorted
+    store, n slots away the long way, a few rows the short way."""
+    d = np.int64(k) - np.int64(i)
+    if wraps:
+        if d > n // 2:
+            d -= n
+        elif d < -(n // 2):
+            d += n
+    return d
+
+
+@njit(inline="always", cache=True)
+def offset_slot(d, i, n, wraps):
+    """The slot at offset d (slot_offset) from slot i, as an unsigned index; taken the way
+    round n slots only where the caller says it `wraps` (a particle whose stencil crosses a
+    periodic y), so that elsewhere it costs one addition (the filter 85 -> 65 ns per
+    particle on the square droplet; 58 with slots stored whole)."""
+    k = np.int64(i) + np.int64(d)
+    if wraps:
+        k += n * np.int64(k < 0) - n * np.int64(k >= n)
+    return np.uint32(k)
+
+
+@njit(inline="always", cache=True)
+def stencil_wraps(cj, ny, period_y):
+    """Whether the stencil of a particle in cell row cj crosses a periodic y (its offsets
+    may then be the short way round the store)."""
+    return period_y > 0.0 and (cj < CELL_REACH or cj >= ny - CELL_REACH)
+
+
+@njit(parallel=True, cache=True, fastmath=set(FASTMATH))
+def build_candidate_offsets(
+    x, y, cell_of, cell_start, nx, ny, period_x, period_y, radius, cand, cand_count, active
+):
+    """The Verlet candidates within `radius`, as build_neighbour_lists lists them, but each
+    stored as its offset from the particle's own slot (slot_offset) rather than as its slot:
+    the stencil spans a few rows of cells of the sorted store, so the offsets fit 16 bits
+    where slots need 32 (issue 17's memory: 46 candidates of 4 B were 184 B of a vortex
+    particle's 464 B). An offset that does not fit cand's type is cut: the caller compares
+    the largest, returned with the largest count, with the type's range and builds again
+    wider."""
+    n = x.shape[0]
+    last = cand.shape[1] - 1
+    radius2 = radius * radius
+    widest = 0
+    for i in prange(n):
+        if active.shape[0] > 0 and not active[i]:
+            cand_count[i] = 0
+            continue
+        xi = x[i]
+        yi = y[i]
+        ci = cell_of[i] % nx  # the divisions once per particle, not per stencil piece
+        cj = cell_of[i] // nx
+        wraps = stencil_wraps(cj, ny, period_y)
+        count = 0
+        for dj in range(-CELL_REACH, CELL_REACH + 1):
+            for seg in range(2):
+                lo, hi = stencil_range(cell_start, ci, cj, dj, seg, nx, ny, period_x, period_y)
+                for k in range(np.uint32(lo), np.uint32(hi)):
+                    dx = wrap_delta(xi - x[k], period_x)
+                    dy = wrap_delta(yi - y[k], period_y)
+                    d = slot_offset(k, i, n, wraps)
+                    cand[i, min(count, last)] = d
+                    widest = max(widest, abs(d))
+                    count += (dx * dx + dy * dy < radius2) & (k != i)
+        cand_count[i] = count
+    return cand_count.max(), widest
+
+
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
 def filter_neighbour_lists(
-    x, y, period_x, period_y, support, candidates, candidate_count, nbr, nbr_count, active
+    x, y, cell_of, nx, ny, period_x, period_y, support, cand, cand_count, nbr, nbr_count, active
 ):
-    """nbr[i, :nbr_count[i]]: the candidates of particle i (a list built at a larger radius,
-    nbr of the same stride) that lie within support now, in the candidates' order; for the
-    particles `active` marks (empty: all), as the build.
+    """nbr[i, :nbr_count[i]]: the candidates of particle i (build_candidate_offsets, at the
+    cells of the build: cell_of unchanged since) that lie within support now, in the
+    candidates' order; for the particles `active` marks (empty: all), as the build.
 
     The order of a Verlet list is that of the build (cell, then global id, at the reference
     positions), so every neighbour sum keeps one order between builds. The last slot of nbr's
     stride is scratch, as in the build: the caller grows it when the largest count, returned,
     fills it.
     """
+    n = x.shape[0]
     last = nbr.shape[1] - 1
     support2 = support * support
-    for i in prange(x.shape[0]):
+    for i in prange(n):
         if active.shape[0] > 0 and not active[i]:
             nbr_count[i] = 0
             continue
         xi = x[i]
         yi = y[i]
         count = 0
-        for m in range(candidate_count[i]):
-            k = candidates[i, m]
-            dx = wrap_delta(xi - x[k], period_x)
-            dy = wrap_delta(yi - y[k], period_y)
-            nbr[i, min(count, last)] = k  # branch-free compaction, as in the build
-            count += dx * dx + dy * dy < support2
+        # Two loops, each with its own decoding: one loop testing `wraps` per candidate
+        # was not unswitched (77 against 67 ns per particle).
+        if stencil_wraps(cell_of[i] // nx, ny, period_y):
+            for m in range(cand_count[i]):
+                k = offset_slot(cand[i, m], i, n, True)
+                dx = wrap_delta(xi - x[k], period_x)
+                dy = wrap_delta(yi - y[k], period_y)
+                nbr[i, min(count, last)] = k  # branch-free compaction, as in the build
+                count += dx * dx + dy * dy < support2
+        else:
+            for m in range(cand_count[i]):
+                k = offset_slot(cand[i, m], i, n, False)
+                dx = wrap_delta(xi - x[k], period_x)
+                dy = wrap_delta(yi - y[k], period_y)
+                nbr[i, min(count, last)] = k
+                count += dx * dx + dy * dy < support2
         nbr_count[i] = count
     return nbr_count.max()
+
+
+@njit(parallel=True, cache=True)
+def candidate_slots(cand, cand_count, out):
+    """out[i, :cand_count[i]]: the slots of the candidates that build_candidate_offsets
+    stored as offsets (a view for checks, not for the steps; the way round n slots is
+    right for every particle, since |offset| < n)."""
+    n = cand.shape[0]
+    for i in prange(n):
+        for m in range(cand_count[i]):
+            out[i, m] = offset_slot(cand[i, m], i, n, True)
 
 
 @njit(parallel=True, cache=True)
