@@ -99,7 +99,7 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
         "pressure_operator": "sum",
         "riemann_dissipation": "none",
         "riemann_reconstruction": False,
-        "wall_pressure": "extrapolated",
+        "wall_pressure": "auto",
         "artificial_viscosity": 0.0,
         "artificial_viscosity_switch": "none",
         "hyperviscosity": "auto",

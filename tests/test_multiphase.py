@@ -12,6 +12,7 @@ import pytest
 from jetsph.health import SimulationError
 from jetsph.regularisation import PAPERS_METHOD
 from jetsph.scenes import SCENES, simulation
+from jetsph.scenes.base import wall_pressure
 from jetsph.verify import multiphase as mp
 from jetsph.verify.cases import CASES, case_config
 from jetsph.verify.multiphase import (
@@ -121,7 +122,9 @@ def test_kelvin_helmholtz_mode_is_mass_weighted(tmp_path):
 def test_wall_gas_layer_config_and_rungs(tmp_path):
     """Issue 14's wall gas layer is the layer at rest (ratio 1000, gravity, walls, the
     random start) without artificial viscosity, for 1e5 steps, claimed at 40 across."""
-    config = mp.layer_config(case_config, 40, tmp_path, mp.WALL_GAS_STEPS, mp.WALL_GAS_PHYSICS)
+    config = mp.layer_config(
+        case_config, 40, tmp_path, mp.WALL_GAS_STEPS, mp.WALL_GAS_PHYSICS, mp.WALL_GAS_SCENE
+    )
     at_rest = mp.layer_config(case_config, 40, tmp_path, mp.LAYER_STEPS)
     physics = config["physics"]
     assert physics["artificial_viscosity"] == 0.0 < at_rest["physics"]["artificial_viscosity"]
@@ -129,7 +132,9 @@ def test_wall_gas_layer_config_and_rungs(tmp_path):
         k: v for k, v in at_rest["physics"].items() if k != "artificial_viscosity"
     }
     assert physics["body_force"][1] < 0.0
-    assert physics["wall_pressure"] == "extrapolated"  # the default of physics
+    assert physics["wall_pressure"] == "auto"  # the default of physics: summation here
+    assert wall_pressure(config) == "summation"
+    assert (config["scene"]["lattice"], at_rest["scene"]["lattice"]) == ("staggered", "square")
     liquid, gas = config["phases"]
     assert liquid["density"] / gas["density"] == 1000.0
     assert config["scene"]["perturbation"] > 0.0
@@ -150,3 +155,28 @@ def test_wall_gas_layer_measure_records_the_papers_failure(tmp_path):
     assert out["failed_at_step"] < 5000 and "phase 'gas'" in out["failure"]
     assert out["error"] == np.inf
     assert out["kinetic_energy_max_ratio"] > 1.0
+
+
+def test_staggered_layer_starts_in_the_same_hydrostatic_state(make_config):
+    """The layer on the staggered lattice (every other row, walls included, moved along by
+    dx / 2; the masses from its own Eq. 6 volume) starts at the densities of the square one:
+    the same hydrostatic state on another lattice."""
+    states = {}
+    for lattice in ("square", "staggered"):
+        config = make_config("stratified_layer", scene={"particles_across": 20, "lattice": lattice})
+        sim = simulation(config)
+        sim.initialise()
+        order = np.argsort(sim.store["gid"])
+        states[lattice] = {k: sim.store[k][order].copy() for k in ("x", "y", "rho")}
+    a, b = states["square"], states["staggered"]
+    dx = 1.0 / 20
+    shift = np.mod(b["x"] - a["x"], 1.0)  # the tank is 1 m wide, periodic
+    row = np.round(a["y"] / dx - 0.5).astype(int) % 2
+    assert np.array_equal(a["y"], b["y"])
+    np.testing.assert_allclose(shift[row == 1], 0.5 * dx, rtol=1e-9)
+    np.testing.assert_allclose(shift[row == 0], 0.0, atol=1e-12)
+    worst = np.max(np.abs(b["rho"] / a["rho"] - 1.0))
+    print(f"\nlargest relative density difference, staggered against square: {worst:.1e}")
+    # round-off of the kernel sums in another order; a row's hydrostatic step is 1e-3 of
+    # the stiffness in the liquid (rho_l g dx / B)
+    assert worst < 1e-10

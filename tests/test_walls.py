@@ -117,3 +117,30 @@ def test_only_the_summation_wall_has_the_fill_field():
     assert [f.name for f in AdamiWalls().fields()] == ["u_wall", "v_wall"]
     fill = AdamiWalls("summation").fields()[-1]
     assert fill.name == "wall_fill" and fill.state and math.isnan(fill.fill)
+
+
+@pytest.mark.parametrize(
+    ("densities", "present", "chosen", "expected"),
+    [
+        ((1000.0, 1.2), None, "auto", "summation"),  # liquid and gas: a gas layer can form
+        ((1000.0, 1.2), {0}, "auto", "extrapolated"),  # only the liquid in the scene
+        ((1000.0,), None, "auto", "extrapolated"),  # one phase
+        ((1000.0, 1000.0), None, "auto", "extrapolated"),  # two of like density
+        ((1000.0, 101.0), None, "auto", "extrapolated"),  # just under a ratio of 10
+        ((1000.0, 100.0), None, "auto", "summation"),  # at it
+        ((1000.0, 1.2), None, "extrapolated", "extrapolated"),  # a choice is kept
+        ((1000.0,), None, "summation", "summation"),
+    ],
+)
+def test_auto_wall_pressure_follows_the_density_ratio(densities, present, chosen, expected):
+    """physics.wall_pressure 'auto' is the summation wall where the phases present span a
+    density ratio of SUMMATION_WALL_RATIO or more, the extrapolated one otherwise; any other
+    value is taken as given."""
+    from jetsph.scenes.base import SUMMATION_WALL_RATIO, wall_pressure
+
+    assert SUMMATION_WALL_RATIO == 10.0
+    config = {
+        "phases": [{"name": f"p{i}", "density": rho} for i, rho in enumerate(densities)],
+        "physics": {"wall_pressure": chosen},
+    }
+    assert wall_pressure(config, present) == expected

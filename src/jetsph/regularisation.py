@@ -42,8 +42,13 @@ from .time_step import LATTICE_LAPLACIAN_RADIUS
 #: the viscosity smooths the particle scale faster than the flow disorders it.
 REYNOLDS_ON = LATTICE_LAPLACIAN_RADIUS
 
-#: The physics overlay that turns the regularisation off: the paper's Eq. 8a/8b alone.
-PAPERS_METHOD = {"hyperviscosity": 0.0, "shifting": {"enabled": False}}
+#: The physics overlay that turns the regularisation off: the paper's Eq. 8a/8b alone, with
+#: the walls of Adami et al. (2012) that it uses (the default's are 'auto': scenes/base.py).
+PAPERS_METHOD = {
+    "hyperviscosity": 0.0,
+    "shifting": {"enabled": False},
+    "wall_pressure": "extrapolated",
+}
 
 #: The hyperviscosity's C where `auto` switches it on (measured, docs/numerics.md: C = 1
 #: loses the two-layer channel, C = 4 is no better than 2).

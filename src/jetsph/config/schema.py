@@ -355,12 +355,14 @@ RUN_SCHEMA: dict[str, Any] = {
                 },
                 "wall_pressure": {
                     "type": "string",
-                    "enum": ["extrapolated", "mirrored", "summation"],
-                    "default": "extrapolated",
+                    "enum": ["auto", "extrapolated", "mirrored", "summation"],
+                    "default": "auto",
                     "description": "pressure a wall particle exerts: 'extrapolated' from the"
                     " fluid (Adami et al. 2012), 'mirrored' that of the fluid particle it acts"
                     " on plus the hydrostatic increment, 'summation' Eq. 9 of the wall's"
-                    " density by Eq. 6 (from Eq. 27's start); see docs/numerics.md",
+                    " density by Eq. 6 (from Eq. 27's start), or 'auto' (summation where the"
+                    " scene's phases span a density ratio of 10 or more, else extrapolated);"
+                    " see docs/numerics.md",
                 },
                 "viscous_operator": {
                     "type": "string",

@@ -94,6 +94,24 @@ def surface_tension_coefficient(config: Mapping, a: int, b: int) -> float:
     return next((p["coefficient"] for p in pairs if set(p["phases"]) == names), 0.0)
 
 
+# physics.wall_pressure 'auto': walls whose density follows Eq. 6 where the phases present span
+# at least this density ratio (a light phase can then lie between a wall and a heavy one).
+SUMMATION_WALL_RATIO = 10.0
+
+
+def wall_pressure(config: Mapping, phases_present: set[int] | None = None) -> str:
+    """physics.wall_pressure, with 'auto' resolved: 'summation' where the densities of the
+    phases present (default: all) span SUMMATION_WALL_RATIO or more, else 'extrapolated'.
+    The extrapolated wall lets the gas between a wall and a liquid break through the wall
+    (`wall_gas_layer`, docs/numerics.md); one phase, or phases of like density, keep it."""
+    chosen = config["physics"]["wall_pressure"]
+    if chosen != "auto":
+        return chosen
+    present = phases_present if phases_present is not None else range(len(config["phases"]))
+    rho = [config["phases"][i]["density"] for i in present]
+    return "summation" if max(rho) >= SUMMATION_WALL_RATIO * min(rho) else "extrapolated"
+
+
 def common_models(
     config: Mapping, dx: float, walls: bool, phases_present: set[int] | None = None
 ) -> list[Model]:
@@ -119,7 +137,7 @@ def common_models(
         models.append(CrossViscosity())
     models.append(BodyForce(tuple(physics["body_force"]), physics["body_force_ramp"]))
     if walls:
-        models.append(AdamiWalls(physics["wall_pressure"]))
+        models.append(AdamiWalls(wall_pressure(config, phases_present)))
     if physics["riemann_reconstruction"]:
         if physics["riemann_dissipation"] == "none":
             raise ConfigError(
@@ -212,15 +230,29 @@ def slice_models(block: Mapping, interface: bool, names: Sequence[str]) -> list[
     return models
 
 
-def lattice_volume(dx: float) -> float:
+def lattice_volume(dx: float, staggered: bool = False) -> float:
     """Volume of Eq. 6 of a particle inside a square lattice of spacing dx = h:
     1 / sum_b W_ab, which differs from dx^2 by 6e-5 (the lattice quadrature of W). Masses
-    rho0 * lattice_volume make the initial lattice exactly rho0, i.e. p = p_back."""
+    rho0 * lattice_volume make the initial lattice exactly rho0, i.e. p = p_back.
+    `staggered`: the lattice whose every other row is moved along by dx / 2 (stagger_rows)."""
     reach = int(SUPPORT_RADIUS) + 1
     i = np.arange(-reach, reach + 1)
-    r = np.hypot(*np.meshgrid(i, i)).ravel() * dx
+    ix, iy = np.meshgrid(i, i)
+    shift = 0.5 * (iy % 2) if staggered else 0.0
+    r = np.hypot(ix + shift, iy).ravel() * dx
     inv_h = 1.0 / dx
     return 1.0 / sum(w_value(q * inv_h, inv_h * inv_h) for q in r)
+
+
+def stagger_rows(
+    x: np.ndarray, y: np.ndarray, mask: np.ndarray, dx: float, y0: float, x0: float, width: float
+) -> None:
+    """Move the particles `mask` marks on every other row of a lattice (rows at y0 + (j + 1/2)
+    dx, odd j) along by dx / 2, wrapped into the periodic [x0, x0 + width): a lattice of the
+    same number density whose rows are staggered."""
+    row = np.round((y - y0) / dx - 0.5).astype(np.int64)
+    odd = mask & (row % 2 == 1)
+    x[odd] = x0 + np.mod(x[odd] + 0.5 * dx - x0, width)
 
 
 def physical_memory() -> int | None:

@@ -26,6 +26,7 @@ from .base import (
     common_models,
     lattice_volume,
     phase_named,
+    stagger_rows,
 )
 
 SCHEMA = {
@@ -48,6 +49,12 @@ SCHEMA = {
             "description": "interface height y_i / H, 0 < fraction < 1",
         },
         "walls": {**WALL_SCHEMA, "default": "no-slip"},
+        "lattice": {
+            "enum": ["square", "staggered"], "default": "square",
+            "description": "start lattice of the fluid: 'square', or 'staggered' (every other"
+            " row moved along by dx / 2): without a damper the square lattice's gas"
+            " rearranges into the staggered one, its rows sliding by dx / 2 (docs/numerics.md)",
+        },
         "perturbation": {
             "type": "number", "minimum": 0, "default": 0.0,
             "description": "rms of a random initial velocity of the fluid [m/s] (seed 1)",
@@ -71,6 +78,11 @@ def build(config: Mapping) -> SceneSetup:
     wall = Wall(sc.walls)
     parts = box_particles(domain, dx, 1.0, upper, {"bottom": wall, "top": wall})
     y = parts["y"]
+    staggered = sc.lattice == "staggered"
+    if staggered:
+        width = domain.hi[0] - domain.lo[0]
+        # the walls' layers too, so that Eq. 6 sums the same lattice at the walls
+        stagger_rows(parts["x"], y, np.ones(len(y), dtype=bool), dx, 0.0, domain.lo[0], width)
     below = y < yi
     parts["phase"][below] = lower
     g = abs(float(config["physics"]["body_force"][1]))
@@ -82,7 +94,7 @@ def build(config: Mapping) -> SceneSetup:
         p_back + rho_u * g * (H - yi) + rho_l * g * (yi - y),
         p_back + rho_u * g * (H - y),
     )
-    vol = lattice_volume(dx)
+    vol = lattice_volume(dx, staggered)
     for ph, mask in ((lower, below), (upper, ~below)):
         c = phases[ph]
         parts["m"][mask] = vol * np.array(

@@ -197,7 +197,7 @@ CASES = {
              " viscosity",
              1.0, 40, (20, 40), (), mp.stratified_layer(
                  mp.WALL_GAS_STEPS, case_config, mp.WALL_GAS_PHYSICS, "energy",
-                 mp.WALL_GAS_SAMPLES)),
+                 mp.WALL_GAS_SAMPLES, mp.WALL_GAS_SCENE)),
         # Surface tension in motion (issue 14): droplet resolution = R / dx; capillary wave
         # resolution = particles per wavelength.
         # No quick rungs: their smallest rungs miss the tolerance (docs/numerics.md, "Surface

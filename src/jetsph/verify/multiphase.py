@@ -269,17 +269,24 @@ LAYER_STEPS = 20000
 # Issue 14's wall gas layer: the layer at rest without the artificial viscosity that damps
 # the instability of its gas between the top wall and the liquid (docs/numerics.md).
 WALL_GAS_PHYSICS = {"artificial_viscosity": 0.0}
+# Its start on the staggered lattice: without a damper the square lattice's gas rearranges
+# into it, the rows sliding by dx / 2, and that release of the lattice's energy (4.8 x the
+# random start's at 20 across) is not the instability the case is for (docs/numerics.md).
+WALL_GAS_SCENE = {"lattice": "staggered"}
 WALL_GAS_STEPS = 100_000
 WALL_GAS_SAMPLES = 100  # the kinetic energy every 1000 steps
 
 
 def layer_config(
-    case_config, resolution: int, directory: Path, steps: int, physics: Mapping | None = None
-) -> dict:
-    """The stratified layer's config at `resolution` with `physics` over its physics block,
-    bounded by `steps` steps rather than by a time (the run budget needs one of them)."""
+    case_config, resolution: int, directory: Path, steps: int, physics: Mapping | None = None,
+    scene: Mapping | None = None,
+) -> dict:  # fmt: skip
+    """The stratified layer's config at `resolution` with `physics` over its physics block
+    and `scene` over its scene block, bounded by `steps` steps rather than by a time (the
+    run budget needs one of them)."""
     config = case_config("stratified_layer", resolution, directory)
     config["physics"] = overlay(config["physics"], physics or {})
+    config["scene"] = overlay(config["scene"], scene or {})
     config["time"]["end"] = 1.0e9
     config["time"]["max_steps"] = steps
     return config
@@ -287,22 +294,22 @@ def layer_config(
 
 def stratified_layer(
     steps: int, case_config, physics: Mapping | None = None, judge: str = "crossing",
-    samples: int = 20,
+    samples: int = 20, scene: Mapping | None = None,
 ) -> Callable[[int, Path], dict]:  # fmt: skip
-    """A liquid layer under gas at rest for `steps` steps, `physics` over the scene's config,
-    measured `samples` times. Reported: the largest distance any particle got to the other
-    side of the interface, in dx (0 when none crossed), the largest speed (also per layer,
-    'lower' the liquid), and the kinetic energy against that of the scene's random start:
-    its largest value in the second half of the run ('kinetic_energy_growth') and over the
-    whole run ('kinetic_energy_max_ratio', at step 'kinetic_energy_max_step', which includes
-    the hydrostatic start's transient; 'kinetic_energy_lower_share' the lower layer's part
-    of it).
+    """A liquid layer under gas at rest for `steps` steps, `physics` and `scene` over the
+    scene's config, measured `samples` times. Reported: the largest distance any particle
+    got to the other side of the interface, in dx (0 when none crossed), the largest speed
+    (also per layer, 'lower' the liquid), and the kinetic energy against that of the
+    scene's random start: its largest value in the second half of the run
+    ('kinetic_energy_growth') and over the whole run ('kinetic_energy_max_ratio', at step
+    'kinetic_energy_max_step', which includes the hydrostatic start's transient;
+    'kinetic_energy_lower_share' the lower layer's part of it).
     The error is the crossing (judge 'crossing') or the second half's energy ratio
     ('energy'); a health stop ends the run, is recorded ('failed_at_step') and makes the
     error inf."""
 
     def run(resolution: int, directory: Path) -> dict:
-        sim = simulation(layer_config(case_config, resolution, directory, steps, physics))
+        sim = simulation(layer_config(case_config, resolution, directory, steps, physics, scene))
         info, s, dx = sim.setup.info, sim.store, sim.setup.dx
         yi = info["interface"]
         out: dict = {}
