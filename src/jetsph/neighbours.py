@@ -253,7 +253,7 @@ class NeighbourSearch:
             self.refresh(store)
             return
         while True:
-            most = build_neighbour_lists(
+            most, _ = build_neighbour_lists(
                 x, y, self.cell_of, self.cell_start, g.shape[0], g.shape[1],
                 self.period_x, self.period_y, self.support, self.nbr, self.nbr_count, active,
             )  # fmt: skip

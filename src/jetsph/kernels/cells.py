@@ -93,69 +93,6 @@ def order_cells_by_key(order, cell_start, key):
 
 
 @njit(inline="always", cache=True)
-def stencil_range(cell_start, ci, cj, dj, seg, nx, ny, period_x, period_y):
-    """(lo, hi): the slots of one piece of the stencil about cell (ci, cj), row cj + dj: seg 0 the
-    row's cells ci-R..ci+R clipped to the grid (contiguous), seg 1 those beyond the row's
-    ends wrapped in a periodic x; (0, 0) where there is none. The pieces in the order
-    (dj, seg) scan the stencil in increasing slot order within each piece."""
-    cj2 = cj + dj
-    if cj2 < 0 or cj2 >= ny:
-        if period_y == 0.0:
-            return 0, 0
-        cj2 = cj2 % ny
-    row = cj2 * nx
-    if seg == 0:
-        return cell_start[row + max(ci - CELL_REACH, 0)], cell_start[
-            row + min(ci + CELL_REACH, nx - 1) + 1
-        ]
-    if period_x > 0.0:
-        if ci - CELL_REACH < 0:
-            return cell_start[row + nx + ci - CELL_REACH], cell_start[row + nx]
-        if ci + CELL_REACH > nx - 1:
-            return cell_start[row], cell_start[row + ci + CELL_REACH - nx + 1]
-    return 0, 0
-
-
-@njit(parallel=True, cache=True, fastmath=set(FASTMATH))
-def build_neighbour_lists(
-    x, y, cell_of, cell_start, nx, ny, period_x, period_y, support, nbr, nbr_count, active
-):
-    """Fixed-stride neighbour lists: nbr[i, :nbr_count[i]] are the particles within support,
-    for the particles `active` marks (empty: all; the others get empty lists: under MPI the
-    halo copies, whose lists no pass reads).
-
-    Must run after the particles were sorted by cell. Self is excluded. The last slot of the
-    stride is scratch of the branch-free compaction, so the lists are complete only while
-    every count is below the stride; nbr_count always receives the true count, so the
-    caller grows the stride and calls again otherwise. Returns the largest count.
-    """
-    last = nbr.shape[1] - 1
-    support2 = support * support
-    for i in prange(x.shape[0]):
-        if active.shape[0] > 0 and not active[i]:
-            nbr_count[i] = 0
-            continue
-        xi = x[i]
-        yi = y[i]
-        ci = cell_of[i] % nx  # the divisions once per particle, not per stencil piece
-        cj = cell_of[i] // nx
-        count = 0
-        for dj in range(-CELL_REACH, CELL_REACH + 1):
-            for seg in range(2):
-                lo, hi = stencil_range(cell_start, ci, cj, dj, seg, nx, ny, period_x, period_y)
-                # Unsigned bounds make k unsigned: x[k] needs no negative-index test
-                # (measured: the build 15-20 % faster, the same lists).
-                for k in range(np.uint32(lo), np.uint32(hi)):
-                    dx = wrap_delta(xi - x[k], period_x)
-                    dy = wrap_delta(yi - y[k], period_y)
-                    # Branch-free compaction: write k, keep it only if it is a neighbour.
-                    nbr[i, min(count, last)] = k
-                    count += (dx * dx + dy * dy < support2) & (k != i)
-        nbr_count[i] = count
-    return nbr_count.max()
-
-
-@njit(inline="always", cache=True)
 def slot_offset(k, i, n, wraps):
     """k - i, taken the short way round n slots where the particle's stencil `wraps`
     (stencil_wraps): a periodic y puts the top rows' stencil at the bottom of the sorted
@@ -188,43 +125,84 @@ def stencil_wraps(cj, ny, period_y):
     return period_y > 0.0 and (cj < CELL_REACH or cj >= ny - CELL_REACH)
 
 
-@njit(parallel=True, cache=True, fastmath=set(FASTMATH))
-def build_candidate_offsets(
-    x, y, cell_of, cell_start, nx, ny, period_x, period_y, radius, cand, cand_count, active
-):
-    """The Verlet candidates within `radius`, as build_neighbour_lists lists them, but each
-    stored as its offset from the particle's own slot (slot_offset) rather than as its slot:
-    the stencil spans a few rows of cells of the sorted store, so the offsets fit 16 bits
-    where slots need 32 (issue 17's memory: 46 candidates of 4 B were 184 B of a vortex
-    particle's 464 B). An offset that does not fit cand's type is cut: the caller compares
-    the largest, returned with the largest count, with the type's range and builds again
-    wider."""
-    n = x.shape[0]
-    last = cand.shape[1] - 1
-    radius2 = radius * radius
-    widest = 0
-    for i in prange(n):
-        if active.shape[0] > 0 and not active[i]:
-            cand_count[i] = 0
-            continue
-        xi = x[i]
-        yi = y[i]
-        ci = cell_of[i] % nx  # the divisions once per particle, not per stencil piece
-        cj = cell_of[i] // nx
-        wraps = stencil_wraps(cj, ny, period_y)
-        count = 0
-        for dj in range(-CELL_REACH, CELL_REACH + 1):
-            for seg in range(2):
-                lo, hi = stencil_range(cell_start, ci, cj, dj, seg, nx, ny, period_x, period_y)
-                for k in range(np.uint32(lo), np.uint32(hi)):
-                    dx = wrap_delta(xi - x[k], period_x)
-                    dy = wrap_delta(yi - y[k], period_y)
-                    d = slot_offset(k, i, n, wraps)
-                    cand[i, min(count, last)] = d
-                    widest = max(widest, abs(d))
-                    count += (dx * dx + dy * dy < radius2) & (k != i)
-        cand_count[i] = count
-    return cand_count.max(), widest
+def make_list_build(offsets: bool):
+    """The build of fixed-stride lists: lists[i, :counts[i]] are the particles within
+    `radius` of particle i, for the particles `active` marks (empty: all; the others get
+    empty lists: under MPI the halo copies, whose lists no pass reads). Each is stored as its
+    slot or, with `offsets` (the Verlet candidates), as its offset from i's own slot
+    (slot_offset): the stencil spans a few rows of cells of the sorted store, so the
+    offsets fit 16 bits where slots need 32 (issue 17's memory: 46 candidates of 4 B were
+    184 B of a vortex particle's 464 B). `offsets` is a closure constant: the slots' build
+    compiles without the offsets' arithmetic.
+
+    Must run after the particles were sorted by cell. Self is excluded. The last slot of the
+    stride is scratch of the branch-free compaction, so the lists are complete only while
+    every count is below the stride; counts always receives the true count, so the caller
+    grows the stride and calls again otherwise. Returns the largest count and the largest
+    |offset| (0 for slots); an offset that does not fit the lists' type is cut, and the
+    caller builds again wider."""
+
+    @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
+    def build(x, y, cell_of, cell_start, nx, ny, period_x, period_y, radius, lists, counts,
+              active):  # fmt: skip
+        n = x.shape[0]
+        last = lists.shape[1] - 1
+        radius2 = radius * radius
+        widest = 0
+        for i in prange(n):
+            if active.shape[0] > 0 and not active[i]:
+                counts[i] = 0
+                continue
+            xi = x[i]
+            yi = y[i]
+            ci = cell_of[i] % nx
+            cj = cell_of[i] // nx
+            wraps = stencil_wraps(cj, ny, period_y)
+            count = 0
+            for dj in range(-CELL_REACH, CELL_REACH + 1):
+                cj2 = cj + dj
+                if cj2 < 0 or cj2 >= ny:
+                    if period_y == 0.0:
+                        continue
+                    cj2 = cj2 % ny
+                row = cj2 * nx
+                # Core range: the (clipped) cells ci-R..ci+R of this row are contiguous.
+                lo0 = cell_start[row + max(ci - CELL_REACH, 0)]
+                hi0 = cell_start[row + min(ci + CELL_REACH, nx - 1) + 1]
+                # Periodic x: the cells beyond the row's ends, wrapped, are one more range.
+                lo1 = 0
+                hi1 = 0
+                if period_x > 0.0:
+                    if ci - CELL_REACH < 0:
+                        lo1 = cell_start[row + nx + ci - CELL_REACH]
+                        hi1 = cell_start[row + nx]
+                    elif ci + CELL_REACH > nx - 1:
+                        lo1 = cell_start[row]
+                        hi1 = cell_start[row + ci + CELL_REACH - nx + 1]
+                for seg in range(2):
+                    # Unsigned bounds make k unsigned: x[k] needs no negative-index test
+                    # (measured: the build 15-20 % faster, the same lists).
+                    lo = np.uint32(lo0 if seg == 0 else lo1)
+                    hi = np.uint32(hi0 if seg == 0 else hi1)
+                    for k in range(lo, hi):
+                        dx = wrap_delta(xi - x[k], period_x)
+                        dy = wrap_delta(yi - y[k], period_y)
+                        # Branch-free compaction: write k, keep it only if it is a neighbour.
+                        if offsets:
+                            off = slot_offset(k, i, n, wraps)
+                            lists[i, min(count, last)] = off
+                            widest = max(widest, abs(off))
+                        else:
+                            lists[i, min(count, last)] = k
+                        count += (dx * dx + dy * dy < radius2) & (k != i)
+            counts[i] = count
+        return counts.max(), widest
+
+    return build
+
+
+build_neighbour_lists = make_list_build(offsets=False)
+build_candidate_offsets = make_list_build(offsets=True)
 
 
 @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
