@@ -157,26 +157,27 @@ def test_wall_gas_layer_measure_records_the_papers_failure(tmp_path):
     assert out["kinetic_energy_max_ratio"] > 1.0
 
 
-def test_staggered_layer_starts_in_the_same_hydrostatic_state(make_config):
-    """The layer on the staggered lattice (every other row, walls included, moved along by
+@pytest.mark.parametrize(("scene", "across"), [("stratified_layer", 20), ("shear_layer", 16)])
+def test_staggered_start_is_the_same_state_on_another_lattice(scene, across, make_config):
+    """A scene on the staggered lattice (every other row, walls included, moved along by
     dx / 2; the masses from its own Eq. 6 volume) starts at the densities of the square one:
-    the same hydrostatic state on another lattice."""
+    the layer's hydrostatic state, the shear layer's uniform one. Both boxes are 1 m wide
+    and periodic in x."""
     states = {}
     for lattice in ("square", "staggered"):
-        config = make_config("stratified_layer", scene={"particles_across": 20, "lattice": lattice})
-        sim = simulation(config)
+        sim = simulation(make_config(scene, scene={"particles_across": across, "lattice": lattice}))
         sim.initialise()
         order = np.argsort(sim.store["gid"])
         states[lattice] = {k: sim.store[k][order].copy() for k in ("x", "y", "rho")}
     a, b = states["square"], states["staggered"]
-    dx = 1.0 / 20
-    shift = np.mod(b["x"] - a["x"], 1.0)  # the tank is 1 m wide, periodic
+    dx = 1.0 / across
+    shift = np.mod(b["x"] - a["x"], 1.0)
     row = np.round(a["y"] / dx - 0.5).astype(int) % 2
     assert np.array_equal(a["y"], b["y"])
     np.testing.assert_allclose(shift[row == 1], 0.5 * dx, rtol=1e-9)
-    np.testing.assert_allclose(shift[row == 0], 0.0, atol=1e-12)
+    np.testing.assert_allclose(np.minimum(shift, 1.0 - shift)[row == 0], 0.0, atol=1e-12)
     worst = np.max(np.abs(b["rho"] / a["rho"] - 1.0))
-    print(f"\nlargest relative density difference, staggered against square: {worst:.1e}")
+    print(f"\n{scene}: largest relative density difference, staggered against square: {worst:.1e}")
     # round-off of the kernel sums in another order; a row's hydrostatic step is 1e-3 of
-    # the stiffness in the liquid (rho_l g dx / B)
+    # the stiffness in the layer's liquid (rho_l g dx / B)
     assert worst < 1e-10

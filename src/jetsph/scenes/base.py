@@ -244,6 +244,15 @@ def lattice_volume(dx: float, staggered: bool = False) -> float:
     return 1.0 / sum(w_value(q * inv_h, inv_h * inv_h) for q in r)
 
 
+# scene.lattice of the scenes that offer a staggered start (stratified_layer, shear_layer)
+LATTICE_SCHEMA = {
+    "enum": ["square", "staggered"], "default": "square",
+    "description": "start lattice of the particles: 'square', or 'staggered' (every other row"
+    " moved along by dx / 2): without a damper a square lattice under positive pressure"
+    " rearranges into the staggered one, its rows sliding by dx / 2 (docs/numerics.md)",
+}  # fmt: skip
+
+
 def stagger_rows(
     x: np.ndarray, y: np.ndarray, mask: np.ndarray, dx: float, y0: float, x0: float, width: float
 ) -> None:

@@ -32,10 +32,12 @@ from ..exact_solutions import (
 )
 from ..scene_setup import SceneSetup
 from .base import (
+    LATTICE_SCHEMA,
     box_particles,
     common_models,
     lattice_volume,
     phase_named,
+    stagger_rows,
     surface_tension_coefficient,
 )
 
@@ -70,6 +72,7 @@ SCHEMA = {
             "type": "number", "default": 0.0,
             "description": "uniform velocity added along x [m/s]: the pattern is advected",
         },
+        "lattice": LATTICE_SCHEMA,
         "layer_phase": {"type": "string", "description": "phase of the middle band"},
         "ambient_phase": {"type": "string", "description": "phase outside the band"},
     },
@@ -87,11 +90,14 @@ def build(config: Mapping) -> SceneSetup:
     domain = Domain((0.0, 0.0), (lam, height), (True, True))
     parts = box_particles(domain, dx, 1.0, outer, {})
     x, y = parts["x"], parts["y"]
+    staggered = sc.lattice == "staggered"
+    if staggered:  # 2 n rows: the staggering is periodic in y too
+        stagger_rows(x, y, np.ones(len(x), dtype=bool), dx, 0.0, 0.0, lam)
     interfaces = (0.5 * lam, 1.5 * lam)
     band = (y > interfaces[0]) & (y < interfaces[1])
     parts["phase"][band] = inner
     rho0 = np.array([ph["density"] for ph in config["phases"]])
-    parts["m"] = rho0[parts["phase"]] * lattice_volume(dx)
+    parts["m"] = rho0[parts["phase"]] * lattice_volume(dx, staggered)
     k = 2.0 * math.pi / lam
     u = np.where(band, 0.5 * du, -0.5 * du)
     v = np.zeros_like(x)

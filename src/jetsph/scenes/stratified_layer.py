@@ -19,6 +19,7 @@ from ..kernels.eos import tait_density
 from ..particles import fluid_mask
 from ..scene_setup import SceneSetup
 from .base import (
+    LATTICE_SCHEMA,
     WALL_LAYERS,
     WALL_SCHEMA,
     Wall,
@@ -49,12 +50,7 @@ SCHEMA = {
             "description": "interface height y_i / H, 0 < fraction < 1",
         },
         "walls": {**WALL_SCHEMA, "default": "no-slip"},
-        "lattice": {
-            "enum": ["square", "staggered"], "default": "square",
-            "description": "start lattice of the fluid: 'square', or 'staggered' (every other"
-            " row moved along by dx / 2): without a damper the square lattice's gas"
-            " rearranges into the staggered one, its rows sliding by dx / 2 (docs/numerics.md)",
-        },
+        "lattice": LATTICE_SCHEMA,
         "perturbation": {
             "type": "number", "minimum": 0, "default": 0.0,
             "description": "rms of a random initial velocity of the fluid [m/s] (seed 1)",

@@ -164,10 +164,14 @@ def wave_amplitude(sim: Simulation, k: float, lam: float) -> float:
 
 def wave_config(resolution: int, directory: Path, case_config) -> dict:
     """The shear-layer box at rest with flat interfaces, density ratio 1, equal viscosities
-    set by WAVE_LAPLACE (`wave_setup` displaces the interfaces)."""
+    set by WAVE_LAPLACE (`wave_setup` displaces the interfaces), on the staggered lattice:
+    on the square one the rows rearrange into it within the run, by up to dx / 2, and the
+    label boundary moves with them (rms 22 % at 64 per wavelength against 10.7 %,
+    docs/numerics.md)."""
     config = case_config(
-        "shear_layer", resolution, directory, velocity_difference=0.0, amplitude=0.0
-    )
+        "shear_layer", resolution, directory, velocity_difference=0.0, amplitude=0.0,
+        lattice="staggered",
+    )  # fmt: skip
     config["physics"]["surface_tension"][0]["coefficient"] = WAVE_SIGMA
     mu = math.sqrt(WAVE_SIGMA * WAVE_DENSITY * config["scene"]["wavelength"] / WAVE_LAPLACE)
     for ph in config["phases"]:
