@@ -125,6 +125,7 @@ def test_valid_config_gets_defaults_and_input_is_not_mutated():
     assert config["run"] == {
         "threads": 1,
         "neighbour_skin": 0.5,
+        "neighbour_candidates": "slots",
         "decomposition": {
             "method": "rcb",
             "rebalance_interval": 100,

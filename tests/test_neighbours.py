@@ -269,7 +269,8 @@ def reference_store(x: np.ndarray, y: np.ndarray) -> ParticleStore:
 
 
 @pytest.mark.parametrize(("name", "seed", "cluster"), CASES)
-def test_lists_kept_across_steps_equal_brute_force(name, seed, cluster):
+@pytest.mark.parametrize("offsets", [False, True])
+def test_lists_kept_across_steps_equal_brute_force(name, seed, cluster, offsets):
     """With a skin: after moves of up to half of it the lists, filtered from the last
     build's candidates, are the pairs within the support now, in the candidates' order;
     a larger move makes a build due."""
@@ -277,7 +278,7 @@ def test_lists_kept_across_steps_equal_brute_force(name, seed, cluster):
     grid = CellGrid.for_domain(domain, SUPPORT_RADIUS * H)
     x0, y0 = particle_set(domain, grid, seed, cluster)
     n = len(x0)
-    search = NeighbourSearch(domain, H, n, skin=SKIN)
+    search = NeighbourSearch(domain, H, n, skin=SKIN, offsets=offsets)
     store = reference_store(x0, y0)
     assert search.build_due(store)  # nothing built yet
     search.update(store)
@@ -340,6 +341,28 @@ def test_lists_kept_across_steps_change_a_run_by_round_off_only(scene, steps, tm
     assert max(worst.values()) < 1e-9
 
 
+@pytest.mark.parametrize(("scene", "steps"), [("square_droplet", 100), ("taylor_green", 100)])
+def test_candidates_as_offsets_change_a_run_not_at_all(scene, steps, tmp_path):
+    """run.neighbour_candidates 'offsets' stores the same candidates in the same order as
+    'slots', 2 B instead of 4 each: the run is bitwise the same, in less memory."""
+    states, sizes = [], []
+    for how in ("slots", "offsets"):
+
+        def edit(config, how=how):
+            config["run"]["neighbour_candidates"] = how
+            return config
+
+        sim = simulation(bench_config(scene, 20, 1, str(tmp_path / how), edit))
+        sim.advance_to(math.inf, max_steps=steps)
+        order = np.argsort(sim.store["gid"])
+        states.append({k: sim.store[k][order].copy() for k in ("x", "y", "u", "v", "p")})
+        sizes.append(sim.stepper.search.nbytes() / sim.store.n)
+    print(f"{scene}: neighbour arrays {sizes[0]:.0f} B (slots), {sizes[1]:.0f} B (offsets)")
+    for k in states[0]:
+        np.testing.assert_array_equal(states[0][k], states[1][k], err_msg=k)
+    assert sizes[1] < sizes[0]
+
+
 @pytest.mark.parametrize("skin", [0.0, SKIN])
 def test_strides_follow_the_counts_and_the_lists_stay_exact(skin):
     """The strides are fitted to the counts at each build (and filter): cut back from the
@@ -398,7 +421,7 @@ def test_candidate_offsets_widen_for_a_wide_store_and_narrow_after():
         return gx.ravel() + jitter[0], gy.ravel() + jitter[1]
 
     skin = 0.5 * H
-    search = NeighbourSearch(domain, H, width * rows, skin=skin)
+    search = NeighbourSearch(domain, H, width * rows, skin=skin, offsets=True)
     types = []
     for x0, y0 in (lattice(200), lattice(width), lattice(200)):
         store = reference_store(x0, y0)

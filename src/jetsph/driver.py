@@ -206,6 +206,7 @@ class Simulation:
         self.stepper = Stepper(
             self.store, self.setup.domain, self.setup.dx, self.phases, models,
             self.config.physics.background_pressure, self.sync, self.open or None, skin,
+            run.neighbour_candidates == "offsets",
         )  # fmt: skip
         self.options = self.stepper.options
         self.control = time_step_control(self.config, self.setup.dx, self.phases)

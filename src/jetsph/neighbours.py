@@ -29,6 +29,7 @@ from .kernels.cells import (
     build_neighbour_lists,
     candidate_slots,
     counting_sort,
+    filter_candidate_offsets,
     filter_neighbour_lists,
     largest_displacement2,
     order_cells_by_key,
@@ -56,8 +57,9 @@ SHRINK = 1.15
 # same): force pass -17 %, velocity gradient -15 %, colour gradient -19 %, the rest within
 # noise. 32 bits hold any rank's particle count.
 NBR_DTYPE = np.uint32
-# The Verlet candidates are stored as offsets from their particle's slot
-# (kernels/cells.build_candidate_offsets) in the narrowest of these that holds the largest:
+# With run.neighbour_candidates 'offsets' the Verlet candidates are stored as offsets from
+# their particle's slot (kernels/cells.build_candidate_offsets), in the narrowest of these
+# that holds the largest (the default stores their slots, NBR_DTYPE: 5 % faster a step):
 # a stencil spans about two rows of cells either way, so 16 bits hold it for a rank some
 # 9 000 spacings wide, 2 B a candidate instead of 4. (Offsets into the stencil's own
 # particles fit 8 bits, but decoding them cost the filter 56 -> 127 ns per particle.)
@@ -98,6 +100,7 @@ class NeighbourSearch:
         capacity: int = INITIAL_CAPACITY,
         bodies: Sequence[WallBody] = (),
         skin: float = 0.0,
+        offsets: bool = False,
     ):
         self.domain = domain
         self.h = h
@@ -120,7 +123,9 @@ class NeighbourSearch:
         self.cell_start = np.empty(self.grid.ncell + 1, dtype=np.int64)
         self._fill = np.empty(self.grid.ncell, dtype=np.int64)
         self._capacity = capacity
-        self._cand = np.empty((0, 0), dtype=OFFSET_DTYPES[0])
+        # the candidates as slots, or as offsets of the narrowest type that holds them
+        self.offsets = offsets
+        self._cand = np.empty((0, 0), dtype=OFFSET_DTYPES[0] if offsets else NBR_DTYPE)
         # the candidates' stride: the lists' scaled by the area of the larger circle
         self._cand_capacity = math.ceil(capacity * (1.0 + self.skin / self.support) ** 2)
         self._allocate(n)
@@ -178,6 +183,8 @@ class NeighbourSearch:
         themselves without a skin); decoded from their offsets, for checks, not for steps."""
         if self.skin <= 0.0:
             return self.nbr
+        if not self.offsets:
+            return self._cand[: self.n]
         out = np.zeros(self._cand[: self.n].shape, dtype=NBR_DTYPE)
         candidate_slots(self._cand[: self.n], self.candidate_count, out)
         return out
@@ -265,17 +272,18 @@ class NeighbourSearch:
             self._drop_hidden(store)
 
     def _build_candidates(self, x: np.ndarray, y: np.ndarray, active: np.ndarray) -> None:
-        """The candidates within support + skin of the sorted slots `active` marks, as
-        offsets in the narrowest type that holds them (offset_dtype) and a stride fitted
-        to their counts (fit_lists); built again where either did not fit."""
+        """The candidates within support + skin of the sorted slots `active` marks, as slots
+        or as offsets in the narrowest type that holds them (offset_dtype), in a stride
+        fitted to their counts (fit_lists); built again where either did not fit."""
         g = self.grid
+        build = build_candidate_offsets if self.offsets else build_neighbour_lists
         while True:
-            most, widest = build_candidate_offsets(
+            most, widest = build(
                 x, y, self.cell_of, self.cell_start, g.shape[0], g.shape[1],
                 self.period_x, self.period_y, self.support + self.skin, self._cand[: self.n],
                 self.candidate_count, active,
             )  # fmt: skip
-            dtype = offset_dtype(widest, self._cand.dtype)
+            dtype = offset_dtype(widest, self._cand.dtype) if self.offsets else NBR_DTYPE
             if dtype != self._cand.dtype:
                 log.info("neighbour candidates' offsets %s -> %s", self._cand.dtype, dtype)
                 if dtype.itemsize > self._cand.dtype.itemsize:  # offsets were cut: again
@@ -292,8 +300,9 @@ class NeighbourSearch:
         """The lists at the present positions from the candidates of the last build (for the
         slots it listed)."""
         g = self.grid
+        filter_lists = filter_candidate_offsets if self.offsets else filter_neighbour_lists
         while not self.fits(
-            filter_neighbour_lists(
+            filter_lists(
                 store["x"], store["y"], self.cell_of, g.shape[0], g.shape[1], self.period_x,
                 self.period_y, self.support, self._cand[: self.n],
                 self.candidate_count, self.nbr, self.nbr_count, self.active,

@@ -117,6 +117,7 @@ class Stepper:
         sync: SerialSync | None = None,
         open_boundaries: OpenBoundaries | None = None,
         skin: float = 0.0,
+        offsets: bool = False,
     ):
         self.store = store
         self.domain = domain
@@ -156,7 +157,7 @@ class Stepper:
         self.sync = sync or SerialSync()
         sided = _first(models, SidedWalls)
         bodies = sided.bodies if sided else ()
-        self.search = NeighbourSearch(domain, h, store.n, bodies=bodies, skin=skin)
+        self.search = NeighbourSearch(domain, h, store.n, bodies=bodies, skin=skin, offsets=offsets)
         self._force_pass = make_force_pass(options)
         curvature = _first(models, SliceCurvature)
         self.inv_lc = 1.0 / curvature.potential_core_length if curvature else 0.0

@@ -675,6 +675,15 @@ RUN_SCHEMA: dict[str, Any] = {
                         " step; scenes with open boundaries build every step)"
                     ),
                 },
+                "neighbour_candidates": {
+                    "enum": ["slots", "offsets"],
+                    "default": "slots",
+                    "description": (
+                        "how the Verlet candidates (neighbour_skin > 0) are stored: 'slots',"
+                        " 4 B each, or 'offsets' from their particle's slot, 2 B each (about"
+                        " 90 B per particle less; the filter of every step 5 % slower)"
+                    ),
+                },
                 "decomposition": {
                     "type": "object",
                     "additionalProperties": False,

@@ -36,6 +36,7 @@ class Decomposition:
 class RunSettings:
     threads: int | str
     neighbour_skin: float
+    neighbour_candidates: str
     decomposition: Decomposition
     progress_interval: float
     collective_timeout: float

@@ -205,47 +205,55 @@ build_neighbour_lists = make_list_build(offsets=False)
 build_candidate_offsets = make_list_build(offsets=True)
 
 
-@njit(parallel=True, cache=True, fastmath=set(FASTMATH))
-def filter_neighbour_lists(
-    x, y, cell_of, nx, ny, period_x, period_y, support, cand, cand_count, nbr, nbr_count, active
-):
-    """nbr[i, :nbr_count[i]]: the candidates of particle i (build_candidate_offsets, at the
-    cells of the build: cell_of unchanged since) that lie within support now, in the
-    candidates' order; for the particles `active` marks (empty: all), as the build.
+def make_filter(offsets: bool):
+    """The filter of the Verlet candidates: nbr[i, :nbr_count[i]] are the candidates of
+    particle i (a list built at a larger radius by make_list_build, as slots or, with
+    `offsets`, as offsets: then at the cells of the build, cell_of unchanged since) that lie
+    within support now, in the candidates' order; for the particles `active` marks (empty:
+    all), as the build.
 
     The order of a Verlet list is that of the build (cell, then global id, at the reference
     positions), so every neighbour sum keeps one order between builds. The last slot of nbr's
     stride is scratch, as in the build: the caller grows it when the largest count, returned,
-    fills it.
-    """
-    n = x.shape[0]
-    last = nbr.shape[1] - 1
-    support2 = support * support
-    for i in prange(n):
-        if active.shape[0] > 0 and not active[i]:
-            nbr_count[i] = 0
-            continue
-        xi = x[i]
-        yi = y[i]
-        count = 0
-        # Two loops, each with its own decoding: one loop testing `wraps` per candidate
-        # was not unswitched (77 against 67 ns per particle).
-        if stencil_wraps(cell_of[i] // nx, ny, period_y):
-            for m in range(cand_count[i]):
-                k = offset_slot(cand[i, m], i, n, True)
-                dx = wrap_delta(xi - x[k], period_x)
-                dy = wrap_delta(yi - y[k], period_y)
-                nbr[i, min(count, last)] = k  # branch-free compaction, as in the build
-                count += dx * dx + dy * dy < support2
-        else:
-            for m in range(cand_count[i]):
-                k = offset_slot(cand[i, m], i, n, False)
-                dx = wrap_delta(xi - x[k], period_x)
-                dy = wrap_delta(yi - y[k], period_y)
-                nbr[i, min(count, last)] = k
-                count += dx * dx + dy * dy < support2
-        nbr_count[i] = count
-    return nbr_count.max()
+    fills it."""
+
+    @njit(parallel=True, cache=True, fastmath=set(FASTMATH))
+    def filter_lists(x, y, cell_of, nx, ny, period_x, period_y, support, cand, cand_count,
+                     nbr, nbr_count, active):  # fmt: skip
+        n = x.shape[0]
+        last = nbr.shape[1] - 1
+        support2 = support * support
+        for i in prange(n):
+            if active.shape[0] > 0 and not active[i]:
+                nbr_count[i] = 0
+                continue
+            xi = x[i]
+            yi = y[i]
+            count = 0
+            # Offsets: the particles whose stencil wraps decode in a loop of their own; one
+            # loop testing `wraps` per candidate was not unswitched (77 against 67 ns).
+            if offsets and stencil_wraps(cell_of[i] // nx, ny, period_y):
+                for m in range(cand_count[i]):
+                    k = offset_slot(cand[i, m], i, n, True)
+                    dx = wrap_delta(xi - x[k], period_x)
+                    dy = wrap_delta(yi - y[k], period_y)
+                    nbr[i, min(count, last)] = k  # branch-free compaction, as in the build
+                    count += dx * dx + dy * dy < support2
+            else:
+                for m in range(cand_count[i]):
+                    k = offset_slot(cand[i, m], i, n, False) if offsets else cand[i, m]
+                    dx = wrap_delta(xi - x[k], period_x)
+                    dy = wrap_delta(yi - y[k], period_y)
+                    nbr[i, min(count, last)] = k
+                    count += dx * dx + dy * dy < support2
+            nbr_count[i] = count
+        return nbr_count.max()
+
+    return filter_lists
+
+
+filter_neighbour_lists = make_filter(offsets=False)
+filter_candidate_offsets = make_filter(offsets=True)
 
 
 @njit(parallel=True, cache=True)
