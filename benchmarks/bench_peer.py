@@ -47,9 +47,11 @@ log = logging.getLogger(__name__)
 
 PEER_CASES = ("taylor_green", "square_droplet")
 GOALS = {"taylor_green": 3.0, "square_droplet": 5.0}  # jetsph / PySPH per core (issue 8)
-# jetsph variants per case: "" is the built-in config (the headline), "noav" the droplet
-# without artificial viscosity (closer to PySPH's equations).
-JETSPH_VARIANTS = {"taylor_green": ("",), "square_droplet": ("", "noav")}
+# jetsph variants per case: "" is the built-in config (the headline; the droplet without
+# artificial viscosity, as PySPH's), "av" the droplet with Monaghan's alpha = 0.2 (its
+# built-in config before the default's regularisation held it without: docs/performance.md).
+JETSPH_VARIANTS = {"taylor_green": ("",), "square_droplet": ("", "av")}
+AV_ALPHA = 0.2
 # PySPH schemes per case, the reference (the one that passes the physics check) first.
 PYSPH_SCHEMES = {"taylor_green": ("edac", "tvf"), "square_droplet": ("adami",)}
 # PySPH's fastest serial neighbour option measured here: one neighbour list per step, reused
@@ -72,7 +74,7 @@ def pysph_available() -> bool:
 def jetsph_edit(case: str, variant: str = "") -> Callable[[dict], dict] | None:
     """The config edit that makes jetsph's built-in scene the peer case: density ratio 1 for
     the droplet (the ambient phase takes the droplet's density, sound speed and viscosity);
-    variant "noav" also turns the artificial viscosity off (PySPH's droplet has none)."""
+    variant "av" also turns the artificial viscosity on (alpha = AV_ALPHA)."""
     if variant not in JETSPH_VARIANTS.get(case, ("",)):
         raise ValueError(f"jetsph variant {variant!r} for {case!r}; allowed: {JETSPH_VARIANTS}")
     if case != "square_droplet":
@@ -80,8 +82,8 @@ def jetsph_edit(case: str, variant: str = "") -> Callable[[dict], dict] | None:
 
     def edit(config: dict) -> dict:
         config = with_density_ratio(config, 1)
-        if variant == "noav":
-            config["physics"]["artificial_viscosity"] = 0.0
+        if variant == "av":
+            config["physics"]["artificial_viscosity"] = AV_ALPHA
         return config
 
     return edit

@@ -36,10 +36,10 @@ def test_jetsph_side(case):
         config = bp.bench_config(case, 20, 1, "unused", bp.jetsph_edit(case))
         a, b = config["phases"]
         assert all(a[k] == b[k] for k in ("density", "sound_speed", "viscosity"))
-        assert config["physics"]["artificial_viscosity"] > 0
-        noav = bp.bench_config(case, 20, 1, "unused", bp.jetsph_edit(case, "noav"))
-        assert noav["physics"]["artificial_viscosity"] == 0
-        assert bp.codes_of(case) == ["jetsph", "jetsph-noav", "pysph-adami"]
+        assert config["physics"]["artificial_viscosity"] == 0  # as PySPH's droplet
+        av = bp.bench_config(case, 20, 1, "unused", bp.jetsph_edit(case, "av"))
+        assert av["physics"]["artificial_viscosity"] == bp.AV_ALPHA > 0
+        assert bp.codes_of(case) == ["jetsph", "jetsph-av", "pysph-adami"]
     with pytest.raises(ValueError, match="allowed"):
         bp.jetsph_edit(case, "nonsense")
 

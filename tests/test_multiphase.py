@@ -121,16 +121,15 @@ def test_kelvin_helmholtz_mode_is_mass_weighted(tmp_path):
 
 def test_wall_gas_layer_config_and_rungs(tmp_path):
     """Issue 14's wall gas layer is the layer at rest (ratio 1000, gravity, walls, the
-    random start) without artificial viscosity, for 1e5 steps, claimed at 40 across."""
+    random start) without artificial viscosity (the scene's default since the walls follow
+    Eq. 6; the case pins it), on the staggered start, for 1e5 steps, claimed at 40 across."""
     config = mp.layer_config(
         case_config, 40, tmp_path, mp.WALL_GAS_STEPS, mp.WALL_GAS_PHYSICS, mp.WALL_GAS_SCENE
     )
     at_rest = mp.layer_config(case_config, 40, tmp_path, mp.LAYER_STEPS)
     physics = config["physics"]
-    assert physics["artificial_viscosity"] == 0.0 < at_rest["physics"]["artificial_viscosity"]
-    assert {k: v for k, v in physics.items() if k != "artificial_viscosity"} == {
-        k: v for k, v in at_rest["physics"].items() if k != "artificial_viscosity"
-    }
+    assert physics["artificial_viscosity"] == 0.0
+    assert physics == at_rest["physics"]
     assert physics["body_force"][1] < 0.0
     assert physics["wall_pressure"] == "auto"  # the default of physics: summation here
     assert wall_pressure(config) == "summation"

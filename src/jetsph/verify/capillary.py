@@ -47,6 +47,10 @@ DROPLET_OHNESORGE = 0.002
 DROPLET_AMPLITUDE = 0.05  # largest deformation a_max / R of the started mode
 DROPLET_PERIODS = 1.25  # periods followed; the period is fitted over all of them
 DROPLET_SAMPLES_PER_PERIOD = 40
+# Monaghan's alpha: none at ratio 1; at ratio 1000 the droplet's mode needs 0.2 (without it
+# the run at R = 10 dx stops at step 74 405, 0.86 periods in, a liquid particle at -20 %
+# and the largest speed 5.9 m/s, 760 x the mode's; docs/numerics.md).
+DROPLET_ARTIFICIAL_VISCOSITY = {1: 0.0, 1000: 0.2}
 
 
 def _droplet_config(ratio: int, resolution: int, directory: Path, case_config) -> dict:
@@ -60,8 +64,7 @@ def _droplet_config(ratio: int, resolution: int, directory: Path, case_config) -
     liquid.update(density=DROPLET_DENSITY, viscosity=mu)
     gas.update(viscosity=mu / ratio)  # equal kinematic viscosities
     config = with_density_ratio(config, ratio)
-    if ratio == 1:
-        config["physics"]["artificial_viscosity"] = 0.0
+    config["physics"]["artificial_viscosity"] = DROPLET_ARTIFICIAL_VISCOSITY[ratio]
     config["physics"]["surface_tension"][0]["coefficient"] = DROPLET_SIGMA
     return config
 

@@ -20,7 +20,6 @@ phases:
 physics:
   background_pressure: 4.0
   pressure_operator: density_weighted
-  artificial_viscosity: 0.2
   relaxation: {duration: 0.5, timescale: 0.05}
   surface_tension:
     - {phases: [liquid, gas], coefficient: 1.0}   # N/m

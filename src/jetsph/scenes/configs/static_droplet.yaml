@@ -21,7 +21,6 @@ phases:
 physics:
   background_pressure: 4.0     # = sigma / R: keeps p > 0; more destabilises the lattice (docs)
   pressure_operator: density_weighted  # Hu & Adams (2006); see docs/numerics.md
-  artificial_viscosity: 0.2  # against the gas instability at ratio 1000 (docs/numerics.md)
   surface_tension:
     - {phases: [liquid, gas], coefficient: 1.0}   # N/m
 time:

@@ -2,8 +2,9 @@
 # and the top, under gravity, density ratio 1000, surface tension on, started hydrostatic
 # with a random velocity of 1 mm/s rms. Both phases share the Tait stiffness
 # rho0 c^2 / gamma = 5e4 Pa = 100 x the liquid's hydrostatic pressure.
-# The artificial viscosity (alpha = 0.2) damps the acoustic instability of a gas layer
-# between a wall and a liquid that grows from round-off without it (docs/numerics.md).
+# No artificial viscosity: the default's walls follow Eq. 6 at this density ratio
+# (physics.wall_pressure auto), which holds the gas layer between a wall and the liquid
+# that the extrapolated walls lose without alpha = 0.2 (docs/numerics.md).
 name: stratified_layer
 scene:
   type: stratified_layer
@@ -24,7 +25,6 @@ phases:
     sound_speed: 591.6
 physics:
   background_pressure: 100.0
-  artificial_viscosity: 0.2
   body_force: [0.0, -1.0]   # m/s^2: the liquid's hydrostatic pressure rho_l g H / 2 = 500 Pa
   surface_tension:
     - {phases: [liquid, gas], coefficient: 1.0}
