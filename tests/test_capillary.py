@@ -31,6 +31,22 @@ def test_droplet_starts_round_in_the_lamb_mode(ratio, tmp_path):
     assert rate == pytest.approx(expected, rel=1e-6)
 
 
+def test_droplet_stopped_by_the_health_check_is_a_failed_rung(tmp_path):
+    """A rung that the health check stops is reported (error inf, the step, the diagnosis),
+    not raised: the ladder goes on. Here forced at the first step by a density limit that
+    the mode's own compression passes."""
+
+    def strict(*args, **kwargs):
+        config = case_config(*args, **kwargs)
+        config["run"]["max_density_deviation"] = 1e-12
+        return config
+
+    row = cap.droplet_oscillation(1000, strict)(4, tmp_path)
+    print(f"\n{row}")
+    assert row["error"] == math.inf and row["failed_at_step"] >= 1
+    assert "density" in row["failure"]
+
+
 def test_wave_measure_sees_the_displacement(tmp_path):
     """The windowed area integral of the labels gives the scene's displacement a0 at t = 0
     (to the quadrature of the moved lattice), with the sign of the lower interface."""

@@ -73,8 +73,10 @@ def check(
     if ratio > 10.0:  # the light phase of a large density ratio: its known failure modes
         mach += (
             f". Phase {phases.names[ph]!r} is {ratio:.3g} times lighter than the heaviest:"
-            " a light layer between a wall and a liquid needs physics.artificial_viscosity"
-            " (about 0.2; docs/numerics.md, 'Liquid and gas')"
+            " a light layer between a wall and a liquid needs walls whose pressure follows"
+            " Eq. 6 (physics.wall_pressure: summation, what 'auto' gives at this ratio) or,"
+            " on extrapolated walls, physics.artificial_viscosity (about 0.2;"
+            " docs/numerics.md, 'Liquid and gas')"
         )
     kind = HEALTH_KINDS[code]
     if code == NOT_FINITE:

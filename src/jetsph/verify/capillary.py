@@ -26,6 +26,7 @@ from scipy.optimize import curve_fit
 
 from ..driver import Simulation
 from ..exact_solutions import capillary_wave_amplitude, lamb_frequency, lamb_mode_velocity
+from ..health import SimulationError
 from ..particles import ParticleStore
 from ..scene_setup import SceneSetup
 from ..scenes import SCENES, simulation
@@ -47,10 +48,6 @@ DROPLET_OHNESORGE = 0.002
 DROPLET_AMPLITUDE = 0.05  # largest deformation a_max / R of the started mode
 DROPLET_PERIODS = 1.25  # periods followed; the period is fitted over all of them
 DROPLET_SAMPLES_PER_PERIOD = 40
-# Monaghan's alpha: none at ratio 1; at ratio 1000 the droplet's mode needs 0.2 (without it
-# the run at R = 10 dx stops at step 74 405, 0.86 periods in, a liquid particle at -20 %
-# and the largest speed 5.9 m/s, 760 x the mode's; docs/numerics.md).
-DROPLET_ARTIFICIAL_VISCOSITY = {1: 0.0, 1000: 0.2}
 
 
 def _droplet_config(ratio: int, resolution: int, directory: Path, case_config) -> dict:
@@ -64,7 +61,6 @@ def _droplet_config(ratio: int, resolution: int, directory: Path, case_config) -
     liquid.update(density=DROPLET_DENSITY, viscosity=mu)
     gas.update(viscosity=mu / ratio)  # equal kinematic viscosities
     config = with_density_ratio(config, ratio)
-    config["physics"]["artificial_viscosity"] = DROPLET_ARTIFICIAL_VISCOSITY[ratio]
     config["physics"]["surface_tension"][0]["coefficient"] = DROPLET_SIGMA
     return config
 
@@ -124,9 +120,16 @@ def droplet_oscillation(ratio: int, case_config) -> Callable[[int, Path], dict]:
         sim.initialise()
         t0 = time.perf_counter()
         a = [droplet_deformation(sim.store, setup.info, rho_in)[0]]
-        for t in times[1:]:
-            sim.advance_to(t)
-            a.append(droplet_deformation(sim.store, setup.info, rho_in)[0])
+        try:
+            for t in times[1:]:
+                sim.advance_to(t)
+                a.append(droplet_deformation(sim.store, setup.info, rho_in)[0])
+        except SimulationError as failure:  # a failed rung, reported as such
+            return {
+                "particles": sim.n_fluid, "steps": sim.step, "error": math.inf,
+                "wall_time_s": time.perf_counter() - t0, "failed_at_step": sim.step,
+                "failed_at_time": sim.t, "failure": str(failure).splitlines()[0],
+            }  # fmt: skip
         wall = time.perf_counter() - t0
         w, g = fit_damped_sine(times, np.array(a), omega)
         return {
